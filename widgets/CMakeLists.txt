@@ -6,3 +6,12 @@ if(widget_sources)
   target_link_libraries(seedumi_widgets PUBLIC Qt6::Widgets)
   seedumi_warnings(seedumi_widgets)
 endif()
+
+# Feature panels, each its own library in its own folder so one panel's build
+# never depends on another's: exo (3D view), browser (episode browser),
+# review (timeline, trimming), mapping (mapping panel, calibration wizard).
+foreach(feature exo browser review mapping)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${feature}/CMakeLists.txt)
+    add_subdirectory(${feature})
+  endif()
+endforeach()

@@ -13,6 +13,13 @@ target_include_directories(seedumi_studio_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(seedumi_studio_app PUBLIC seedumi_widgets seedumi_drivers_all seedumi_drivers seedumi_core
                                          Qt6::Widgets)
 seedumi_warnings(seedumi_studio_app)
+# Feature panels (widgets/<feature>/) the main window composes when built.
+foreach(feature exo browser review mapping)
+  if(TARGET seedumi_widgets_${feature})
+    target_link_libraries(seedumi_studio_app PUBLIC seedumi_widgets_${feature})
+    target_compile_definitions(seedumi_studio_app PUBLIC SEEDUMI_HAVE_WIDGETS_${feature})
+  endif()
+endforeach()
 
 add_executable(seedumi-studio main.cpp)
 target_link_libraries(seedumi-studio PRIVATE seedumi_studio_app)

@@ -26,3 +26,10 @@ foreach(src ${widget_tests})
     LABELS widgets
     TIMEOUT 300)
 endforeach()
+
+# Tests of the feature panels (widgets/<feature>/), one folder each.
+foreach(feature exo browser review mapping)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${feature}/CMakeLists.txt)
+    add_subdirectory(${feature})
+  endif()
+endforeach()
