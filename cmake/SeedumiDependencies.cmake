@@ -29,3 +29,7 @@ set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "$
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Qt6 REQUIRED COMPONENTS SerialPort Network OpenGL OpenGLWidgets)
+
+# The 3D hand view's model: URDF parsing (urdfdom) and link meshes (assimp).
+find_package(urdfdom REQUIRED)
+find_package(assimp REQUIRED)

@@ -9,7 +9,8 @@ target_include_directories(seedumi_core PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(ZLIB REQUIRED)
 target_link_libraries(seedumi_core
   PUBLIC Threads::Threads nlohmann_json::nlohmann_json
-  PRIVATE HDF5::HDF5 SQLite::SQLite3 PkgConfig::FFMPEG ZLIB::ZLIB)
+  PRIVATE HDF5::HDF5 SQLite::SQLite3 PkgConfig::FFMPEG ZLIB::ZLIB
+          urdfdom::urdfdom_model assimp::assimp Eigen3::Eigen)
 seedumi_warnings(seedumi_core)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/learn/CMakeLists.txt)
