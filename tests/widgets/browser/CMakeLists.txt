@@ -1,0 +1,17 @@
+# The episode browser against a real catalog in a temporary folder.
+if(NOT TARGET seedumi_widgets_browser)
+  return()
+endif()
+foreach(name tst_episode_browser tst_episode_replay)
+  set(target widgets_browser_${name})
+  add_executable(${target} ${name}.cpp browser_test_catalog.hpp fake_replay_launcher.hpp)
+  set_target_properties(${target} PROPERTIES AUTOMOC ON)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${target} PRIVATE seedumi_widgets_browser Qt6::Test)
+  seedumi_warnings(${target})
+  add_test(NAME ${target} COMMAND ${target})
+  set_tests_properties(${target} PROPERTIES
+    ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+    LABELS widgets
+    TIMEOUT 300)
+endforeach()
