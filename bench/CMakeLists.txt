@@ -5,3 +5,25 @@ foreach(src ${bench_sources})
   target_link_libraries(${name} PRIVATE seedumi_drivers seedumi_core)
   seedumi_warnings(${name})
 endforeach()
+
+# bench_trace_redraw times TraceView against QCustomPlot: it needs the widgets
+# and QCustomPlot's Qt 6 build (libqcustomplot2.1-qt6; platform-notes.md: Qt
+# PrintSupport must be found first).
+if(TARGET bench_trace_redraw)
+  find_package(Qt6 COMPONENTS Widgets PrintSupport)
+  find_package(QCustomPlotQt6 QUIET)
+  if(TARGET QCustomPlotQt6::QCustomPlotQt6 AND TARGET seedumi_widgets)
+    target_link_libraries(bench_trace_redraw PRIVATE seedumi_widgets QCustomPlotQt6::QCustomPlotQt6)
+  else()
+    message(STATUS "bench_trace_redraw: QCustomPlotQt6 not found, the benchmark is left out")
+    set_target_properties(bench_trace_redraw PROPERTIES EXCLUDE_FROM_ALL ON)
+  endif()
+endif()
+
+# The 3D hands view (Qt, OpenGL): its own block, the glob above is core-only.
+if(TARGET seedumi_widgets_exo)
+  add_executable(bench_exo_view exo_view_bench.cpp)
+  target_link_libraries(bench_exo_view PRIVATE seedumi_widgets_exo seedumi_core)
+  target_compile_definitions(bench_exo_view PRIVATE SEEDUMI_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
+  seedumi_warnings(bench_exo_view)
+endif()

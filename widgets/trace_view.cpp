@@ -2,37 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include <QKeyEvent>
 #include <QMouseEvent>
-#include <QPainter>
-#include <QPainterPath>
 #include <QToolButton>
 
-#include "widgets/trace_colors.hpp"
-
 namespace seedumi {
-namespace {
-
-constexpr int kLegendHeightPx = 26;
-constexpr int kCellMarginPx = 3;
-constexpr int kCellLabelHeightPx = 15;
-constexpr int kFocusAxisLeftPx = 58;
-constexpr int kFocusAxisBottomPx = 26;
-// A run of empty columns longer than this much time is a real gap in the data, not
-// just columns narrower than the sample period: the line breaks there.
-constexpr std::int64_t kGapBreakNs = 100'000'000;
-
-double nice_step(double span, int wanted_ticks) {
-  const double raw = span / std::max(1, wanted_ticks);
-  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
-  for (const double m : {1.0, 2.0, 2.5, 5.0, 10.0}) {
-    if (m * magnitude >= raw) return m * magnitude;
-  }
-  return 10.0 * magnitude;
-}
-
-}  // namespace
 
 void TraceView::SideBuffer::append(const TraceSamples& samples) {
   if (samples.t_ns.empty()) return;
@@ -65,7 +42,10 @@ void TraceView::SideBuffer::drop_before(std::int64_t t_ns_min) {
 }
 
 TraceView::TraceView(std::vector<TraceChannel> channels, int grid_columns, QWidget* parent)
-    : QWidget(parent), channels_(std::move(channels)), grid_columns_(std::max(1, grid_columns)) {
+    : QWidget(parent),
+      channels_(std::move(channels)),
+      grid_columns_(std::max(1, grid_columns)),
+      visible_(channels_.size(), true) {
   setFocusPolicy(Qt::StrongFocus);
   setAttribute(Qt::WA_OpaquePaintEvent);
   setToolTip(tr("Double-click a joint to focus it; Esc returns to all joints."));
@@ -78,12 +58,14 @@ TraceView::TraceView(std::vector<TraceChannel> channels, int grid_columns, QWidg
 
 void TraceView::setSource(const TraceSource* source) {
   source_ = source;
+  invalidateBackground();  // the legend says whether a source is connected
   for (auto& b : buffers_) b = SideBuffer{};
   refresh();
 }
 
 void TraceView::setWindowNs(std::int64_t window_ns) {
   window_ns_ = std::max<std::int64_t>(window_ns, 1'000'000);
+  invalidateBackground();
   update();
 }
 
@@ -102,14 +84,93 @@ void TraceView::refresh() {
 }
 
 void TraceView::focusChannel(int channel) {
-  const int next =
-      channel >= 0 && channel < static_cast<int>(channels_.size()) ? channel : kNoFocus;
+  const int next = channelVisible(channel) ? channel : kNoFocus;
   if (next == focused_) return;
   focused_ = next;
+  invalidateBackground();  // the legend's hint differs
   back_button_->setVisible(focused_ != kNoFocus);
   resizeEvent(nullptr);
   update();
   emit focusChanged(focused_);
+}
+
+void TraceView::setArrangement(TraceArrangement arrangement) {
+  if (arrangement == arrangement_) return;
+  arrangement_ = arrangement;
+  invalidateBackground();
+  update();
+  emit arrangementChanged(arrangement_);
+}
+
+bool TraceView::channelVisible(int channel) const {
+  return channel >= 0 && channel < channelCount() && visible_[static_cast<std::size_t>(channel)];
+}
+
+void TraceView::setChannelVisible(int channel, bool visible) {
+  if (channel < 0 || channel >= channelCount()) return;
+  std::vector<bool> next = visible_;
+  next[static_cast<std::size_t>(channel)] = visible;
+  setVisibleChannels(std::move(next));
+}
+
+void TraceView::setVisibleChannels(std::vector<bool> visible) {
+  if (visible.size() != channels_.size()) {
+    throw std::invalid_argument("TraceView::setVisibleChannels: " + std::to_string(visible.size()) +
+                                " flags for " + std::to_string(channels_.size()) + " channels");
+  }
+  if (visible == visible_) return;
+  visible_ = std::move(visible);
+  invalidateBackground();
+  if (focused_ != kNoFocus && !channelVisible(focused_)) showAllChannels();
+  update();
+  emit visibleChannelsChanged();
+}
+
+int TraceView::visibleChannelCount() const {
+  return static_cast<int>(std::count(visible_.begin(), visible_.end(), true));
+}
+
+TraceView::GridSlots TraceView::gridSlots() const {
+  const int n = channelCount();
+  const int rows = (n + grid_columns_ - 1) / grid_columns_;
+  std::vector<int> row_used(static_cast<std::size_t>(rows), 0);
+  std::vector<int> column_used(static_cast<std::size_t>(grid_columns_), 0);
+  for (int c = 0; c < n; ++c) {
+    if (!channelVisible(c)) continue;
+    row_used[static_cast<std::size_t>(c / grid_columns_)] = 1;
+    column_used[static_cast<std::size_t>(c % grid_columns_)] = 1;
+  }
+  // Running counts turn "used" flags into compacted slot indices.
+  const auto compact = [](std::vector<int>& used) {
+    int next = 0;
+    for (int& u : used) u = u ? next++ : -1;
+    return next;
+  };
+  GridSlots grid;
+  grid.rows = compact(row_used);
+  grid.columns = compact(column_used);
+  grid.row.assign(static_cast<std::size_t>(n), -1);
+  grid.column.assign(static_cast<std::size_t>(n), -1);
+  for (int c = 0; c < n; ++c) {
+    if (!channelVisible(c)) continue;
+    grid.row[static_cast<std::size_t>(c)] = row_used[static_cast<std::size_t>(c / grid_columns_)];
+    grid.column[static_cast<std::size_t>(c)] =
+        column_used[static_cast<std::size_t>(c % grid_columns_)];
+  }
+  return grid;
+}
+
+std::vector<QRect> TraceView::splitPlot(const QRect& plot, int gap_px) const {
+  if (arrangement_ == TraceArrangement::Overlaid) return {plot};
+  const int half = (plot.width() - gap_px) / 2;
+  return {QRect(plot.left(), plot.top(), half, plot.height()),
+          QRect(plot.right() + 1 - half, plot.top(), half, plot.height())};
+}
+
+std::vector<QRect> TraceView::cellPlotRects(int channel) const {
+  const QRect cell = cellRect(channel);
+  if (cell.isEmpty()) return {};
+  return splitPlot(cellFrameRect(cell), kSideGapPx);
 }
 
 QRect TraceView::gridArea() const {
@@ -122,15 +183,16 @@ QRect TraceView::focusPlotArea() const {
 }
 
 QRect TraceView::cellRect(int channel) const {
-  if (channel < 0 || channel >= static_cast<int>(channels_.size())) return {};
-  const int rows = (static_cast<int>(channels_.size()) + grid_columns_ - 1) / grid_columns_;
+  if (!channelVisible(channel)) return {};
+  const GridSlots grid = gridSlots();
   const QRect area = gridArea();
   // Equal cells (the last pixels of the area stay spare): every multiple has the
   // same plot width, so one decimation pass serves them all.
-  const int cell_w = area.width() / grid_columns_;
-  const int cell_h = area.height() / rows;
-  return QRect(area.left() + (channel % grid_columns_) * cell_w,
-               area.top() + (channel / grid_columns_) * cell_h, cell_w, cell_h);
+  const int cell_w = area.width() / grid.columns;
+  const int cell_h = area.height() / grid.rows;
+  const auto c = static_cast<std::size_t>(channel);
+  return QRect(area.left() + grid.column[c] * cell_w, area.top() + grid.row[c] * cell_h, cell_w,
+               cell_h);
 }
 
 QRect TraceView::cellFrameRect(const QRect& cell) {
@@ -140,7 +202,7 @@ QRect TraceView::cellFrameRect(const QRect& cell) {
 
 int TraceView::channelAt(QPoint pos) const {
   for (int c = 0; c < static_cast<int>(channels_.size()); ++c) {
-    if (cellRect(c).contains(pos)) return c;
+    if (channelVisible(c) && cellRect(c).contains(pos)) return c;
   }
   return kNoFocus;
 }
@@ -201,234 +263,6 @@ TraceView::Range TraceView::fittedRange(int channel, Columns human, Columns robo
   return {mid - 0.6 * span, mid + 0.6 * span};
 }
 
-void TraceView::paintTraces(QPainter& p, const QRect& plot, Range range, double pen_width,
-                            Columns human, Columns robot) const {
-  const int columns =
-      std::min({plot.width(), static_cast<int>(human.size()), static_cast<int>(robot.size())});
-  if (columns <= 0 || plot.height() <= 0) return;
-  const double span = range.upper - range.lower;
-  const auto y_of = [&](float v) {
-    return plot.bottom() + 1.0 - (static_cast<double>(v) - range.lower) / span * plot.height();
-  };
-  const auto x_of = [&](int i) { return plot.left() + i + 0.5; };
-  const int max_gap = std::max<int>(
-      1, static_cast<int>(static_cast<double>(columns) * double(kGapBreakNs) / double(window_ns_)));
-
-  p.save();
-  p.setClipRect(plot);
-  // Discrepancy band: one polygon per run of columns where both sides have data,
-  // bridging short gaps exactly as the traces do, so band and lines break together.
-  p.setPen(Qt::NoPen);
-  p.setBrush(trace_colors::discrepancy_fill());
-  // Without antialiasing: the traces drawn on top give the band its edges, and
-  // antialiased translucent fills cost more than everything else in the view.
-  p.setRenderHint(QPainter::Antialiasing, false);
-  QPolygonF top;
-  QPolygonF bottom;
-  const auto flush_band = [&] {
-    if (top.size() > 1) {
-      std::reverse(bottom.begin(), bottom.end());
-      p.drawPolygon(top + bottom);
-    }
-    top.clear();
-    bottom.clear();
-  };
-  int band_gap = 0;
-  for (int i = 0; i < columns; ++i) {
-    const DecimatedColumn& h = human[static_cast<std::size_t>(i)];
-    const DecimatedColumn& r = robot[static_cast<std::size_t>(i)];
-    if (h.empty() || r.empty()) {
-      if (++band_gap > max_gap) flush_band();
-      continue;
-    }
-    band_gap = 0;
-    top << QPointF(x_of(i), y_of(h.last));
-    bottom << QPointF(x_of(i), y_of(r.last));
-  }
-  flush_band();
-  // Robot first so the human reference stays on top where they coincide.
-  p.setBrush(Qt::NoBrush);
-  for (const Columns* side : {&robot, &human}) {
-    // Polylines, not one QPainterPath: the raster engine's fast path for thin
-    // lines is several times cheaper than stroking a path with many vertical steps.
-    std::vector<QPolygonF> runs;
-    int empty_run = max_gap + 1;
-    for (int i = 0; i < columns; ++i) {
-      const DecimatedColumn& c = (*side)[static_cast<std::size_t>(i)];
-      if (c.empty()) {
-        ++empty_run;
-        continue;
-      }
-      if (empty_run > max_gap || runs.empty()) runs.emplace_back();
-      const double x = x_of(i);
-      QPolygonF& run = runs.back();
-      run << QPointF(x, y_of(c.first));
-      if (c.min != c.first || c.max != c.first) {
-        run << QPointF(x, y_of(c.min)) << QPointF(x, y_of(c.max));
-      }
-      if (c.last != c.max) run << QPointF(x, y_of(c.last));
-      empty_run = 0;
-    }
-    // A one-pixel cosmetic pen takes the raster engine's fast antialiased-line
-    // path (about 5x cheaper than a stroked 1.4 px pen, measured on 20 multiples);
-    // the single focused plot can afford a wider, stroked pen.
-    QPen pen(side == &human ? trace_colors::human() : trace_colors::robot(), pen_width);
-    pen.setCosmetic(pen_width <= 1.0);
-    p.setRenderHint(QPainter::Antialiasing, true);
-    p.setPen(pen);
-    for (const QPolygonF& run : runs) p.drawPolyline(run);
-  }
-  p.restore();
-}
-
-void TraceView::paintLegend(QPainter& p, const QRect& area) const {
-  p.save();
-  const QFontMetrics fm(font());
-  int x = area.left() + 8;
-  const int mid = area.center().y();
-  const auto swatch = [&](const QColor& c, const QString& text, bool filled) {
-    if (filled) {
-      p.fillRect(QRect(x, mid - 5, 18, 10), c);
-    } else {
-      p.setPen(QPen(c, 2.5));
-      p.drawLine(x, mid, x + 18, mid);
-    }
-    x += 23;
-    p.setPen(palette().color(QPalette::WindowText));
-    p.drawText(QRect(x, area.top(), fm.horizontalAdvance(text) + 2, area.height()),
-               Qt::AlignVCenter | Qt::AlignLeft, text);
-    x += fm.horizontalAdvance(text) + 16;
-  };
-  swatch(trace_colors::human(), tr("human side"), false);
-  swatch(trace_colors::robot(), tr("robot side"), false);
-  swatch(trace_colors::discrepancy_legend(), tr("discrepancy"), true);
-  const double window_s = double(window_ns_) * 1e-9;
-  QString hint = focused_ == kNoFocus
-                     ? tr("last %1 s \u00B7 double-click a joint to focus").arg(window_s, 0, 'g', 3)
-                     : tr("last %1 s").arg(window_s, 0, 'g', 3);
-  if (source_ == nullptr) hint = tr("no source connected");
-  p.setPen(palette().color(QPalette::PlaceholderText));
-  const int right = focused_ == kNoFocus ? area.right() - 8 : back_button_->geometry().left() - 12;
-  p.drawText(QRect(x, area.top(), std::max(0, right - x), area.height()),
-             Qt::AlignVCenter | Qt::AlignRight, hint);
-  p.restore();
-}
-
-void TraceView::paintCell(QPainter& p, int channel, const QRect& cell, Columns human,
-                          Columns robot) const {
-  const QRect plot = cellFrameRect(cell);
-  const QRect label(plot.left() + 2, cell.top() + kCellMarginPx, plot.width() - 4,
-                    kCellLabelHeightPx);
-  const TraceChannel& ch = channels_[static_cast<std::size_t>(channel)];
-
-  p.save();
-  QFont small = font();
-  small.setPointSizeF(std::max(7.0, small.pointSizeF() * 0.88));
-  p.setFont(small);
-  p.setPen(palette().color(QPalette::WindowText));
-  p.drawText(label, Qt::AlignLeft | Qt::AlignVCenter, ch.name);
-  const bool has_data = buffer(TraceSide::Human).rows() > 0 || buffer(TraceSide::Robot).rows() > 0;
-  if (has_data) {
-    p.setPen(palette().color(QPalette::PlaceholderText));
-    p.drawText(label, Qt::AlignRight | Qt::AlignVCenter,
-               QStringLiteral("\u0394 %1 rad").arg(latestDiscrepancyRad(channel), 0, 'f', 2));
-  }
-  p.fillRect(plot, trace_colors::plot_background());
-  p.setPen(trace_colors::plot_frame());
-  p.drawRect(plot.adjusted(0, 0, -1, -1));
-  const Range range{ch.lower, ch.upper};
-  if (range.lower < 0.0 && range.upper > 0.0) {
-    // Zero line: where the joint is at its rest pose.
-    const int y0 = plot.bottom() -
-                   static_cast<int>(-range.lower / (range.upper - range.lower) * plot.height());
-    p.setPen(QPen(trace_colors::grid_line(), 1, Qt::DashLine));
-    p.drawLine(plot.left() + 1, y0, plot.right() - 1, y0);
-  }
-  if (has_data) {
-    paintTraces(p, plot.adjusted(1, 1, -1, -1), range, 1.0, human, robot);
-  } else {
-    p.setPen(palette().color(QPalette::PlaceholderText));
-    p.drawText(plot, Qt::AlignCenter, tr("no data"));
-  }
-  p.restore();
-}
-
-void TraceView::paintFocus(QPainter& p) const {
-  const QRect plot = focusPlotArea();
-  if (plot.width() <= 0 || plot.height() <= 0) return;
-  const TraceChannel& ch = channels_[static_cast<std::size_t>(focused_)];
-  const int columns = plot.width() - 2;
-  const auto human = decimateOne(TraceSide::Human, focused_, columns);
-  const auto robot = decimateOne(TraceSide::Robot, focused_, columns);
-  const Range range = fittedRange(focused_, human, robot);
-  p.save();
-  QFont title = font();
-  title.setBold(true);
-  p.setFont(title);
-  p.setPen(palette().color(QPalette::WindowText));
-  p.drawText(QRect(plot.left(), kLegendHeightPx, plot.width(), kCellLabelHeightPx + 2),
-             Qt::AlignLeft | Qt::AlignVCenter,
-             tr("%1   (\u0394 human \u2212 robot: %2 rad)")
-                 .arg(ch.name)
-                 .arg(latestDiscrepancyRad(focused_), 0, 'f', 3));
-  p.setFont(font());
-  p.fillRect(plot, trace_colors::plot_background());
-  // Value ticks in rad and time ticks in seconds before now.
-  const QFontMetrics fm(font());
-  const double step = nice_step(range.upper - range.lower, 6);
-  p.setPen(QPen(trace_colors::grid_line(), 1, Qt::DotLine));
-  for (double v = std::ceil(range.lower / step) * step; v <= range.upper; v += step) {
-    const int y = plot.bottom() -
-                  static_cast<int>((v - range.lower) / (range.upper - range.lower) * plot.height());
-    p.setPen(QPen(trace_colors::grid_line(), 1, Qt::DotLine));
-    p.drawLine(plot.left(), y, plot.right(), y);
-    p.setPen(palette().color(QPalette::WindowText));
-    p.drawText(QRect(0, y - fm.height() / 2, kFocusAxisLeftPx - 6, fm.height()),
-               Qt::AlignRight | Qt::AlignVCenter,
-               QString::number(std::abs(v) < 1e-9 ? 0.0 : v, 'f', 2));
-  }
-  const double window_s = double(window_ns_) * 1e-9;
-  const double t_step = nice_step(window_s, 5);
-  for (double t = 0.0; t <= window_s + 1e-9; t += t_step) {
-    const int x = plot.right() - static_cast<int>(t / window_s * plot.width());
-    p.setPen(QPen(trace_colors::grid_line(), 1, Qt::DotLine));
-    p.drawLine(x, plot.top(), x, plot.bottom());
-    p.setPen(palette().color(QPalette::WindowText));
-    const QString text = t == 0.0 ? tr("now") : tr("\u2212%1 s").arg(t, 0, 'g', 3);
-    p.drawText(QRect(x - 40, plot.bottom() + 4, 80, kFocusAxisBottomPx - 6),
-               Qt::AlignHCenter | Qt::AlignTop, text);
-  }
-  p.save();
-  p.translate(12, plot.center().y());
-  p.rotate(-90);
-  p.drawText(QRect(-60, -8, 120, 16), Qt::AlignCenter, tr("angle (rad)"));
-  p.restore();
-  p.setPen(trace_colors::plot_frame());
-  p.drawRect(plot.adjusted(0, 0, -1, -1));
-  paintTraces(p, plot.adjusted(1, 1, -1, -1), range, 1.6, human, robot);
-  p.restore();
-}
-
-void TraceView::paintEvent(QPaintEvent*) {
-  QPainter p(this);
-  p.fillRect(rect(), palette().color(QPalette::Window));
-  p.setRenderHint(QPainter::Antialiasing, true);
-  paintLegend(p, QRect(0, 0, width(), kLegendHeightPx));
-  if (focused_ != kNoFocus) {
-    paintFocus(p);
-    return;
-  }
-  // One pass per side over the buffered rows serves all multiples.
-  const int columns = std::max(0, cellFrameRect(cellRect(0)).width() - 2);
-  const auto human = decimateAll(TraceSide::Human, columns);
-  const auto robot = decimateAll(TraceSide::Robot, columns);
-  const auto n = static_cast<std::size_t>(columns);
-  for (int c = 0; c < static_cast<int>(channels_.size()); ++c) {
-    const std::size_t at = static_cast<std::size_t>(c) * n;
-    paintCell(p, c, cellRect(c), Columns(human).subspan(at, n), Columns(robot).subspan(at, n));
-  }
-}
-
 void TraceView::mouseDoubleClickEvent(QMouseEvent* event) {
   if (focused_ == kNoFocus) {
     focusChannel(channelAt(event->position().toPoint()));
@@ -456,6 +290,14 @@ void TraceView::keyPressEvent(QKeyEvent* event) {
     return;
   }
   QWidget::keyPressEvent(event);
+}
+
+void TraceView::changeEvent(QEvent* event) {
+  if (event->type() == QEvent::PaletteChange || event->type() == QEvent::FontChange ||
+      event->type() == QEvent::StyleChange) {
+    invalidateBackground();
+  }
+  QWidget::changeEvent(event);
 }
 
 void TraceView::resizeEvent(QResizeEvent*) {

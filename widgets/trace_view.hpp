@@ -4,10 +4,14 @@
 // with the source's clock. The shaded band between the two traces is the
 // discrepancy the paired mapping has to close. Drawn with QPainter from
 // first/min/max/last columns (trace_decimation.hpp), so spikes survive.
+// The two sides are overlaid in one plot or drawn side by side; any subset of
+// channels can be shown (TraceViewToolbar offers fingers and joints).
+// Painting lives in trace_view_paint.cpp.
 #include <cstdint>
 #include <span>
 #include <vector>
 
+#include <QImage>
 #include <QWidget>
 
 #include "widgets/trace_decimation.hpp"
@@ -16,6 +20,10 @@
 class QToolButton;
 
 namespace seedumi {
+
+// Overlaid: both sides in one plot with the discrepancy band between them.
+// SideBySide: the human plot left of the robot plot, same range, no band.
+enum class TraceArrangement : std::uint8_t { Overlaid, SideBySide };
 
 class TraceView : public QWidget {
   Q_OBJECT
@@ -35,13 +43,33 @@ class TraceView : public QWidget {
   void refresh();
 
   int focusedChannel() const { return focused_; }
-  void focusChannel(int channel);  // kNoFocus or out of range: back to the grid
+  // kNoFocus, out of range or a hidden channel: back to the grid.
+  void focusChannel(int channel);
   void showAllChannels() { focusChannel(kNoFocus); }
 
-  // Where channel `channel` is drawn in grid mode (empty rect when out of range);
-  // channelAt is its inverse (kNoFocus outside every multiple).
+  TraceArrangement arrangement() const { return arrangement_; }
+  void setArrangement(TraceArrangement arrangement);
+
+  int channelCount() const { return static_cast<int>(channels_.size()); }
+  const TraceChannel& channel(int channel) const {
+    return channels_[static_cast<std::size_t>(channel)];
+  }
+  int gridColumns() const { return grid_columns_; }
+  // Hidden channels leave the grid; grid rows and columns with no shown channel
+  // collapse, so the rest keep their row (finger) and column (joint) and grow.
+  bool channelVisible(int channel) const;
+  void setChannelVisible(int channel, bool visible);
+  const std::vector<bool>& visibleChannels() const { return visible_; }
+  // One flag per channel; std::invalid_argument when the size is not channelCount().
+  void setVisibleChannels(std::vector<bool> visible);
+  int visibleChannelCount() const;
+
+  // Where channel `channel` is drawn in grid mode (empty rect when out of range
+  // or hidden); channelAt is its inverse (kNoFocus outside every multiple).
   QRect cellRect(int channel) const;
   int channelAt(QPoint pos) const;
+  // The plots inside a grid cell: one when overlaid, human then robot side by side.
+  std::vector<QRect> cellPlotRects(int channel) const;
 
   // Latest human-minus-robot difference of a channel (0 without data on both sides).
   double latestDiscrepancyRad(int channel) const;
@@ -51,6 +79,8 @@ class TraceView : public QWidget {
 
  signals:
   void focusChanged(int channel);
+  void arrangementChanged(seedumi::TraceArrangement arrangement);
+  void visibleChannelsChanged();
 
  protected:
   void paintEvent(QPaintEvent* event) override;
@@ -58,6 +88,7 @@ class TraceView : public QWidget {
   void mousePressEvent(QMouseEvent* event) override;
   void keyPressEvent(QKeyEvent* event) override;
   void resizeEvent(QResizeEvent* event) override;
+  void changeEvent(QEvent* event) override;
 
  private:
   // Samples of one side kept locally, so each refresh copies only what is new.
@@ -75,15 +106,43 @@ class TraceView : public QWidget {
     double upper;
   };
 
+  static constexpr int kLegendHeightPx = 26;
+  static constexpr int kCellMarginPx = 3;
+  static constexpr int kCellLabelHeightPx = 15;
+  static constexpr int kSideGapPx = 4;        // between a cell's human and robot plot
+  static constexpr int kFocusSideGapPx = 28;  // room for the time labels between them
+  static constexpr int kFocusAxisLeftPx = 58;
+  static constexpr int kFocusAxisBottomPx = 26;
+
+  // Grid slots of the shown channels: row and column per channel (-1 hidden).
+  struct GridSlots {
+    std::vector<int> row;
+    std::vector<int> column;
+    int rows = 0;
+    int columns = 0;
+  };
+  GridSlots gridSlots() const;
   QRect gridArea() const;
   QRect focusPlotArea() const;
+  // The two halves of `plot` when side by side, `plot` itself when overlaid.
+  std::vector<QRect> splitPlot(const QRect& plot, int gap_px) const;
+  // Focus mode: value grid lines and time ticks (seconds before now) of one plot.
+  void paintAxes(QPainter& p, const QRect& plot, Range range) const;
   void paintLegend(QPainter& p, const QRect& area) const;
   using Columns = std::span<const DecimatedColumn>;
   // The framed plot of a grid cell, below its label.
   static QRect cellFrameRect(const QRect& cell);
+  // The grid's still parts (legend, labels, plot frames, zero lines) drawn once
+  // into background_ and reused until the size, layout or data presence
+  // changes: text and dashed lines are most of a repaint's cost otherwise.
+  void ensureGridBackground(bool has_data);
+  void invalidateBackground() { background_valid_ = false; }
+  void paintCellBackground(QPainter& p, int channel, const QRect& cell, bool has_data) const;
+  // What changes every frame: the latest discrepancy and the traces.
   void paintCell(QPainter& p, int channel, const QRect& cell, Columns human, Columns robot) const;
   void paintFocus(QPainter& p) const;
-  // Draws the band and both traces into `plot`, one pixel column per decimated column.
+  // Draws into `plot`, one pixel column per decimated column, the sides given
+  // (an empty span is not drawn) and, when both are, the band between them.
   void paintTraces(QPainter& p, const QRect& plot, Range range, double pen_width, Columns human,
                    Columns robot) const;
   Range fittedRange(int channel, Columns human, Columns robot) const;
@@ -99,7 +158,12 @@ class TraceView : public QWidget {
   std::int64_t now_ns_ = 0;
   SideBuffer buffers_[2];
   int focused_ = kNoFocus;
+  TraceArrangement arrangement_ = TraceArrangement::Overlaid;
+  std::vector<bool> visible_;
   QToolButton* back_button_ = nullptr;
+  QImage background_;
+  bool background_valid_ = false;
+  bool background_has_data_ = false;
 };
 
 }  // namespace seedumi

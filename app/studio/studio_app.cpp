@@ -1,5 +1,6 @@
 #include "app/studio/studio_app.hpp"
 
+#include <chrono>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
@@ -7,13 +8,16 @@
 #include <QApplication>
 #include <QMessageBox>
 #include <QTimer>
+#include <QWindow>
 
 #include "app/studio/demo_session.hpp"
 #include "app/studio/main_window.hpp"
 #include "app/studio/recorder_session.hpp"
 #include "app/studio/studio_options.hpp"
 #include "app/studio/studio_rig.hpp"
+#include "core/review/review_catalog.hpp"
 #include "core/errors.hpp"
+#include "widgets/browser/catalog_episode_backend.hpp"
 #include "widgets/session_panel.hpp"
 
 namespace seedumi::studio {
@@ -52,9 +56,44 @@ void print_summary(RecorderSession& session, const std::vector<std::filesystem::
   std::cout.flush();
 }
 
+// SEEDUMI_STUDIO_STARTUP_PROBE set: one stderr line with the start-up phases (ms
+// since run_studio) once the window is exposed and the event loop runs; read by
+// bench/bench_startup, which times exec -> that line from outside.
+class StartupProbe {
+ public:
+  StartupProbe() : enabled_(qEnvironmentVariableIsSet("SEEDUMI_STUDIO_STARTUP_PROBE")) {}
+  void mark(const char* phase) {
+    if (enabled_) marks_ += std::string(marks_.empty() ? "" : ", ") + "\"" + phase + "_ms\": " +
+                            std::to_string(elapsed_ms());
+  }
+  void reportWhenExposed(QWidget& window) {
+    if (!enabled_) return;
+    auto* poll = new QTimer(&window);
+    poll->setInterval(1);
+    QObject::connect(poll, &QTimer::timeout, &window, [this, poll, &window] {
+      if (window.windowHandle() == nullptr || !window.windowHandle()->isExposed()) return;
+      poll->stop();
+      poll->deleteLater();
+      mark("exposed");
+      std::cerr << "startup-probe: {" << marks_ << "}" << std::endl;
+    });
+    poll->start();
+  }
+
+ private:
+  double elapsed_ms() const {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0_)
+        .count();
+  }
+  bool enabled_;
+  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+  std::string marks_;
+};
+
 }  // namespace
 
 int run_studio(int argc, char** argv) {
+  StartupProbe probe;
   StudioOptions options;
   try {
     options = parse_studio_options(std::vector<std::string>(argv, argv + argc));
@@ -78,8 +117,10 @@ int run_studio(int argc, char** argv) {
   QApplication app(argc, argv);
   QApplication::setApplicationName(QStringLiteral("seedumi-studio"));
   QApplication::setOrganizationName(QStringLiteral("seedumi"));
+  probe.mark("qapplication");
 
   StudioRig rig(options.rig);
+  probe.mark("rig_open");
   std::unique_ptr<RecorderSession> session;
   try {
     session = std::make_unique<RecorderSession>(options.data_dir, rig.hub(), rig.name());
@@ -87,6 +128,7 @@ int run_studio(int argc, char** argv) {
     report_error(mode, e.what());
     return 1;
   }
+  probe.mark("catalog_open");
   for (const RecoveryOutcome& r : session->recovered_at_start()) {
     std::cerr << "recovered episode " << r.uid << " -> " << r.folder.string()
               << (r.error.empty() ? "" : " (error: " + r.error + ")") << std::endl;
@@ -98,15 +140,22 @@ int run_studio(int argc, char** argv) {
   const bool scripted = options.demo_session || options.screenshot_file || options.quit_after_s;
   const LayoutPersistence layout =
       options.reset_layout || scripted ? LayoutPersistence::Default : LayoutPersistence::Restore;
-  MainWindow window(rig.hub(), *session, layout);
+  // The browser shares the session's catalog: both live on this (GUI) thread.
+  CatalogEpisodeBackend episodes(session->catalog());
+  CatalogReview review_catalog(session->catalog(), session->root().path());  // outlives the window
+  MainWindow window(rig.hub(), *session, layout, &episodes);
+  window.setReviewCatalog(&review_catalog);
   window.sessionPanel()->setCountdownSeconds(options.countdown_s);
   window.sessionPanel()->setOperatorName(QString::fromStdString(options.operator_name));
   window.setStatusLine(QObject::tr("Rig: %1   \u00B7   Data: %2   \u00B7   Session: %3")
                            .arg(QString::fromStdString(rig.name()),
                                 QString::fromStdString(session->root().path().string()),
                                 QString::fromStdString(session->session_uid())));
+  probe.mark("window_built");
   rig.start();
+  probe.mark("rig_started");
   window.show();
+  probe.reportWhenExposed(window);
 
   std::vector<std::filesystem::path> shots;
   if (options.screenshot_file) {
