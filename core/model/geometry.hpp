@@ -64,7 +64,7 @@ struct TriangleMesh {
 // Unit-free primitives as URDF describes them (metres), centred on the origin;
 // the cylinder's axis is z, as in URDF.
 TriangleMesh make_box(const Vec3& size);
-TriangleMesh make_sphere(double radius, int slices = 16, int stacks = 10);
-TriangleMesh make_cylinder(double radius, double length, int slices = 20);
+TriangleMesh make_sphere(double radius, int slices = 12, int stacks = 8);
+TriangleMesh make_cylinder(double radius, double length, int slices = 16);
 
 }  // namespace seedumi::model

@@ -1,0 +1,76 @@
+#pragma once
+// Shared by the 3D hands tests: a fixed pose source, the model from the
+// source tree, and pixel checks by hue (shading and translucency change the
+// exact colour, not its hue).
+#include <QColor>
+#include <QCoreApplication>
+#include <QImage>
+#include <QMouseEvent>
+#include <QWidget>
+
+#include "widgets/exo/exo_interaction.hpp"
+#include "widgets/exo/exo_panel.hpp"
+#include "widgets/exo/orbit_camera.hpp"
+
+namespace seedumi::test {
+
+class FixedPoses final : public HandPoseSource {
+ public:
+  HandPoses value;
+  HandPoses poses() const override { return value; }
+};
+
+inline std::shared_ptr<const ExoModels> source_tree_models() {
+  return ExoModels::load(std::filesystem::path(SEEDUMI_SOURCE_DIR) / "resources" / "hand");
+}
+
+// Human blue (hue ~205) and robot orange (hue ~28), also when shaded or see-through.
+inline bool bluish(QRgb p) {
+  const QColor c(p);
+  return c.hsvSaturation() > 45 && c.hsvHue() >= 185 && c.hsvHue() <= 225;
+}
+inline bool orangeish(QRgb p) {
+  const QColor c(p);
+  return c.hsvSaturation() > 90 && c.hsvHue() >= 15 && c.hsvHue() <= 40;
+}
+template <typename Pred>
+int count_pixels(const QImage& image, Pred pred) {
+  int n = 0;
+  for (int y = 0; y < image.height(); ++y) {
+    for (int x = 0; x < image.width(); ++x) n += pred(image.pixel(x, y)) ? 1 : 0;
+  }
+  return n;
+}
+inline int differing_pixels(const QImage& a, const QImage& b) {
+  if (a.size() != b.size()) return a.width() * a.height();
+  int n = 0;
+  for (int y = 0; y < a.height(); ++y) {
+    for (int x = 0; x < a.width(); ++x) n += a.pixel(x, y) != b.pixel(x, y) ? 1 : 0;
+  }
+  return n;
+}
+
+// Where a link's box centre shows on the view, for the given side and layer.
+inline QPointF link_centre_px(ExoPanel& panel, HandSide side, HandLayer layer, const char* link) {
+  const model::HandModel& m = panel.scene().model(layer);
+  const std::size_t i = *m.link_index(link);
+  const model::Vec3 c = panel.scene().linkWorld(side, layer)[i].apply(m.links()[i].bounds.centre());
+  const QVector3D w(static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2]));
+  return *panel.interaction().camera().project(w, panel.view()->size());
+}
+
+inline void send_mouse(QWidget* w, QEvent::Type type, QPointF pos, Qt::MouseButton button,
+                       Qt::MouseButtons held) {
+  QMouseEvent e(type, pos, w->mapToGlobal(pos), button, held, Qt::NoModifier);
+  QCoreApplication::sendEvent(w, &e);
+}
+
+inline void drag(QWidget* w, QPointF from, QPointF to, Qt::MouseButton button) {
+  send_mouse(w, QEvent::MouseButtonPress, from, button, button);
+  for (int i = 1; i <= 5; ++i) {
+    send_mouse(w, QEvent::MouseMove, from + (to - from) * (i / 5.0), Qt::NoButton, button);
+  }
+  send_mouse(w, QEvent::MouseButtonRelease, to, button, Qt::NoButton);
+}
+
+}  // namespace seedumi::test

@@ -1,0 +1,127 @@
+// The 3D hands panel on the offscreen platform (no OpenGL): it must take the
+// software path, say so visibly, draw both hands and still name joints.
+#include <QLabel>
+#include <QTest>
+
+#include "tests/widgets/exo/exo_test_util.hpp"
+#include "widgets/exo/exo_interaction.hpp"
+
+using namespace seedumi;
+using namespace seedumi::test;
+
+class TstExoPanel : public QObject {
+  Q_OBJECT
+ private slots:
+  void offscreenHasNoOpenGl() {
+    const OpenGlProbe probe = probe_opengl();
+    QVERIFY(!probe.usable);
+    QVERIFY(!probe.detail.isEmpty());
+  }
+
+  void degradesWithAVisibleNote() {
+    FixedPoses poses;
+    ExoPanel panel(source_tree_models(), &poses);
+    QCOMPARE(panel.renderPath(), ExoRenderPath::Software);
+    QCOMPARE(panel.noteText(), QStringLiteral("OpenGL unavailable: simplified view"));
+    panel.resize(640, 480);
+    panel.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&panel));
+    auto* note = panel.findChild<QLabel*>(QStringLiteral("exo_software_note"));
+    QVERIFY(note != nullptr);
+    QVERIFY(note->isVisible());
+    QVERIFY(note->height() > 10);
+  }
+
+  void sketchDrawsBothHandsInTheirColours() {
+    FixedPoses poses;
+    ExoPanel panel(source_tree_models(), &poses);
+    panel.resize(640, 480);
+    panel.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&panel));
+    // Nothing yet: neither colour (the legend swatches aside, so look below them).
+    panel.refresh();
+    const QRect below_legend(0, 40, panel.view()->width(), panel.view()->height() - 80);
+    QImage empty = panel.view()->grab().toImage().copy(below_legend);
+    QCOMPARE(count_pixels(empty, orangeish), 0);
+
+    poses.value.robot_rad = JointVector{};
+    JointVector curled{};
+    curled.fill(0.6);
+    poses.value.human_rad = curled;
+    panel.refresh();
+    const QImage shot = panel.view()->grab().toImage().copy(below_legend);
+    QVERIFY2(count_pixels(shot, orangeish) > 300, "robot hand (orange) not drawn");
+    QVERIFY2(count_pixels(shot, bluish) > 300, "human hand (blue) not drawn");
+  }
+
+  void hoverNamesTheJointOnTheSoftwarePath() {
+    FixedPoses poses;
+    poses.value.robot_rad = JointVector{};
+    ExoPanel panel(source_tree_models(), &poses);
+    panel.resize(640, 480);
+    panel.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&panel));
+    panel.refresh();
+    const QPointF at = link_centre_px(panel, HandSide::Robot, HandLayer::Hand, "little_middle");
+    send_mouse(panel.view(), QEvent::MouseMove, at, Qt::NoButton, Qt::NoButton);
+    QVERIFY2(panel.hoverText().startsWith(QStringLiteral("little_pip")),
+             qPrintable(panel.hoverText()));
+    QVERIFY(panel.hoverText().contains(QStringLiteral("robot")));
+    // Away from the hand: nothing named.
+    send_mouse(panel.view(), QEvent::MouseMove, QPointF(3, 470), Qt::NoButton, Qt::NoButton);
+    QVERIFY(panel.hoverText().isEmpty());
+  }
+
+  void orbitAndZoomChangeTheView() {
+    FixedPoses poses;
+    poses.value.robot_rad = JointVector{};
+    ExoPanel panel(source_tree_models(), &poses);
+    panel.resize(640, 480);
+    panel.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&panel));
+    panel.refresh();
+    const QImage before = panel.view()->grab().toImage();
+    const float yaw = panel.interaction().camera().yawRad();
+    drag(panel.view(), QPointF(300, 200), QPointF(380, 230), Qt::LeftButton);
+    QVERIFY(panel.interaction().camera().yawRad() != yaw);
+    const QImage after = panel.view()->grab().toImage();
+    QVERIFY(differing_pixels(before, after) > 1000);
+
+    const float distance = panel.interaction().camera().distanceM();
+    QWheelEvent wheel(QPointF(300, 200), panel.view()->mapToGlobal(QPointF(300, 200)), QPoint(),
+                      QPoint(0, 120), Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+    QCoreApplication::sendEvent(panel.view(), &wheel);
+    QVERIFY(panel.interaction().camera().distanceM() < distance);
+  }
+
+  void cameraRayAndProjectionAgree() {
+    OrbitCamera cam;
+    const QSize vp(640, 480);
+    const QPointF px(123, 321);
+    const model::Ray r = cam.ray(px, vp);
+    const QVector3D p(static_cast<float>(r.origin[0] + 0.5 * r.direction[0]),
+                      static_cast<float>(r.origin[1] + 0.5 * r.direction[1]),
+                      static_cast<float>(r.origin[2] + 0.5 * r.direction[2]));
+    const auto back = cam.project(p, vp);
+    QVERIFY(back.has_value());
+    QVERIFY(std::abs(back->x() - px.x()) < 0.5);
+    QVERIFY(std::abs(back->y() - px.y()) < 0.5);
+  }
+
+  void modelErrorIsShownNotThrown() {
+    QString reason;
+    try {
+      (void)ExoModels::load("/nonexistent/hand");
+    } catch (const std::exception& e) {
+      reason = QString::fromUtf8(e.what());
+    }
+    QVERIFY(reason.contains(QStringLiteral("/nonexistent/hand/seedumi_hand.urdf")));
+    std::unique_ptr<QWidget> w(make_exo_error_panel(reason));
+    auto* label = qobject_cast<QLabel*>(w.get());
+    QVERIFY(label != nullptr);
+    QVERIFY(label->text().contains(reason));
+  }
+};
+
+QTEST_MAIN(TstExoPanel)
+#include "tst_exo_panel.moc"

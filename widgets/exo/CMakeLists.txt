@@ -1,0 +1,14 @@
+# seedumi_widgets_exo: the 3D hands view (OpenGL, with a QPainter fallback
+# where no OpenGL context can be made). The model itself is core/model.
+add_library(seedumi_widgets_exo STATIC
+  exo_gl_view.cpp
+  exo_interaction.cpp
+  exo_panel.cpp
+  exo_scene.cpp
+  exo_sketch_view.cpp
+  orbit_camera.cpp)
+set_target_properties(seedumi_widgets_exo PROPERTIES AUTOMOC ON)
+target_include_directories(seedumi_widgets_exo PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(seedumi_widgets_exo PUBLIC seedumi_core Qt6::Widgets Qt6::OpenGL
+                                                 Qt6::OpenGLWidgets)
+seedumi_warnings(seedumi_widgets_exo)

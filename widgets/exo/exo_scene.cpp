@@ -1,0 +1,98 @@
+#include "widgets/exo/exo_scene.hpp"
+
+#include <cstdio>
+
+namespace seedumi {
+
+std::shared_ptr<const ExoModels> ExoModels::load(const std::filesystem::path& hand_dir) {
+  auto models = std::make_shared<ExoModels>(
+      ExoModels{model::HandModel::load_urdf(hand_dir / "seedumi_hand.urdf"),
+                model::HandModel::load_urdf(hand_dir / "seedumi_exo.urdf")});
+  return models;
+}
+
+ExoScene::ExoScene(std::shared_ptr<const ExoModels> models) : models_(std::move(models)) {
+  setPoses({});
+}
+
+const model::HandModel& ExoScene::model(HandLayer layer) const {
+  return layer == HandLayer::Hand ? models_->hand : models_->exo;
+}
+
+void ExoScene::setPoses(const HandPoses& poses) {
+  poses_ = poses;
+  const std::optional<JointVector>* sides[2] = {&poses_.human_rad, &poses_.robot_rad};
+  for (int s = 0; s < 2; ++s) {
+    const JointVector angles = sides[s]->value_or(JointVector{});
+    for (int l = 0; l < 2; ++l)
+      model(static_cast<HandLayer>(l)).forward_kinematics(angles, world_[s][l]);
+  }
+}
+
+bool ExoScene::visible(HandSide side) const {
+  return side == HandSide::Human ? poses_.human_rad.has_value() : poses_.robot_rad.has_value();
+}
+
+const std::vector<model::RigidTransform>& ExoScene::linkWorld(HandSide side,
+                                                              HandLayer layer) const {
+  return world_[static_cast<int>(side)][static_cast<int>(layer)];
+}
+
+std::optional<ScenePick> ExoScene::pick(const model::Ray& world_ray) const {
+  std::optional<ScenePick> best;
+  for (HandSide side : {HandSide::Robot, HandSide::Human}) {
+    if (!visible(side)) continue;
+    for (HandLayer layer : {HandLayer::Hand, HandLayer::Exo}) {
+      const model::HandModel& m = model(layer);
+      const auto hit = model::pick_link(m, linkWorld(side, layer), world_ray);
+      if (!hit || (best && best->distance <= hit->distance)) continue;
+      ScenePick p;
+      p.side = side;
+      p.layer = layer;
+      p.link = hit->link;
+      p.distance = hit->distance;
+      const model::ModelLink& link = m.links()[hit->link];
+      p.link_name = link.name;
+      if (link.parent_joint) {
+        const model::ModelJoint& j = m.joints()[*link.parent_joint];
+        p.joint_name = j.name;
+        p.layout_index = j.layout_index;
+      }
+      best = std::move(p);
+    }
+  }
+  return best;
+}
+
+std::string ExoScene::describe(const ScenePick& pick) const {
+  const char* side = pick.side == HandSide::Human ? "human" : "robot";
+  const char* layer = pick.layer == HandLayer::Hand ? "hand" : "exoskeleton";
+  std::string out = pick.joint_name.empty() ? pick.link_name + " (base)" : pick.joint_name;
+  if (pick.layout_index) {
+    char buf[96];
+    auto angle = [&](const std::optional<JointVector>& v) -> std::string {
+      if (!v) return "-";
+      std::snprintf(buf, sizeof buf, "%+.2f rad", (*v)[*pick.layout_index]);
+      return buf;
+    };
+    out += "   human " + angle(poses_.human_rad) + "   robot " + angle(poses_.robot_rad);
+  }
+  out += std::string("   (") + side + " " + layer + ", link " + pick.link_name + ")";
+  return out;
+}
+
+model::Aabb ExoScene::restBounds() const {
+  model::Aabb box;
+  const JointVector zero{};
+  for (HandLayer layer : {HandLayer::Hand, HandLayer::Exo}) {
+    const model::HandModel& m = model(layer);
+    const auto world = m.forward_kinematics(zero);
+    for (std::size_t i = 0; i < world.size(); ++i) {
+      if (m.links()[i].bounds.empty()) continue;
+      for (const model::Vec3& c : m.links()[i].bounds.corners()) box.add(world[i].apply(c));
+    }
+  }
+  return box;
+}
+
+}  // namespace seedumi
