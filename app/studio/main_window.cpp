@@ -4,6 +4,7 @@
 #include <QApplication>
 #include <QCloseEvent>
 #include <QDockWidget>
+#include <QInputDialog>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -15,6 +16,7 @@
 #include "core/errors.hpp"
 #include "widgets/fisheye_view.hpp"
 #include "widgets/health_panel.hpp"
+#include "widgets/review/review_panel.hpp"
 #include "widgets/session_panel.hpp"
 #include "widgets/trace_view.hpp"
 
@@ -24,7 +26,7 @@ namespace {
 constexpr const char* kSettingsOrganisation = "seedumi";
 constexpr const char* kSettingsApplication = "studio";
 // Bump when docks are added or renamed, so an old saved layout is not forced on a new window.
-constexpr int kLayoutVersion = 1;
+constexpr int kLayoutVersion = 2;
 
 }  // namespace
 
@@ -52,6 +54,11 @@ MainWindow::MainWindow(StreamHub& hub, SessionBackend& session, LayoutPersistenc
   QDockWidget* fisheye = addDock(tr("Fisheye"), "dock_fisheye", fisheye_, Qt::RightDockWidgetArea);
   splitDockWidget(traces, health, Qt::Vertical);
   splitDockWidget(session_dock, fisheye, Qt::Vertical);
+  // Review shares the traces' place: live traces first, the review one tab away.
+  review_ = new ReviewPanel(nullptr, this);
+  QDockWidget* review = addDock(tr("Review"), "dock_review", review_, Qt::LeftDockWidgetArea);
+  tabifyDockWidget(traces, review);
+  traces->raise();
   resize(1280, 800);
   resizeDocks({traces, session_dock}, {820, 440}, Qt::Horizontal);
   resizeDocks({traces, health}, {520, 230}, Qt::Vertical);
@@ -89,6 +96,9 @@ QDockWidget* MainWindow::addDock(const QString& title, const QString& object_nam
 
 void MainWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
+  QAction* open = file->addAction(tr("&Open episode\u2026"), this, &MainWindow::chooseEpisodeForReview);
+  open->setShortcut(QKeySequence::Open);
+  file->addSeparator();
   QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
 
@@ -109,7 +119,49 @@ void MainWindow::showShortcuts() {
          "S\tlabel the last episode a success\n"
          "F\tlabel the last episode a failure\n"
          "Double-click a trace\tfocus that joint; Esc returns to all joints\n"
+         "Review (while it has focus): Space play / pause, I / O in / out point, M marker,\n"
+         "\t[ ] previous / next marker, Left / Right one frame, Ctrl+Z / Ctrl+Shift+Z undo / redo\n"
+         "Ctrl+O\topen an episode for review\n"
          "Ctrl+Q\tquit"));
+}
+
+void MainWindow::setReviewCatalog(ReviewCatalog* catalog) {
+  review_catalog_ = catalog;
+  review_->setCatalog(catalog);
+}
+
+void MainWindow::openEpisodeForReview(const QString& uid) {
+  for (QDockWidget* dock : findChildren<QDockWidget*>()) {
+    if (dock->widget() == review_) {
+      dock->show();
+      dock->raise();
+    }
+  }
+  review_->openEpisode(uid);
+  review_->setFocus();
+}
+
+void MainWindow::chooseEpisodeForReview() {
+  if (review_catalog_ == nullptr) return;
+  std::vector<ReviewListing> listing;
+  try {
+    listing = review_catalog_->reviewable_episodes();
+  } catch (const Error& e) {
+    QMessageBox::warning(this, tr("Open episode"), QString::fromStdString(e.what()));
+    return;
+  }
+  if (listing.empty()) {
+    QMessageBox::information(this, tr("Open episode"), tr("The catalog has no recorded episode yet."));
+    return;
+  }
+  QStringList items;
+  for (const ReviewListing& l : listing) items << QString::fromStdString(l.uid + "  " + l.label);
+  bool ok = false;
+  const QString choice =
+      QInputDialog::getItem(this, tr("Open episode"), tr("Episode to review:"), items, 0, false, &ok);
+  if (!ok) return;
+  const auto index = items.indexOf(choice);
+  if (index >= 0) openEpisodeForReview(QString::fromStdString(listing[static_cast<std::size_t>(index)].uid));
 }
 
 void MainWindow::setStatusLine(const QString& text) {

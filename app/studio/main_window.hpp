@@ -18,6 +18,8 @@ class QTimer;
 namespace seedumi {
 class FisheyeView;
 class HealthPanel;
+class ReviewCatalog;
+class ReviewPanel;
 class SessionBackend;
 class SessionPanel;
 class TraceView;
@@ -43,6 +45,13 @@ class MainWindow : public QMainWindow {
   HealthPanel* healthPanel() const { return health_; }
   SessionPanel* sessionPanel() const { return session_panel_; }
   void setStatusLine(const QString& text);
+  // The catalog the Review dock opens episodes from (not owned; nullptr: none).
+  void setReviewCatalog(ReviewCatalog* catalog);
+  ReviewPanel* reviewPanel() const { return review_; }
+  // Raises the Review dock and opens the episode (the browser's openRequested lands here).
+  void openEpisodeForReview(const QString& uid);
+  // File > Open episode…: pick one from the catalog.
+  void chooseEpisodeForReview();
 
   // One display tick: poll health, pull new samples, show the latest frame.
   void refreshViews();
@@ -68,6 +77,8 @@ class MainWindow : public QMainWindow {
   FisheyeView* fisheye_ = nullptr;
   HealthPanel* health_ = nullptr;
   SessionPanel* session_panel_ = nullptr;
+  ReviewPanel* review_ = nullptr;
+  ReviewCatalog* review_catalog_ = nullptr;
   QLabel* status_ = nullptr;
   QTimer* display_timer_ = nullptr;
   QByteArray default_state_;

@@ -16,6 +16,7 @@
 #include "app/studio/studio_options.hpp"
 #include "app/studio/studio_rig.hpp"
 #include "core/review/review_catalog.hpp"
+#include "core/review/review_catalog.hpp"
 #include "core/errors.hpp"
 #include "widgets/browser/catalog_episode_backend.hpp"
 #include "widgets/session_panel.hpp"
@@ -143,7 +144,9 @@ int run_studio(int argc, char** argv) {
   // The browser shares the session's catalog: both live on this (GUI) thread.
   CatalogEpisodeBackend episodes(session->catalog());
   CatalogReview review_catalog(session->catalog(), session->root().path());  // outlives the window
+  CatalogReview review_catalog(session->catalog(), session->root().path());  // outlives the window
   MainWindow window(rig.hub(), *session, layout, &episodes);
+  window.setReviewCatalog(&review_catalog);
   window.setReviewCatalog(&review_catalog);
   window.sessionPanel()->setCountdownSeconds(options.countdown_s);
   window.sessionPanel()->setOperatorName(QString::fromStdString(options.operator_name));

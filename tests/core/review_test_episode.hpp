@@ -44,9 +44,10 @@ class ReviewDataRoot {
     return o;
   }
 
-  // Records one episode of `seconds` and returns its uid.
+  // Records one episode of `seconds` and returns its uid. painter: empty
+  // gives the flat frames of known level described above.
   std::string record(double seconds, EpisodeKind kind = EpisodeKind::HumanDemo,
-                     std::vector<TimeNs> marks = {}) {
+                     std::vector<TimeNs> marks = {}, FramePainter painter = {}) {
     EpisodeRequest request;
     request.kind = kind;
     const std::string uid = controller_->start_episode(request);
@@ -55,9 +56,11 @@ class ReviewDataRoot {
     spec.width = frame_size_;
     spec.height = frame_size_;
     spec.mark_offsets_ns = std::move(marks);
-    spec.painter = [](std::uint8_t* bgr, int w, int h, std::int64_t index, double) {
-      std::memset(bgr, frame_level(index), std::size_t(w) * std::size_t(h) * 3);
-    };
+    spec.painter =
+        painter ? std::move(painter)
+                : [](std::uint8_t* bgr, int w, int h, std::int64_t index, double) {
+                    std::memset(bgr, frame_level(index), std::size_t(w) * std::size_t(h) * 3);
+                  };
     // The controller anchors the episode at start; the feed starts a little after it.
     feed_paced_episode(hub_, controller_->current_started_monotonic_ns() + kFeedDelayNs, spec);
     controller_->stop_episode();

@@ -89,9 +89,14 @@ void DiscrepancyPlot::paintEvent(QPaintEvent*) {
   std::vector<float> rms(columns, -1.0f), worst(columns, -1.0f);
   for (const DiscrepancyBin& b : series_.bins) {
     if (b.pairs == 0) continue;
-    const int c = std::clamp(xForTime(b.t_begin_ns) - plot.left(), 0, columns - 1);
-    rms[c] = std::max(rms[c], b.rms_rad);
-    worst[c] = std::max(worst[c], b.max_abs_rad);
+    // A bin wider than a pixel covers all its columns (no comb of gaps).
+    const int c0 = std::clamp(xForTime(b.t_begin_ns) - plot.left(), 0, columns - 1);
+    const int c1 =
+        std::clamp(xForTime(b.t_begin_ns + series_.bin_ns) - plot.left() - 1, c0, columns - 1);
+    for (int c = c0; c <= c1; ++c) {
+      rms[c] = std::max(rms[c], b.rms_rad);
+      worst[c] = std::max(worst[c], b.max_abs_rad);
+    }
   }
   QPainterPath fill, worst_path;
   bool open = false;

@@ -81,10 +81,12 @@ void ReviewPanel::buildUi() {
   time_label_ = new QLabel(this);
   time_label_->setMinimumWidth(150);
   trim_label_ = new QLabel(this);
+  trim_label_->setMinimumWidth(150);
 
   replay_box_ = new QComboBox(this);
   replay_box_->setFocusPolicy(Qt::NoFocus);
-  replay_box_->setSizeAdjustPolicy(QComboBox::AdjustToContents);
+  replay_box_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+  replay_box_->setMinimumContentsLength(22);  // leaves room for the trim on a 1280 px screen
   replay_box_->setToolTip(tr("Where the orange (robot) traces and the discrepancy come from"));
   connect(replay_box_, &QComboBox::activated, this, &ReviewPanel::selectRobotSide);
 
@@ -93,16 +95,30 @@ void ReviewPanel::buildUi() {
   undo->setShortcuts({QKeySequence(Qt::CTRL | Qt::Key_Z)});
   undo->setShortcutContext(Qt::WidgetWithChildrenShortcut);
   addAction(undo);
-  undo_button->setDefaultAction(undo);
+  // Plain buttons: the actions' texts ("Undo Out point at 21.500 s") would
+  // crowd the bar; the command's name goes into the tooltip instead.
+  undo_button->setText(tr("Undo"));
   undo_button->setFocusPolicy(Qt::NoFocus);
+  connect(undo_button, &QToolButton::clicked, undo, &QAction::trigger);
+  connect(undo, &QAction::changed, undo_button, [undo, undo_button] {
+    undo_button->setEnabled(undo->isEnabled());
+    undo_button->setToolTip(undo->text() + QStringLiteral(" (Ctrl+Z)"));
+  });
+  undo_button->setEnabled(false);
   auto* redo_button = new QToolButton(this);
   QAction* redo = undo_->createRedoAction(this, tr("Redo"));
   redo->setShortcuts(
       {QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_Z), QKeySequence(Qt::CTRL | Qt::Key_Y)});
   redo->setShortcutContext(Qt::WidgetWithChildrenShortcut);
   addAction(redo);
-  redo_button->setDefaultAction(redo);
+  redo_button->setText(tr("Redo"));
   redo_button->setFocusPolicy(Qt::NoFocus);
+  connect(redo_button, &QToolButton::clicked, redo, &QAction::trigger);
+  connect(redo, &QAction::changed, redo_button, [redo, redo_button] {
+    redo_button->setEnabled(redo->isEnabled());
+    redo_button->setToolTip(redo->text() + QStringLiteral(" (Ctrl+Shift+Z)"));
+  });
+  redo_button->setEnabled(false);
   auto* clear_button = new QToolButton(this);
   clear_button->setText(tr("Clear trim"));
   clear_button->setFocusPolicy(Qt::NoFocus);
@@ -367,18 +383,17 @@ void ReviewPanel::updateLabels() {
     trim_label_->setText(QString());
     return;
   }
-  time_label_->setText(tr("%1 / %2 s  %3\u00D7")
-                           .arg(seconds_text(playhead_ns_), seconds_text(episode_->duration_ns()))
-                           .arg(speed_));
+  time_label_->setText(
+      tr("%1 / %2 s").arg(seconds_text(playhead_ns_), seconds_text(episode_->duration_ns())));
   const TrimSpan t = episode_->trim();
   if (!t.trimmed()) {
     trim_label_->setText(tr("untrimmed"));
   } else {
     const TimeSpan kept = episode_->trimmed_span();
-    trim_label_->setText(tr("in %1 s \u00B7 out %2 s (keeps %3 s)")
+    trim_label_->setToolTip(tr("keeps %1 s").arg(seconds_text(kept.length_ns())));
+    trim_label_->setText(tr("trim %1 \u2013 %2 s")
                              .arg(t.in_ns ? seconds_text(*t.in_ns) : tr("start"),
-                                  t.out_ns ? seconds_text(*t.out_ns) : tr("end"),
-                                  seconds_text(kept.length_ns())));
+                                  t.out_ns ? seconds_text(*t.out_ns) : tr("end")));
   }
   play_button_->setText(playing_ ? tr("\u23F8 Pause") : tr("\u25B6 Play"));
 }

@@ -10,3 +10,9 @@ set_tests_properties(widgets_tst_review_panel PROPERTIES
   ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
   LABELS widgets
   TIMEOUT 300)
+
+# The docs' screenshot of the review screen (run by hand, not a test).
+add_executable(review_screenshot review_screenshot.cpp)
+target_include_directories(review_screenshot PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(review_screenshot PRIVATE seedumi_widgets_review seedumi_drivers)
+seedumi_warnings(review_screenshot)
