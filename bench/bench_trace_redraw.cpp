@@ -314,8 +314,20 @@ int main(int argc, char** argv) {
           view.refresh();
         },
         [&] { view.render(&image); });
-    if (!png_dir.empty())
-      image.save(QString::fromStdString((png_dir / ("traceview-" + tag + ".png")).string()));
+    if (!png_dir.empty()) {
+      // The last frame as timed, then the other arrangement and a focused joint, to look at.
+      const auto save = [&](const std::string& name) {
+        view.render(&image);
+        image.save(QString::fromStdString((png_dir / (name + "-" + tag + ".png")).string()));
+      };
+      save("traceview");
+      view.setArrangement(TraceArrangement::SideBySide);
+      save("traceview-side_by_side");
+      view.focusChannel(6);
+      save("traceview-side_by_side-focus");
+      view.setArrangement(TraceArrangement::Overlaid);
+      view.showAllChannels();
+    }
 
     FrameTimes qcp[2];
     for (const QcpLayout layout : {QcpLayout::SmallMultiples, QcpLayout::OnePlot}) {

@@ -3,7 +3,9 @@ if(widget_sources)
   add_library(seedumi_widgets STATIC ${widget_sources})
   set_target_properties(seedumi_widgets PROPERTIES AUTOMOC ON)
   target_include_directories(seedumi_widgets PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(seedumi_widgets PUBLIC Qt6::Widgets)
+  # OpenCV: the fisheye view undistorts with cv::fisheye (calib3d) and cv::remap.
+  target_link_libraries(seedumi_widgets PUBLIC Qt6::Widgets OpenCV::core OpenCV::imgproc
+                                               OpenCV::calib3d)
   seedumi_warnings(seedumi_widgets)
 endif()
 

@@ -1,15 +1,34 @@
 #pragma once
 // The latest fisheye frame, scaled to fit with its aspect kept, and the
 // numbers that tell the operator whether the camera keeps up: measured frame
-// rate, frames received and dropped, and how old the shown frame is.
+// rate, frames received and dropped, and how old the shown frame is. With the
+// lens's intrinsics (set once) it can also show the frame undistorted: a
+// perspective view of the central field, made with cv::fisheye.
+#include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <QImage>
 #include <QWidget>
 
+#include <opencv2/core/mat.hpp>
+
+class QToolButton;
+
 namespace seedumi {
+
+// Kannala-Brandt (KB4, cv::fisheye) intrinsics of the camera behind the frames.
+// Frames of another size than width_px x height_px are taken as scaled copies.
+struct FisheyeLens {
+  int width_px = 0;
+  int height_px = 0;
+  double fx = 0, fy = 0, cx = 0, cy = 0;
+  std::array<double, 4> k{};  // k1..k4
+};
+
+enum class FisheyeDisplay : std::uint8_t { Raw, Undistorted };
 
 struct FrameStats {
   double measured_fps = 0.0;
@@ -23,6 +42,9 @@ class FisheyeView : public QWidget {
   Q_OBJECT
  public:
   static constexpr std::int64_t kStaleAfterNs = 500'000'000;
+  // Horizontal field of the undistorted view: a pinhole cannot show 150 degrees,
+  // and 120 keeps the fingers and the object at a readable scale.
+  static constexpr double kUndistortedFovDeg = 120.0;
 
   explicit FisheyeView(QWidget* parent = nullptr);
 
@@ -34,6 +56,18 @@ class FisheyeView : public QWidget {
   void setFrame(const QImage& image, const FrameStats& stats);
   void setStats(const FrameStats& stats);  // no new image, e.g. the camera went quiet
   const FrameStats& stats() const { return stats_; }
+
+  // std::invalid_argument naming the field when the lens cannot be used
+  // (non-positive size or focal length, non-finite values). None: no
+  // undistortion (the toggle is disabled and says why).
+  void setLens(std::optional<FisheyeLens> lens);
+  bool canUndistort() const { return lens_.has_value(); }
+  // Undistorted without a lens stays Raw.
+  void setDisplay(FisheyeDisplay display);
+  FisheyeDisplay display() const { return display_; }
+  QToolButton* undistortButton() const { return undistort_button_; }
+  // The picture as drawn now (scaled, undistorted if chosen); null without a frame.
+  const QImage& shownImage() const { return scaled_; }
   bool hasFrame() const { return !image_.isNull(); }
   // Where the image is drawn: the largest rectangle of the image's aspect that fits.
   QRect imageRect() const;
@@ -43,13 +77,28 @@ class FisheyeView : public QWidget {
   QSize sizeHint() const override { return {360, 360}; }
   QSize minimumSizeHint() const override { return {160, 160}; }
 
+ signals:
+  void displayChanged(seedumi::FisheyeDisplay display);
+
  protected:
   void paintEvent(QPaintEvent* event) override;
+  void resizeEvent(QResizeEvent* event) override;
 
  private:
+  // image_ undistorted straight to `target` (one remap does the scaling too);
+  // the maps are rebuilt only when the frame or target size changes.
+  QImage undistorted(const QSize& target);
+
   QImage image_;
   QImage scaled_;  // image_ at imageRect()'s size; null when stale
   FrameStats stats_;
+  std::optional<FisheyeLens> lens_;
+  FisheyeDisplay display_ = FisheyeDisplay::Raw;
+  QToolButton* undistort_button_ = nullptr;
+  QSize map_frame_size_;
+  QSize map_target_size_;
+  cv::Mat map_xy_;    // CV_16SC2
+  cv::Mat map_frac_;  // CV_16UC1
 };
 
 }  // namespace seedumi

@@ -216,6 +216,9 @@ void TraceView::paintAxes(QPainter& p, const QRect& plot, Range range) const {
     const int x = plot.right() - static_cast<int>(t / window_s * plot.width());
     p.setPen(QPen(trace_colors::grid_line(), 1, Qt::DotLine));
     p.drawLine(x, plot.top(), x, plot.bottom());
+    // The right-hand plot of a side-by-side pair leaves its oldest label out: it
+    // would sit on the left plot's "now".
+    if (t > window_s - 1e-9 && plot.left() > kFocusAxisLeftPx) continue;
     p.setPen(palette().color(QPalette::WindowText));
     const QString text = t == 0.0 ? tr("now") : tr("\u2212%1 s").arg(t, 0, 'g', 3);
     p.drawText(QRect(x - 40, plot.bottom() + 4, 80, kFocusAxisBottomPx - 6),

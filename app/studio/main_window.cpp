@@ -12,13 +12,16 @@
 #include <QSettings>
 #include <QStatusBar>
 #include <QTimer>
+#include <QVBoxLayout>
 
 #include "core/errors.hpp"
+#include "core/hand/hand_layout.hpp"
 #include "widgets/fisheye_view.hpp"
 #include "widgets/health_panel.hpp"
 #include "widgets/review/review_panel.hpp"
 #include "widgets/session_panel.hpp"
 #include "widgets/trace_view.hpp"
+#include "widgets/trace_view_toolbar.hpp"
 
 namespace seedumi::studio {
 namespace {
@@ -47,7 +50,20 @@ MainWindow::MainWindow(StreamHub& hub, SessionBackend& session, LayoutPersistenc
   health_ = new HealthPanel(this);
   session_panel_ = new SessionPanel(session, this);
 
-  QDockWidget* traces = addDock(tr("Live traces"), "dock_traces", traces_, Qt::LeftDockWidgetArea);
+  // The trace toolbar's finger buttons are the grid's rows: one finger each.
+  QStringList fingers;
+  for (std::size_t f = 0; f < kFingerCount; ++f) {
+    const std::string_view name = HandLayout::finger_name(static_cast<Finger>(f));
+    fingers << QString::fromUtf8(name.data(), static_cast<qsizetype>(name.size()));
+  }
+  auto* trace_panel = new QWidget(this);
+  auto* trace_layout = new QVBoxLayout(trace_panel);
+  trace_layout->setContentsMargins(0, 0, 0, 0);
+  trace_layout->setSpacing(0);
+  trace_layout->addWidget(new TraceViewToolbar(*traces_, fingers, trace_panel));
+  trace_layout->addWidget(traces_, 1);
+  QDockWidget* traces =
+      addDock(tr("Live traces"), "dock_traces", trace_panel, Qt::LeftDockWidgetArea);
   QDockWidget* health = addDock(tr("Health"), "dock_health", health_, Qt::LeftDockWidgetArea);
   QDockWidget* session_dock =
       addDock(tr("Session"), "dock_session", session_panel_, Qt::RightDockWidgetArea);
@@ -73,6 +89,8 @@ MainWindow::MainWindow(StreamHub& hub, SessionBackend& session, LayoutPersistenc
     QSettings settings(kSettingsOrganisation, kSettingsApplication);
     restoreGeometry(settings.value("main_window/geometry").toByteArray());
     restoreState(settings.value("main_window/state").toByteArray(), kLayoutVersion);
+    traces_->setArrangement(arrangementFromName(settings.value("traces/arrangement").toString()));
+    showAllBut(*traces_, settings.value("traces/hidden_joints").toStringList());
   }
 
   display_timer_ = new QTimer(this);
@@ -201,6 +219,8 @@ void MainWindow::closeEvent(QCloseEvent* event) {
     QSettings settings(kSettingsOrganisation, kSettingsApplication);
     settings.setValue("main_window/geometry", saveGeometry());
     settings.setValue("main_window/state", saveState(kLayoutVersion));
+    settings.setValue("traces/arrangement", arrangementName(traces_->arrangement()));
+    settings.setValue("traces/hidden_joints", hiddenChannelNames(*traces_));
   }
   QMainWindow::closeEvent(event);
 }

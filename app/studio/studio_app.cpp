@@ -19,6 +19,7 @@
 #include "core/review/review_catalog.hpp"
 #include "core/errors.hpp"
 #include "widgets/browser/catalog_episode_backend.hpp"
+#include "widgets/fisheye_view.hpp"
 #include "widgets/session_panel.hpp"
 
 namespace seedumi::studio {
@@ -154,6 +155,7 @@ int run_studio(int argc, char** argv) {
                            .arg(QString::fromStdString(rig.name()),
                                 QString::fromStdString(session->root().path().string()),
                                 QString::fromStdString(session->session_uid())));
+  window.fisheyeView()->setLens(rig.fisheye_lens());
   probe.mark("window_built");
   rig.start();
   probe.mark("rig_started");

@@ -1,6 +1,10 @@
-// TraceView fed from a fake source: what it draws, and how focus works.
+// TraceView fed from a fake source: what it draws, how focus works, the
+// overlaid and side-by-side arrangements, and showing a subset of joints
+// (directly and through TraceViewToolbar).
 #include <cmath>
+#include <stdexcept>
 
+#include <QAction>
 #include <QSignalSpy>
 #include <QToolButton>
 #include <QtTest>
@@ -8,6 +12,7 @@
 #include "tests/widgets/widget_test_util.hpp"
 #include "widgets/trace_colors.hpp"
 #include "widgets/trace_view.hpp"
+#include "widgets/trace_view_toolbar.hpp"
 
 using namespace seedumi;
 
@@ -155,6 +160,123 @@ class TstTraceView : public QObject {
     QVERIFY(!back->isVisible());
     view.focusChannel(42);  // out of range: stays on the grid
     QCOMPARE(view.focusedChannel(), TraceView::kNoFocus);
+  }
+
+  void sideBySideDrawsEachSideInItsOwnPlot() {
+    FakeTraceSource source(FakeTraceSource::Shape::Waves);
+    TraceView view(hand_like_channels(), 4);
+    view.resize(900, 640);
+    view.setSource(&source);
+    QSignalSpy spy(&view, &TraceView::arrangementChanged);
+    QCOMPARE(view.cellPlotRects(5).size(), std::size_t(1));
+    view.setArrangement(TraceArrangement::SideBySide);
+    QCOMPARE(spy.count(), 1);
+    const QImage image = view.grab().toImage();
+    for (int c = 0; c < 20; ++c) {
+      const auto plots = view.cellPlotRects(c);
+      QCOMPARE(plots.size(), std::size_t(2));
+      QVERIFY(plots[0].right() < plots[1].left());
+      QCOMPARE(plots[0].size(), plots[1].size());
+      const QString where = QString::number(c);
+      QVERIFY2(test::count_near(image, plots[0], trace_colors::human(), 10) > 30,
+               qPrintable(where));
+      QVERIFY2(test::count_near(image, plots[0], trace_colors::robot(), 10) == 0,
+               qPrintable(where));
+      QVERIFY2(test::count_near(image, plots[1], trace_colors::robot(), 10) > 30,
+               qPrintable(where));
+      QVERIFY2(test::count_near(image, plots[1], trace_colors::human(), 10) == 0,
+               qPrintable(where));
+    }
+    // The focused joint too: human plot left, robot plot right.
+    view.focusChannel(3);
+    const QImage focused = view.grab().toImage();
+    // Below the legend; the two plots meet near the middle, with a gap for the time labels.
+    const QRect left(0, 30, view.width() / 2 - 20, view.height() - 30);
+    const QRect right(view.width() / 2 + 20, 30, view.width() / 2 - 20, view.height() - 30);
+    QVERIFY(test::count_near(focused, left, trace_colors::human(), 10) > 300);
+    QVERIFY(test::count_near(focused, left, trace_colors::robot(), 10) == 0);
+    QVERIFY(test::count_near(focused, right, trace_colors::robot(), 10) > 300);
+    QVERIFY(test::count_near(focused, right, trace_colors::human(), 10) == 0);
+    view.setArrangement(TraceArrangement::Overlaid);
+    QCOMPARE(view.cellPlotRects(3).size(), std::size_t(1));
+  }
+
+  void hiddenJointsLeaveTheGridAndTheRestGrow() {
+    FakeTraceSource source(FakeTraceSource::Shape::Waves);
+    TraceView view(hand_like_channels(), 4);
+    view.resize(900, 640);
+    view.setSource(&source);
+    const QRect full_cell = view.cellRect(0);
+    QSignalSpy spy(&view, &TraceView::visibleChannelsChanged);
+    // Hide rows 1..4 except channel 4 (row 1, column 0) and column 3 of row 0.
+    std::vector<bool> visible(20, false);
+    visible[0] = visible[1] = visible[2] = visible[4] = true;
+    view.setVisibleChannels(visible);
+    QCOMPARE(spy.count(), 1);
+    QCOMPARE(view.visibleChannelCount(), 4);
+    QVERIFY(view.cellRect(3).isEmpty());
+    QVERIFY(view.cellRect(19).isEmpty());
+    QCOMPARE(view.channelAt(view.cellRect(4).center()), 4);
+    // Two rows and three columns remain: the cells grew, and joint columns stay aligned.
+    QVERIFY(view.cellRect(0).width() > full_cell.width());
+    QVERIFY(view.cellRect(0).height() > 2 * full_cell.height());
+    QCOMPARE(view.cellRect(4).left(), view.cellRect(0).left());
+    QVERIFY(view.cellRect(4).top() > view.cellRect(0).bottom() - 1);
+    const QImage image = view.grab().toImage();
+    QVERIFY(test::count_near(image, view.cellRect(4), trace_colors::human()) > 30);
+    // Hiding the focused joint returns to the grid.
+    view.focusChannel(4);
+    QCOMPARE(view.focusedChannel(), 4);
+    view.setChannelVisible(4, false);
+    QCOMPARE(view.focusedChannel(), TraceView::kNoFocus);
+    view.focusChannel(4);  // hidden: cannot be focused
+    QCOMPARE(view.focusedChannel(), TraceView::kNoFocus);
+    // Nothing shown: no trace pixel anywhere, and a hint instead.
+    view.setVisibleChannels(std::vector<bool>(20, false));
+    const QImage empty = view.grab().toImage();
+    QCOMPARE(test::count_near(empty, empty.rect().adjusted(0, 30, 0, 0), trace_colors::human(), 10),
+             0);
+    QVERIFY_THROWS_EXCEPTION(std::invalid_argument,
+                             view.setVisibleChannels(std::vector<bool>(3, true)));
+  }
+
+  void toolbarPicksFingersJointsAndArrangement() {
+    FakeTraceSource source(FakeTraceSource::Shape::Waves);
+    TraceView view(hand_like_channels(), 4);
+    view.setSource(&source);
+    const QStringList fingers = {"thumb", "index", "middle", "ring", "little"};
+    TraceViewToolbar toolbar(view, fingers);
+    QCOMPARE(toolbar.groupCount(), 5);
+    QCOMPARE(toolbar.groupAction(2)->text(), QStringLiteral("middle"));
+    QVERIFY(toolbar.arrangementAction(TraceArrangement::Overlaid)->isChecked());
+
+    toolbar.groupAction(1)->trigger();  // hide the index finger
+    QCOMPARE(view.visibleChannelCount(), 16);
+    for (int c = 4; c < 8; ++c) QVERIFY(!view.channelVisible(c));
+    QVERIFY(!toolbar.groupAction(1)->isChecked());
+    QVERIFY(!toolbar.jointAction(5)->isChecked());
+    QVERIFY(toolbar.jointsButton()->text().contains(QStringLiteral("16 of 20")));
+
+    toolbar.jointAction(6)->trigger();  // one index joint back
+    QVERIFY(view.channelVisible(6));
+    QVERIFY(toolbar.groupAction(1)->isChecked());  // the finger is partly shown
+    toolbar.jointAction(0)->trigger();             // hide one thumb joint
+    QVERIFY(!view.channelVisible(0));
+
+    toolbar.arrangementAction(TraceArrangement::SideBySide)->trigger();
+    QCOMPARE(view.arrangement(), TraceArrangement::SideBySide);
+    view.setArrangement(TraceArrangement::Overlaid);  // from elsewhere: the toolbar follows
+    QVERIFY(toolbar.arrangementAction(TraceArrangement::Overlaid)->isChecked());
+
+    // What the main window saves and restores.
+    const QStringList hidden = hiddenChannelNames(view);
+    QCOMPARE(hidden, QStringList({"joint_0", "joint_4", "joint_5", "joint_7"}));
+    TraceView other(hand_like_channels(), 4);
+    showAllBut(other, hidden + QStringList{"no_such_joint"});
+    QCOMPARE(other.visibleChannels(), view.visibleChannels());
+    QCOMPARE(arrangementFromName(arrangementName(TraceArrangement::SideBySide)),
+             TraceArrangement::SideBySide);
+    QCOMPARE(arrangementFromName(QStringLiteral("garbage")), TraceArrangement::Overlaid);
   }
 
   // Cost of one repaint of 20 multiples, 2 x 10,000 rows each. Prints a figure,
