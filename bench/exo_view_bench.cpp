@@ -6,6 +6,8 @@
 //       [--width 1280] [--height 800] [--software] [--no-hands] [--png FILE]
 // --no-hands measures what a frame costs without geometry (clear, compose, present).
 // Named exo_view_bench.cpp so the bench/ glob (bench_*.cpp, core only) skips it.
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -93,6 +95,15 @@ Args parse(int argc, char** argv) {
   return a;
 }
 
+// User + system time of this process, llvmpipe's rasterizer threads included:
+// unlike wall time it barely moves when other processes share the cores.
+double process_cpu_s() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 double percentile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
   const auto i = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
@@ -148,6 +159,7 @@ int main(int argc, char** argv) {
   std::vector<double> ms;
   ms.reserve(static_cast<std::size_t>(args.frames));
   const auto start = std::chrono::steady_clock::now();
+  const double cpu_start_s = process_cpu_s();
   for (int i = 0; i < args.frames; ++i) {
     source.t_s += kFrameStepS;
     const auto t0 = std::chrono::steady_clock::now();
@@ -157,6 +169,7 @@ int main(int argc, char** argv) {
   }
   const double total_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double cpu_s = process_cpu_s() - cpu_start_s;
   if (!args.png.empty()) {
     panel.grab().save(QString::fromStdString(args.png), "PNG");
     if (gl) gl->grabFramebuffer().save(QString::fromStdString(args.png + ".fb.png"), "PNG");
@@ -181,6 +194,11 @@ int main(int argc, char** argv) {
       {"p50", percentile(ms, 0.5)},
       {"p95", percentile(ms, 0.95)},
       {"max", *std::max_element(ms.begin(), ms.end())}};
+  out["cpu_ms_per_frame"] = 1000.0 * cpu_s / static_cast<double>(args.frames);
+  out["load_average_1min"] = [] {
+    double load[1] = {0.0};
+    return getloadavg(load, 1) == 1 ? load[0] : -1.0;
+  }();
   out["triangles_per_frame"] = triangles;
   if (gl != nullptr) out["draw_calls_per_frame"] = gl->lastDrawCalls();
   std::cout << out.dump(2) << std::endl;

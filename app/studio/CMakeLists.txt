@@ -21,6 +21,11 @@ foreach(feature exo browser review mapping)
   endif()
 endforeach()
 
+# The 3D hands panel's hub adapter, only with that panel.
+if(TARGET seedumi_widgets_exo)
+  target_sources(seedumi_studio_app PRIVATE exo_adapter.cpp)
+endif()
+
 add_executable(seedumi-studio main.cpp)
 target_link_libraries(seedumi-studio PRIVATE seedumi_studio_app)
 seedumi_warnings(seedumi-studio)

@@ -15,7 +15,9 @@
 #include <QVBoxLayout>
 
 #include "core/errors.hpp"
+#include "app/studio/exo_adapter.hpp"
 #include "core/hand/hand_layout.hpp"
+#include "widgets/exo/exo_panel.hpp"
 #include "widgets/fisheye_view.hpp"
 #include "widgets/health_panel.hpp"
 #include "widgets/review/review_panel.hpp"
@@ -29,13 +31,13 @@ namespace {
 constexpr const char* kSettingsOrganisation = "seedumi";
 constexpr const char* kSettingsApplication = "studio";
 // Bump when docks are added or renamed, so an old saved layout is not forced on a new window.
-constexpr int kLayoutVersion = 2;
+constexpr int kLayoutVersion = 3;
 
 }  // namespace
 
 MainWindow::MainWindow(StreamHub& hub, SessionBackend& session, LayoutPersistence layout,
                        QWidget* parent)
-    : QMainWindow(parent), hub_(hub), layout_(layout), trace_source_(hub) {
+    : QMainWindow(parent), hub_(hub), layout_(layout), trace_source_(hub), hand_poses_(hub) {
   setWindowTitle(tr("SEED-UMI Studio"));
   setDockNestingEnabled(true);
   setDockOptions(AnimatedDocks | AllowNestedDocks | AllowTabbedDocks);
@@ -70,6 +72,18 @@ MainWindow::MainWindow(StreamHub& hub, SessionBackend& session, LayoutPersistenc
   QDockWidget* fisheye = addDock(tr("Fisheye"), "dock_fisheye", fisheye_, Qt::RightDockWidgetArea);
   splitDockWidget(traces, health, Qt::Vertical);
   splitDockWidget(session_dock, fisheye, Qt::Vertical);
+  // The 3D hands share the fisheye's place, one tab away; a model that fails
+  // to load shows its reason in the dock rather than stopping the studio.
+  QWidget* exo_content = nullptr;
+  try {
+    exo_ = new ExoPanel(ExoModels::load(hand_model_dir()), &hand_poses_, ExoRenderRequest::Auto, this);
+    exo_content = exo_;
+  } catch (const Error& e) {
+    exo_content = make_exo_error_panel(QString::fromStdString(e.what()), this);
+  }
+  exo_dock_ = addDock(tr("3D hands"), "dock_exo", exo_content, Qt::RightDockWidgetArea);
+  tabifyDockWidget(fisheye, exo_dock_);
+  fisheye->raise();
   // Review shares the traces' place: live traces first, the review one tab away.
   review_ = new ReviewPanel(nullptr, this);
   QDockWidget* review = addDock(tr("Review"), "dock_review", review_, Qt::LeftDockWidgetArea);
@@ -193,6 +207,7 @@ void MainWindow::resetLayout() {
 void MainWindow::refreshViews() {
   const HealthReport report = monitor_.poll(hub_);
   traces_->refresh();
+  if (exo_ != nullptr) exo_->refresh();
   health_->setHealth(health_snapshot(report));
   FisheyeFeed::Update frame = fisheye_feed_.poll(hub_, report);
   if (frame.new_frame) {

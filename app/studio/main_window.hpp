@@ -8,6 +8,7 @@
 #include <QByteArray>
 #include <QMainWindow>
 
+#include "app/studio/exo_adapter.hpp"
 #include "app/studio/live_adapters.hpp"
 #include "core/stream/stream_hub.hpp"
 
@@ -16,6 +17,7 @@ class QLabel;
 class QTimer;
 
 namespace seedumi {
+class ExoPanel;
 class FisheyeView;
 class HealthPanel;
 class ReviewCatalog;
@@ -42,6 +44,8 @@ class MainWindow : public QMainWindow {
 
   TraceView* traceView() const { return traces_; }
   FisheyeView* fisheyeView() const { return fisheye_; }
+  ExoPanel* exoPanel() const { return exo_; }  // nullptr when the hand model failed to load
+  QDockWidget* exoDock() const { return exo_dock_; }
   HealthPanel* healthPanel() const { return health_; }
   SessionPanel* sessionPanel() const { return session_panel_; }
   void setStatusLine(const QString& text);
@@ -71,10 +75,13 @@ class MainWindow : public QMainWindow {
   StreamHub& hub_;
   LayoutPersistence layout_;
   HubTraceSource trace_source_;
+  HubHandPoseSource hand_poses_;
   HealthMonitor monitor_;
   FisheyeFeed fisheye_feed_;
   TraceView* traces_ = nullptr;
   FisheyeView* fisheye_ = nullptr;
+  ExoPanel* exo_ = nullptr;
+  QDockWidget* exo_dock_ = nullptr;
   HealthPanel* health_ = nullptr;
   SessionPanel* session_panel_ = nullptr;
   ReviewPanel* review_ = nullptr;
