@@ -17,6 +17,7 @@
 #include "core/errors.hpp"
 #include "app/studio/exo_adapter.hpp"
 #include "core/hand/hand_layout.hpp"
+#include "widgets/browser/episode_browser.hpp"
 #include "widgets/exo/exo_panel.hpp"
 #include "widgets/fisheye_view.hpp"
 #include "widgets/health_panel.hpp"
@@ -31,12 +32,12 @@ namespace {
 constexpr const char* kSettingsOrganisation = "seedumi";
 constexpr const char* kSettingsApplication = "studio";
 // Bump when docks are added or renamed, so an old saved layout is not forced on a new window.
-constexpr int kLayoutVersion = 3;
+constexpr int kLayoutVersion = 4;
 
 }  // namespace
 
 MainWindow::MainWindow(StreamHub& hub, SessionBackend& session, LayoutPersistence layout,
-                       QWidget* parent)
+                       EpisodeCatalogBackend* episodes, QWidget* parent)
     : QMainWindow(parent), hub_(hub), layout_(layout), trace_source_(hub), hand_poses_(hub) {
   setWindowTitle(tr("SEED-UMI Studio"));
   setDockNestingEnabled(true);
@@ -89,6 +90,24 @@ MainWindow::MainWindow(StreamHub& hub, SessionBackend& session, LayoutPersistenc
   QDockWidget* review = addDock(tr("Review"), "dock_review", review_, Qt::LeftDockWidgetArea);
   tabifyDockWidget(traces, review);
   traces->raise();
+  if (episodes != nullptr) {
+    browser_ = new EpisodeBrowser(*episodes, this);
+    QDockWidget* episodes_dock =
+        addDock(tr("Episodes"), "dock_episodes", browser_, Qt::LeftDockWidgetArea);
+    tabifyDockWidget(health, episodes_dock);
+    // The operator watches health while recording. raise() picks the tab only
+    // once the tab bar exists, which the layout makes on its first activation.
+    QMainWindow::layout()->activate();
+    health->raise();
+    // The session panel's episodes show up without waiting for the next poll.
+    connect(session_panel_, &SessionPanel::episodeStarted, browser_, &EpisodeBrowser::refresh);
+    connect(session_panel_, &SessionPanel::episodeStopped, browser_, &EpisodeBrowser::refresh);
+    connect(session_panel_, &SessionPanel::episodeLabelled, browser_, &EpisodeBrowser::refresh);
+    connect(session_panel_, &SessionPanel::episodeDiscarded, browser_, &EpisodeBrowser::refresh);
+  }
+  if (browser_ != nullptr) {
+    connect(browser_, &EpisodeBrowser::openRequested, this, &MainWindow::openEpisodeForReview);
+  }
   resize(1280, 800);
   resizeDocks({traces, session_dock}, {820, 440}, Qt::Horizontal);
   resizeDocks({traces, health}, {520, 230}, Qt::Vertical);
@@ -151,6 +170,8 @@ void MainWindow::showShortcuts() {
          "S\tlabel the last episode a success\n"
          "F\tlabel the last episode a failure\n"
          "Double-click a trace\tfocus that joint; Esc returns to all joints\n"
+         "In the episode table (selected rows): Enter open, S / F / U label success / failure /\n"
+         "\tnone, N note, Del discard, R restore, P replay on the robot; F5 refresh\n"
          "Review (while it has focus): Space play / pause, I / O in / out point, M marker,\n"
          "\t[ ] previous / next marker, Left / Right one frame, Ctrl+Z / Ctrl+Shift+Z undo / redo\n"
          "Ctrl+O\topen an episode for review\n"

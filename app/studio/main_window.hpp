@@ -17,6 +17,8 @@ class QLabel;
 class QTimer;
 
 namespace seedumi {
+class EpisodeBrowser;
+class EpisodeCatalogBackend;
 class ExoPanel;
 class FisheyeView;
 class HealthPanel;
@@ -38,8 +40,9 @@ class MainWindow : public QMainWindow {
  public:
   static constexpr int kDisplayIntervalMs = 33;  // ~30 Hz
 
+  // episodes: the catalog the Episodes dock browses; nullptr: no such dock.
   MainWindow(StreamHub& hub, SessionBackend& session, LayoutPersistence layout,
-             QWidget* parent = nullptr);
+             EpisodeCatalogBackend* episodes = nullptr, QWidget* parent = nullptr);
   ~MainWindow() override;
 
   TraceView* traceView() const { return traces_; }
@@ -48,6 +51,7 @@ class MainWindow : public QMainWindow {
   QDockWidget* exoDock() const { return exo_dock_; }
   HealthPanel* healthPanel() const { return health_; }
   SessionPanel* sessionPanel() const { return session_panel_; }
+  EpisodeBrowser* episodeBrowser() const { return browser_; }  // nullptr without a catalog
   void setStatusLine(const QString& text);
   // The catalog the Review dock opens episodes from (not owned; nullptr: none).
   void setReviewCatalog(ReviewCatalog* catalog);
@@ -84,6 +88,7 @@ class MainWindow : public QMainWindow {
   QDockWidget* exo_dock_ = nullptr;
   HealthPanel* health_ = nullptr;
   SessionPanel* session_panel_ = nullptr;
+  EpisodeBrowser* browser_ = nullptr;
   ReviewPanel* review_ = nullptr;
   ReviewCatalog* review_catalog_ = nullptr;
   QLabel* status_ = nullptr;

@@ -1,5 +1,7 @@
 #include "widgets/browser/episode_browser.hpp"
 
+#include <algorithm>
+
 #include <QAction>
 #include <QCheckBox>
 #include <QComboBox>
@@ -341,6 +343,14 @@ void EpisodeBrowser::reloadTasks() {
 void EpisodeBrowser::refresh() {
   try {
     model_->reload(backend_);
+    if (!columns_fitted_ && model_->rowCount() > 0) {
+      // Once, on the first rows: later the widths are the user's.
+      table_->resizeColumnsToContents();
+      const int notes_px = table_->fontMetrics().horizontalAdvance(QLatin1Char('m')) * 12;
+      table_->setColumnWidth(EpisodeTableModel::kNotes,
+                             std::min(table_->columnWidth(EpisodeTableModel::kNotes), notes_px));
+      columns_fitted_ = true;
+    }
     if (message_level_ == MessageLevel::Error && message_->property("from_refresh").toBool()) {
       showMessage(MessageLevel::Info, QString());  // the catalog reads again
     }

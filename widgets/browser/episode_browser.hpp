@@ -139,6 +139,7 @@ class EpisodeBrowser : public QWidget {
   std::size_t replay_total_ = 0;
 
   QTimer* refresh_timer_ = nullptr;
+  bool columns_fitted_ = false;
 };
 
 }  // namespace seedumi

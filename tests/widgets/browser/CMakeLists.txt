@@ -15,3 +15,18 @@ foreach(name tst_episode_browser tst_episode_replay)
     LABELS widgets
     TIMEOUT 300)
 endforeach()
+
+# The dock inside the studio's main window, when the studio's app code is built.
+if(TARGET seedumi_studio_app)
+  set(target widgets_browser_tst_browser_studio)
+  add_executable(${target} tst_browser_studio.cpp browser_test_catalog.hpp)
+  set_target_properties(${target} PROPERTIES AUTOMOC ON)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${target} PRIVATE seedumi_studio_app seedumi_widgets_browser Qt6::Test)
+  seedumi_warnings(${target})
+  add_test(NAME ${target} COMMAND ${target})
+  set_tests_properties(${target} PROPERTIES
+    ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+    LABELS widgets
+    TIMEOUT 300)
+endif()
