@@ -27,3 +27,8 @@ if(TARGET seedumi_widgets_exo)
   target_compile_definitions(bench_exo_view PRIVATE SEEDUMI_RESOURCES_DIR="${PROJECT_SOURCE_DIR}/resources")
   seedumi_warnings(bench_exo_view)
 endif()
+
+# The episode browser's refresh cost (needs Qt: its own block, not the glob's link line).
+if(TARGET seedumi_widgets_browser)
+  target_link_libraries(bench_browser_refresh PRIVATE seedumi_widgets_browser)
+endif()
