@@ -32,3 +32,10 @@ endif()
 if(TARGET seedumi_widgets_browser)
   target_link_libraries(bench_browser_refresh PRIVATE seedumi_widgets_browser)
 endif()
+
+# The review panel's open as the reviewer sees it (Qt: its own block).
+if(TARGET seedumi_widgets_review)
+  add_executable(bench_review_panel review_panel_bench.cpp)
+  target_link_libraries(bench_review_panel PRIVATE seedumi_widgets_review seedumi_core)
+  seedumi_warnings(bench_review_panel)
+endif()

@@ -5,7 +5,7 @@
 // as fast as the recorder takes them), then times opening it for review and
 // 100 seeks to random times, each decoding the frame on screen there.
 // Goals (issue 5): open <= 0.5 s, seek <= 50 ms.
-//   build/bench/bench_review [--seconds 300] [--seeks 100] [--data DIR] [--keep]
+//   build/bench/bench_review [--seconds 300] [--seeks 100] [--opens 5] [--data DIR] [--keep]
 // --keep leaves the data root (and reuses an episode already recorded there).
 #include <algorithm>
 #include <chrono>
@@ -79,6 +79,7 @@ fs::path record_episode(const fs::path& data, double seconds) {
 int main(int argc, char** argv) {
   double seconds = 300.0;
   int seeks = 100;
+  int opens = 5;
   bool keep = false;
   fs::path data = fs::temp_directory_path() / "seedumi-bench-review";
   for (int i = 1; i < argc; ++i) {
@@ -89,6 +90,8 @@ int main(int argc, char** argv) {
       seconds = std::stod(argv[++i]);
     else if (i + 1 < argc && a == "--seeks")
       seeks = std::stoi(argv[++i]);
+    else if (i + 1 < argc && a == "--opens")
+      opens = std::max(1, std::stoi(argv[++i]));
     else if (i + 1 < argc && a == "--data")
       data = argv[++i];
     else {
@@ -105,16 +108,31 @@ int main(int argc, char** argv) {
     for (const auto& e : fs::directory_iterator(folder))
       bytes += e.is_regular_file() ? e.file_size() : 0;
 
-    // Open three times: the files were just written, so they are in the page
-    // cache each time (what a reviewer opening a recent episode gets).
+    // Open `opens` times: the files were just written (or read by the
+    // previous open), so they are in the page cache each time (what a
+    // reviewer opening a recent episode gets). The previous episode is freed
+    // before the clock starts. "open" is ReviewEpisode::open: manifest sizes,
+    // both encoder streams in memory (what the traces and the discrepancy
+    // show), frame table, marks and the video index; the robot joint state
+    // (read on first use) is timed apart.
     std::vector<double> open_ms;
+    std::vector<double> tables_ms;
+    std::vector<double> video_ms;
+    std::vector<double> joint_state_ms;
     std::optional<ReviewEpisode> ep;
-    ReviewOpenTimings parts;
-    for (int i = 0; i < 3; ++i) {
+    for (int i = 0; i < opens; ++i) {
+      ep.reset();
       const auto t0 = std::chrono::steady_clock::now();
       ep.emplace(ReviewEpisode::open(folder));
       open_ms.push_back(ms_since(t0));
-      parts = ep->open_timings();
+      tables_ms.push_back(ep->open_timings().tables_ms);
+      video_ms.push_back(ep->open_timings().video_ms);
+      const auto t1 = std::chrono::steady_clock::now();
+      if (ep->track(ReviewTrack::RobotJointState) == nullptr) {
+        throw FormatError("no robot joint state: " +
+                          ep->track_problem(ReviewTrack::RobotJointState));
+      }
+      joint_state_ms.push_back(ms_since(t1));
     }
     std::mt19937_64 gen(7);
     std::uniform_int_distribution<TimeNs> pick(0, ep->duration_ns() - 1);
@@ -128,20 +146,19 @@ int main(int argc, char** argv) {
       seek_ms.push_back(ms_since(t0));
       if (f.index != ep->frames()[*index].frame_index) ++wrong;
     }
-    const nlohmann::json out{{"benchmark", "review_open_seek"},
-                             {"episode_seconds", double(ep->duration_ns()) * 1e-9},
-                             {"episode_bytes", bytes},
-                             {"rows_human_encoders", ep->track(ReviewTrack::HumanEncoders)->rows()},
-                             {"frames", ep->frames().size()},
-                             {"record_wall_s", record_s},
-                             {"open_ms", stats(open_ms)},
-                             {"open_parts_ms",
-                              {{"manifest", parts.manifest_ms},
-                               {"tables", parts.tables_ms},
-                               {"video_index", parts.video_ms}}},
-                             {"seek_ms", stats(seek_ms)},
-                             {"seeks_wrong_frame", wrong},
-                             {"goals_ms", {{"open", 500}, {"seek", 50}}}};
+    const nlohmann::json out{
+        {"benchmark", "review_open_seek"},
+        {"episode_seconds", double(ep->duration_ns()) * 1e-9},
+        {"episode_bytes", bytes},
+        {"rows_human_encoders", ep->track(ReviewTrack::HumanEncoders)->rows()},
+        {"frames", ep->frames().size()},
+        {"record_wall_s", record_s},
+        {"open_ms", stats(open_ms)},
+        {"open_parts_ms", {{"tables", stats(tables_ms)}, {"video_index", stats(video_ms)}}},
+        {"joint_state_first_use_ms", stats(joint_state_ms)},
+        {"seek_ms", stats(seek_ms)},
+        {"seeks_wrong_frame", wrong},
+        {"goals_ms", {{"open", 500}, {"seek", 50}}}};
     std::cout << out.dump(2) << std::endl;
     if (!keep) fs::remove_all(data);
     return wrong == 0 ? 0 : 1;

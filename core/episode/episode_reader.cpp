@@ -152,8 +152,10 @@ struct EpisodeReader::Impl {
                         "', which has " + std::to_string(info.rows) + " rows");
     }
   }
+  // `memory_type`: the type of `out`'s elements; the column's own by default
+  // (anything else makes HDF5 convert while it reads).
   void read_column(std::size_t stream, std::size_t column, std::size_t row_begin,
-                   std::size_t row_end, void* out) const;
+                   std::size_t row_end, void* out, hid_t memory_type = H5I_INVALID_HID) const;
   TimeNs time_at(std::size_t stream, std::size_t column, std::size_t row) const {
     std::int64_t value = 0;
     read_column(stream, column, row, row + 1, &value);
@@ -430,14 +432,15 @@ void EpisodeReader::Impl::update_times(std::size_t s) {
 }
 
 void EpisodeReader::Impl::read_column(std::size_t stream, std::size_t column, std::size_t row_begin,
-                                      std::size_t row_end, void* out) const {
+                                      std::size_t row_end, void* out, hid_t memory_type) const {
   check_range(stream, row_begin, row_end);
   const StreamInfo& info = infos[stream];
   const ColumnHandle& c = streams[stream].columns[column];
   const std::size_t width = info.schema.columns[column].width;
+  const hid_t type = memory_type == H5I_INVALID_HID ? c.memory_type.get() : memory_type;
   guarded([&] {
     read_with_retries(c.dataset.get(), [&] {
-      h5::read_rows(c.dataset.get(), c.memory_type.get(), row_begin, row_end, width, out);
+      h5::read_rows(c.dataset.get(), type, row_begin, row_end, width, out);
     });
   });
 }
@@ -533,6 +536,23 @@ std::vector<std::uint32_t> EpisodeReader::read_uint32(std::string_view stream,
 std::vector<double> EpisodeReader::read_float64(std::string_view stream, std::string_view column,
                                                 std::size_t row_begin, std::size_t row_end) const {
   return impl_->read_typed<double>(stream, column, row_begin, row_end, ColumnType::Float64);
+}
+
+std::vector<float> EpisodeReader::read_float64_as_float(std::string_view stream,
+                                                        std::string_view column,
+                                                        std::size_t row_begin,
+                                                        std::size_t row_end) const {
+  const std::size_t s = impl_->stream_index(stream);
+  const std::size_t c = impl_->column_index(s, column);
+  const ColumnSpec& spec = impl_->infos[s].schema.columns[c];
+  if (spec.type != ColumnType::Float64) {
+    impl_->fail("column '" + std::string(stream) + "/" + std::string(column) + "' holds " +
+                std::string(column_type_name(spec.type)) + ", not float64");
+  }
+  impl_->check_range(s, row_begin, row_end);
+  std::vector<float> values((row_end - row_begin) * spec.width);
+  impl_->read_column(s, c, row_begin, row_end, values.data(), H5T_NATIVE_FLOAT);
+  return values;
 }
 
 std::vector<std::string> EpisodeReader::read_text(std::string_view stream, std::string_view column,

@@ -98,6 +98,11 @@ class EpisodeReader {
                                          std::size_t row_begin, std::size_t row_end) const;
   std::vector<double> read_float64(std::string_view stream, std::string_view column,
                                    std::size_t row_begin, std::size_t row_end) const;
+  // A float64 column narrowed to float by HDF5 while it reads (round to
+  // nearest, as static_cast<float>): half the memory, no double copy. For
+  // views; FormatError for a column of another type.
+  std::vector<float> read_float64_as_float(std::string_view stream, std::string_view column,
+                                           std::size_t row_begin, std::size_t row_end) const;
   std::vector<std::string> read_text(std::string_view stream, std::string_view column,
                                      std::size_t row_begin, std::size_t row_end) const;
   // The column's elements exactly as stored (element_size(type) * width bytes a row).

@@ -336,8 +336,10 @@ void read_rows(hid_t dataset, hid_t memory_type, std::size_t row_begin, std::siz
   check_status(
       H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr),
       "select rows");
-  const hsize_t elements[1] = {count[0] * count[1]};
-  Id memory_space = make_space(H5Screate_simple(1, elements, nullptr), "create memory dataspace");
+  // The memory space has the file selection's shape: with another rank HDF5
+  // maps every element to its chunk one by one (seconds for a long episode);
+  // with the same shape it copies whole chunk rows.
+  Id memory_space = make_space(H5Screate_simple(rank, count, nullptr), "create memory dataspace");
   check_status(
       H5Dread(dataset, memory_type, memory_space.get(), file_space.get(), H5P_DEFAULT, out),
       "read rows");

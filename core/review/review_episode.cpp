@@ -18,15 +18,22 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// When a track is read: Open ones before open() returns (the traces and the
+// discrepancy show them at once); FirstUse ones on the first track() call
+// that asks (no view shows the robot's joint state at open, and it is a third
+// of the bytes).
+enum class TrackLoad : std::uint8_t { Open, FirstUse };
+
 struct TrackSpec {
   ReviewTrack which;
   const char* stream;
   const char* column;
+  TrackLoad load;
 };
 constexpr std::array<TrackSpec, kReviewTrackCount> kTracks{{
-    {ReviewTrack::HumanEncoders, "human_encoders", "angle_rad"},
-    {ReviewTrack::RobotEncoders, "robot_encoders", "angle_rad"},
-    {ReviewTrack::RobotJointState, "robot_joint_state", "position_rad"},
+    {ReviewTrack::HumanEncoders, "human_encoders", "angle_rad", TrackLoad::Open},
+    {ReviewTrack::RobotEncoders, "robot_encoders", "angle_rad", TrackLoad::Open},
+    {ReviewTrack::RobotJointState, "robot_joint_state", "position_rad", TrackLoad::FirstUse},
 }};
 
 void check_manifest(const std::filesystem::path& folder, ManifestCheck check) {
@@ -54,17 +61,15 @@ JointTrack read_track(const EpisodeReader& reader, const TrackSpec& spec, TimeNs
   track.stream = spec.stream;
   const std::size_t rows = reader.stream(spec.stream).rows;
   const std::vector<std::int64_t> t = reader.read_int64(spec.stream, "t_host_ns", 0, rows);
-  const std::vector<double> v = reader.read_float64(spec.stream, spec.column, 0, rows);
-  if (v.size() != rows * kJointCount) {
+  // Narrowed to float by HDF5 as it reads: no float64 copy to allocate and convert.
+  track.values_rad = reader.read_float64_as_float(spec.stream, spec.column, 0, rows);
+  if (track.values_rad.size() != rows * kJointCount) {
     throw FormatError(reader.file().string() + ": stream " + spec.stream + " column " +
                       spec.column + " is not " + std::to_string(kJointCount) + " wide");
   }
   track.t_ns.resize(rows);
   std::transform(t.begin(), t.end(), track.t_ns.begin(),
                  [origin_ns](std::int64_t x) { return x - origin_ns; });
-  track.values_rad.resize(v.size());
-  std::transform(v.begin(), v.end(), track.values_rad.begin(),
-                 [](double x) { return static_cast<float>(x); });
   return track;
 }
 
@@ -115,7 +120,15 @@ struct ReviewEpisode::Impl {
   EpisodeFileHeader header;
   TimeNs duration_ns = 0;
   ReviewOpenTimings timings;
-  std::array<std::optional<JointTrack>, kReviewTrackCount> tracks;
+  // Filled at open, or on first use for the FirstUse tracks (hence mutable:
+  // track() is const; one thread at a time, see the header).
+  mutable std::array<std::optional<JointTrack>, kReviewTrackCount> tracks;
+  mutable std::array<bool, kReviewTrackCount> pending{};  // FirstUse, not read yet
+  mutable std::array<std::string, kReviewTrackCount> problems;
+
+  // Reopens the file for a FirstUse track: sequentially, on the caller's
+  // thread, so this process never has the file open twice at once.
+  void load_pending(std::size_t index) const;
   std::vector<ReviewFrame> frames;
   std::vector<ReviewMarker> marks;
   std::unique_ptr<VideoReader> video;
@@ -156,8 +169,12 @@ ReviewEpisode ReviewEpisode::open(const std::filesystem::path& folder, ManifestC
     impl->duration_ns = impl->header.footer ? impl->header.footer->end_monotonic_ns - origin : 0;
     impl->duration_ns = std::max(impl->duration_ns, last_ns + 1);
     for (const TrackSpec& spec : kTracks) {
-      if (reader.has_stream(spec.stream) && reader.stream(spec.stream).rows > 0) {
-        impl->tracks[static_cast<std::size_t>(spec.which)] = read_track(reader, spec, origin);
+      if (!reader.has_stream(spec.stream) || reader.stream(spec.stream).rows == 0) continue;
+      const auto index = static_cast<std::size_t>(spec.which);
+      if (spec.load == TrackLoad::FirstUse) {
+        impl->pending[index] = true;
+      } else {
+        impl->tracks[index] = read_track(reader, spec, origin);
       }
     }
     const char* fisheye = "fisheye";
@@ -212,9 +229,26 @@ const ReviewOpenTimings& ReviewEpisode::open_timings() const {
   return impl_->timings;
 }
 
+void ReviewEpisode::Impl::load_pending(std::size_t index) const {
+  pending[index] = false;
+  const TrackSpec& spec = kTracks[index];
+  try {
+    const EpisodeReader reader = EpisodeReader::open(folder / kEpisodeFile);
+    tracks[index] = read_track(reader, spec, header.header.start_anchor.monotonic_ns);
+  } catch (const Error& e) {
+    problems[index] = std::string("stream ") + spec.stream + ": " + e.what();
+  }
+}
+
 const JointTrack* ReviewEpisode::track(ReviewTrack which) const {
-  const auto& t = impl_->tracks[static_cast<std::size_t>(which)];
+  const auto index = static_cast<std::size_t>(which);
+  if (impl_->pending[index]) impl_->load_pending(index);
+  const auto& t = impl_->tracks[index];
   return t ? &*t : nullptr;
+}
+
+const std::string& ReviewEpisode::track_problem(ReviewTrack which) const {
+  return impl_->problems[static_cast<std::size_t>(which)];
 }
 
 std::optional<JointVector> ReviewEpisode::joints_at(ReviewTrack which, TimeNs t_ns) const {

@@ -93,7 +93,13 @@ class ReviewEpisode {
   const ReviewOpenTimings& open_timings() const;
 
   // nullptr when the episode has no such stream (or it has no rows).
+  // HumanEncoders and RobotEncoders are read by open(); RobotJointState, which
+  // no view shows at open, on the first call that asks for it (it reopens the
+  // file then: tens of ms for a 5-minute episode). When that read fails the
+  // track is nullptr and track_problem() says why.
   const JointTrack* track(ReviewTrack which) const;
+  // Empty unless reading the track on first use failed.
+  const std::string& track_problem(ReviewTrack which) const;
   // Pose at time: the joint angles of the last sample at or before t_ns
   // (nullopt before the first sample or without the stream). For views that
   // follow the playhead, such as the 3D hand.

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "core/episode/episode_reader.hpp"
 #include "core/errors.hpp"
 #include "core/review/discrepancy.hpp"
 #include "core/review/review_catalog.hpp"
@@ -62,6 +63,43 @@ TEST_F(ReviewEpisodeTest, LoadsEveryJointStreamAndTheFrameTable) {
   EXPECT_EQ(ep.recorded_marks()[0].t_ns, first + 500 * kMs);
   EXPECT_EQ(ep.recorded_marks()[1].text, "mark 2");
   EXPECT_GT(ep.open_timings().total_ms, 0.0);
+}
+
+TEST_F(ReviewEpisodeTest, TracksHoldExactlyTheFileValuesNarrowedToFloat) {
+  ReviewEpisode ep = ReviewEpisode::open(folder());
+  const EpisodeReader reader = EpisodeReader::open(folder() / kEpisodeFile);
+  const TimeNs origin = reader.header().header.start_anchor.monotonic_ns;
+  const struct {
+    ReviewTrack track;
+    const char* stream;
+    const char* column;
+  } cases[] = {{ReviewTrack::HumanEncoders, "human_encoders", "angle_rad"},
+               {ReviewTrack::RobotEncoders, "robot_encoders", "angle_rad"},
+               {ReviewTrack::RobotJointState, "robot_joint_state", "position_rad"}};
+  for (const auto& c : cases) {
+    const std::size_t rows = reader.stream(c.stream).rows;
+    const std::vector<double> want = reader.read_float64(c.stream, c.column, 0, rows);
+    const std::vector<std::int64_t> t = reader.read_int64(c.stream, "t_host_ns", 0, rows);
+    const JointTrack* track = ep.track(c.track);  // the joint state: read here, on first use
+    ASSERT_NE(track, nullptr) << c.stream << ": " << ep.track_problem(c.track);
+    EXPECT_TRUE(ep.track_problem(c.track).empty());
+    ASSERT_EQ(track->values_rad.size(), want.size()) << c.stream;
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < want.size(); ++i)
+      differ += track->values_rad[i] != static_cast<float>(want[i]);
+    EXPECT_EQ(differ, 0u) << c.stream;
+    ASSERT_EQ(track->t_ns.size(), rows);
+    EXPECT_EQ(track->t_ns.front(), t.front() - origin);
+    EXPECT_EQ(track->t_ns.back(), t.back() - origin);
+    // A part of the column read on its own is the same part of the whole.
+    const std::vector<float> part = reader.read_float64_as_float(c.stream, c.column, 1000, 1003);
+    ASSERT_EQ(part.size(), 3 * kJointCount);
+    for (std::size_t i = 0; i < part.size(); ++i)
+      EXPECT_EQ(part[i], track->values_rad[1000 * kJointCount + i]) << c.stream << " " << i;
+  }
+  EXPECT_THROW(reader.read_float64_as_float("human_encoders", "seq", 0, 1), FormatError);
+  EXPECT_THROW(reader.read_float64_as_float("human_encoders", "angle_rad", 0, 2501), ConfigError);
+  EXPECT_THROW(reader.read_float64_as_float("no_stream", "angle_rad", 0, 1), FormatError);
 }
 
 TEST_F(ReviewEpisodeTest, JointsAtTimeAreTheLastSampleAtOrBefore) {
