@@ -21,6 +21,14 @@ struct CalibrateOptions {
   std::string scale = "quick";
   std::uint64_t seed = 1;
   std::size_t history_k = 0;  // 0: the scale's default
+  std::string f_layout = "joint-local";
+  std::string g_layout = "joint-local";
+  double beta = -1.0;  // < 0: the scale's default (same below)
+  double lambda = -1.0;
+  double finetune_lr = -1.0;
+  long finetune_epochs = -1;
+  std::size_t refine_rounds = 1;
+  std::vector<std::string> unseen_objects;
   bool json = false;
 };
 
@@ -29,6 +37,12 @@ CalibrationScale parse_scale(const std::string& scale) {
   if (scale == "quick") return CalibrationScale::Quick;
   if (scale == "paper") return CalibrationScale::Paper;
   throw ConfigError("--scale '" + scale + "': expected tiny, quick or paper");
+}
+
+learn::MlpLayout parse_layout(const std::string& flag, const std::string& value) {
+  if (value == "joint-local") return learn::MlpLayout::JointLocal;
+  if (value == "dense") return learn::MlpLayout::Dense;
+  throw ConfigError(flag + " '" + value + "': expected joint-local or dense");
 }
 
 void print_text(const nlohmann::json& j) {
@@ -52,6 +66,23 @@ int run_calibrate(const GlobalOptions& global, const CalibrateOptions& o) {
   CalibrationOptions options = calibration_options(parse_scale(o.scale));
   options.seed = o.seed;
   if (o.history_k > 0) options.history_length = o.history_k;
+  options.f_layout = parse_layout("--f-layout", o.f_layout);
+  options.g_layout = parse_layout("--g-layout", o.g_layout);
+  if (o.beta >= 0.0) options.finetune_beta = o.beta;
+  if (o.lambda >= 0.0) options.finetune_lambda = o.lambda;
+  if (o.finetune_lr > 0.0) options.finetune_learning_rate = o.finetune_lr;
+  if (o.finetune_epochs > 0) options.finetune_epochs = static_cast<std::size_t>(o.finetune_epochs);
+  options.refine_rounds = o.refine_rounds;
+  for (const std::string& name : o.unseen_objects) {
+    const std::optional<SimObject> object = object_from_name(name);
+    if (!object || *object == SimObject::FreeSpace) {
+      std::string known;
+      for (const SimObject c : kCalibrationObjects) known += " " + std::string(object_name(c));
+      throw ConfigError("--unseen-object '" + name + "': not a calibration object; choose from" +
+                        known);
+    }
+    options.unseen_objects.push_back(*object);
+  }
   // Signals are blocked before the watcher starts, so only it sees Ctrl-C.
   block_stop_signals();
   std::atomic<bool> cancel{false};
@@ -102,6 +133,16 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
   all->add_option("--scale", opts->scale, "tiny (test), quick (minutes) or paper (250 episodes)");
   all->add_option("--seed", opts->seed, "seed of babbling, grasps and training");
   all->add_option("--history-k", opts->history_k, "K previous encoder readings in f's input");
+  all->add_option("--f-layout", opts->f_layout, "f's network: joint-local (default) or dense");
+  all->add_option("--g-layout", opts->g_layout, "g's network: joint-local (default) or dense");
+  all->add_option("--beta", opts->beta, "Eq. 1 beta (pull toward the replayed commands)");
+  all->add_option("--lambda", opts->lambda, "Eq. 1 lambda (command smoothness)");
+  all->add_option("--finetune-lr", opts->finetune_lr, "fine-tuning learning rate");
+  all->add_option("--finetune-epochs", opts->finetune_epochs, "fine-tuning epochs");
+  all->add_option("--refine-rounds", opts->refine_rounds,
+                  "replay-and-refine rounds of M.2 (2 = one more round)");
+  all->add_option("--unseen-object", opts->unseen_objects,
+                  "leave this object out of paired training and only evaluate on it (repeatable)");
   all->add_flag("--json", opts->json, "machine-readable output");
   all->callback(
       [opts, &run] { run = [opts](const GlobalOptions& g) { return run_calibrate(g, *opts); }; });

@@ -123,7 +123,7 @@ MlpRegressor fine_tune_mapping(const MlpRegressor& f, const MlpRegressor& g,
     layers[i].bias = detail::to_vector(fm.biases[i].detach());
   }
   if (report != nullptr) *report = rep;
-  return MlpRegressor(f.normalisation(), std::move(layers));
+  return MlpRegressor(f.normalisation(), std::move(layers), f.shape());
 }
 
 }  // namespace seedumi::learn

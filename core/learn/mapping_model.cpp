@@ -29,16 +29,29 @@ std::string now_utc_iso8601() {
 }
 
 // forward() of the exported module; the same ops as detail::forward_raw.
-std::string torchscript_source(std::size_t layer_count) {
+std::string torchscript_source(std::size_t layer_count, const MlpShape& shape) {
+  const bool local = shape.layout == MlpLayout::JointLocal;
   std::ostringstream s;
   s << "def forward(self, x):\n"
     << "    h = (x - self.in_mean) / self.in_std\n";
+  if (local) {
+    // [B, F*G] -> [B, G, F+G]: each joint's own features, then its one-hot id (joint_id = eye(G)).
+    const long g = static_cast<long>(shape.groups);
+    s << "    b = h.size(0)\n"
+      << "    h = h.reshape([b, h.size(1) // " << g << ", " << g << "]).transpose(1, 2)\n"
+      << "    h = torch.cat([h, self.joint_id.expand([b, " << g << ", " << g << "])], 2)\n";
+  }
   for (std::size_t i = 0; i < layer_count; ++i) {
     s << "    h = torch.linear(h, self.w" << i << ", self.b" << i << ")\n";
     if (i + 1 < layer_count) s << "    h = torch.relu(h)\n";
   }
+  if (local) s << "    h = h.reshape([b, -1])\n";
   s << "    return h * self.out_std + self.out_mean\n";
   return s.str();
+}
+
+const char* layout_name(MlpLayout layout) {
+  return layout == MlpLayout::JointLocal ? "joint_local" : "dense";
 }
 
 json metadata_to_json(const ArtifactMetadata& m) {
@@ -58,10 +71,11 @@ json metadata_to_json(const ArtifactMetadata& m) {
            {{"input_mean", m.normalisation.input_mean},
             {"input_std", m.normalisation.input_std},
             {"output_mean", m.normalisation.output_mean},
-            {"output_std", m.normalisation.output_std}}}};
+            {"output_std", m.normalisation.output_std}}},
+          {"architecture", {{"layout", layout_name(m.shape.layout)}, {"groups", m.shape.groups}}}};
 }
 
-ArtifactMetadata metadata_from_json(const json& j) {
+ArtifactMetadata metadata_from_json(const json& j, const fs::path& file) {
   ArtifactMetadata m;
   m.version = j.at("version").get<int>();
   m.created_utc = j.at("created_utc").get<std::string>();
@@ -78,6 +92,17 @@ ArtifactMetadata metadata_from_json(const json& j) {
   m.normalisation.input_std = n.at("input_std").get<std::vector<float>>();
   m.normalisation.output_mean = n.at("output_mean").get<std::vector<float>>();
   m.normalisation.output_std = n.at("output_std").get<std::vector<float>>();
+  if (j.contains("architecture")) {  // absent in version 1: dense
+    const json& a = j.at("architecture");
+    const auto layout = a.at("layout").get<std::string>();
+    if (layout == "joint_local") {
+      m.shape.layout = MlpLayout::JointLocal;
+    } else if (layout != "dense") {
+      throw FormatError("mapping model: " + file.string() + " names an unknown network layout '" +
+                        layout + "' (this build knows dense and joint_local); re-export the model");
+    }
+    m.shape.groups = a.at("groups").get<std::size_t>();
+  }
   return m;
 }
 
@@ -110,6 +135,7 @@ void save_artifact(const MlpRegressor& model, ArtifactMetadata metadata, const f
   metadata.version = kArtifactVersion;
   if (metadata.created_utc.empty()) metadata.created_utc = now_utc_iso8601();
   metadata.normalisation = model.normalisation();
+  metadata.shape = model.shape();
 
   std::error_code ec;
   fs::create_directories(folder, ec);
@@ -126,9 +152,15 @@ void save_artifact(const MlpRegressor& model, ArtifactMetadata metadata, const f
     module.register_buffer("w" + std::to_string(i), m.weights[i]);
     module.register_buffer("b" + std::to_string(i), m.biases[i]);
   }
+  if (m.shape.layout == MlpLayout::JointLocal)
+    module.register_buffer("joint_id", torch::eye(static_cast<long>(m.shape.groups)));
   module.register_attribute("layer_count", c10::IntType::get(),
                             static_cast<int64_t>(m.weights.size()));
-  module.define(torchscript_source(m.weights.size()));
+  module.register_attribute("joint_local_groups", c10::IntType::get(),
+                            m.shape.layout == MlpLayout::JointLocal
+                                ? static_cast<int64_t>(m.shape.groups)
+                                : int64_t{0});
+  module.define(torchscript_source(m.weights.size(), m.shape));
 
   // Write to temporaries and rename, so a crash never leaves a half-written artifact.
   const fs::path model_path = folder / kModelFileName;
@@ -157,7 +189,8 @@ struct MappingModel::Impl {
   torch::jit::Module module;
   // Real-time state: everything infer() touches is allocated here, once.
   std::vector<float> in_mean, in_std, out_mean, out_std;
-  torch::Tensor input;                     // [1, n], normalised input
+  long groups = 1;                         // joint-local: joints evaluated as one batch
+  torch::Tensor input;                     // [groups, first layer inputs], normalised
   std::vector<torch::Tensor> weights_t;    // [in, out], contiguous (for addmm_)
   std::vector<torch::Tensor> biases;       // [1, out]
   std::vector<torch::Tensor> activations;  // [1, out] per layer
@@ -181,13 +214,13 @@ MappingModel MappingModel::load(const fs::path& folder, const ArtifactExpectatio
   auto impl = std::make_unique<Impl>();
   try {
     std::ifstream in(meta_path);
-    impl->metadata = metadata_from_json(json::parse(in));
+    impl->metadata = metadata_from_json(json::parse(in), meta_path);
   } catch (const json::exception& e) {
     throw FormatError("mapping model: " + meta_path.string() + " is not valid metadata (" +
                       e.what() + "); re-export the model");
   }
   const ArtifactMetadata& meta = impl->metadata;
-  if (meta.version != kArtifactVersion)
+  if (meta.version != kArtifactVersion && meta.version != 1)
     throw FormatError("mapping model: " + meta_path.string() + " has version " +
                       std::to_string(meta.version) + ", this build reads version " +
                       std::to_string(kArtifactVersion) + "; re-export the model");
@@ -205,6 +238,13 @@ MappingModel MappingModel::load(const fs::path& folder, const ArtifactExpectatio
     impl->module = torch::jit::load(model_path.string());
     impl->module.eval();
     const auto layer_count = impl->module.attr("layer_count").toInt();
+    const bool local = meta.shape.layout == MlpLayout::JointLocal;
+    if (local != (impl->module.hasattr("joint_local_groups") &&
+                  impl->module.attr("joint_local_groups").toInt() ==
+                      static_cast<int64_t>(meta.shape.groups)))
+      throw FormatError("mapping model: " + model_path.string() + " and " + meta_path.string() +
+                        " disagree on the network layout; re-export the model");
+    impl->groups = local ? static_cast<long>(meta.shape.groups) : 1;
     torch::NoGradGuard no_grad;
     auto buffer = [&](const std::string& name) {
       return impl->module.attr(name).toTensor().to(torch::kFloat32).contiguous();
@@ -213,7 +253,13 @@ MappingModel MappingModel::load(const fs::path& folder, const ArtifactExpectatio
     impl->in_std = detail::to_vector(buffer("in_std"));
     impl->out_mean = detail::to_vector(buffer("out_mean"));
     impl->out_std = detail::to_vector(buffer("out_std"));
-    long prev = static_cast<long>(impl->in_mean.size());
+    const long n_in = static_cast<long>(impl->in_mean.size());
+    if (local && (impl->groups <= 0 || n_in % impl->groups != 0))
+      throw FormatError("mapping model: " + meta_path.string() + " has " +
+                        std::to_string(n_in) + " inputs, not a multiple of its " +
+                        std::to_string(impl->groups) + " joints; re-export the model");
+    long prev = local ? n_in / impl->groups + impl->groups : n_in;
+    const long first_in = prev;
     for (int64_t i = 0; i < layer_count; ++i) {
       const torch::Tensor w = buffer("w" + std::to_string(i));
       const torch::Tensor b = buffer("b" + std::to_string(i));
@@ -222,10 +268,13 @@ MappingModel MappingModel::load(const fs::path& folder, const ArtifactExpectatio
                           " has inconsistent shapes; re-export the model");
       impl->weights_t.push_back(w.t().contiguous());
       impl->biases.push_back(b.reshape({1, b.size(0)}).clone());
-      impl->activations.push_back(torch::zeros({1, w.size(0)}));
+      impl->activations.push_back(torch::zeros({impl->groups, w.size(0)}));
       prev = w.size(0);
     }
-    impl->input = torch::zeros({1, static_cast<long>(impl->in_mean.size())});
+    impl->input = torch::zeros({impl->groups, first_in});
+    // The one-hot joint ids never change: set once, infer() fills only the features.
+    if (local)
+      impl->input.slice(1, first_in - impl->groups, first_in).copy_(torch::eye(impl->groups));
   } catch (const c10::Error& e) {
     throw FormatError("mapping model: " + model_path.string() +
                       " is not a readable SEED-UMI TorchScript model (" +
@@ -236,7 +285,8 @@ MappingModel MappingModel::load(const fs::path& folder, const ArtifactExpectatio
   if (impl->weights_t.empty() || impl->out_mean.size() != meta.joint_order.size() ||
       impl->in_std.size() != impl->in_mean.size() ||
       impl->out_std.size() != impl->out_mean.size() ||
-      static_cast<long>(impl->out_mean.size()) != impl->activations.back().size(1) ||
+      static_cast<long>(impl->out_mean.size()) !=
+          impl->activations.back().size(1) * impl->groups ||
       width != impl->in_mean.size())
     throw FormatError("mapping model: " + model_path.string() + " does not match " +
                       meta_path.string() + " (input or output sizes differ); re-export the model");
@@ -251,7 +301,15 @@ InferStatus MappingModel::infer(const float* x, float* y) noexcept {
   try {
     torch::NoGradGuard no_grad;
     float* in = s.input.data_ptr<float>();
-    for (std::size_t i = 0; i < n; ++i) in[i] = (x[i] - s.in_mean[i]) / s.in_std[i];
+    if (s.groups == 1) {
+      for (std::size_t i = 0; i < n; ++i) in[i] = (x[i] - s.in_mean[i]) / s.in_std[i];
+    } else {
+      // Feature-major input (feature f of joint j at f*G + j) -> row j, column f.
+      const auto g = static_cast<std::size_t>(s.groups);
+      const std::size_t row_width = static_cast<std::size_t>(s.input.size(1));
+      for (std::size_t i = 0; i < n; ++i)
+        in[(i % g) * row_width + i / g] = (x[i] - s.in_mean[i]) / s.in_std[i];
+    }
     const torch::Tensor* prev = &s.input;
     const std::size_t last = s.weights_t.size() - 1;
     for (std::size_t i = 0; i <= last; ++i) {

@@ -10,7 +10,8 @@
 
 namespace seedumi::learn {
 
-inline constexpr int kArtifactVersion = 1;
+// 2: adds the network layout (dense or joint-local); version 1 artifacts load as dense.
+inline constexpr int kArtifactVersion = 2;
 inline constexpr const char* kModelFileName = "model.pt";
 inline constexpr const char* kMetadataFileName = "metadata.json";
 
@@ -29,6 +30,7 @@ struct ArtifactMetadata {
   int version = kArtifactVersion;
   std::string created_utc;      // ISO 8601; filled by save_artifact when empty
   Normalisation normalisation;  // filled by save_artifact from the model
+  MlpShape shape;               // filled by save_artifact from the model
 };
 
 // The standard M.1 layout: current encoders, K previous readings, velocities, direction bits.

@@ -59,17 +59,27 @@ torch::Tensor gather_normalised(const Matrix& m, const std::vector<std::size_t>&
   return t;
 }
 
-double evaluate(const std::vector<torch::Tensor>& w, const std::vector<torch::Tensor>& b,
-                const torch::Tensor& x, const torch::Tensor& y) {
+double evaluate(const MlpShape& shape, const std::vector<torch::Tensor>& w,
+                const std::vector<torch::Tensor>& b, const torch::Tensor& x,
+                const torch::Tensor& y) {
   torch::NoGradGuard no_grad;
-  return torch::mse_loss(detail::forward_normalised(w, b, x), y).item<double>();
+  return torch::mse_loss(detail::forward_normalised(shape, w, b, x), y).item<double>();
+}
+
+std::size_t local_groups(const MlpShape& shape) {
+  return shape.layout == MlpLayout::JointLocal ? shape.groups : 1;
 }
 
 }  // namespace
 
-MlpRegressor::MlpRegressor(Normalisation normalisation, std::vector<DenseLayer> layers)
-    : normalisation_(std::move(normalisation)), layers_(std::move(layers)) {
+MlpRegressor::MlpRegressor(Normalisation normalisation, std::vector<DenseLayer> layers,
+                           MlpShape shape)
+    : normalisation_(std::move(normalisation)), layers_(std::move(layers)), shape_(shape) {
   if (layers_.empty()) throw ConfigError("MlpRegressor: at least one layer is required");
+  if (shape_.layout == MlpLayout::JointLocal &&
+      (shape_.groups == 0 || layers_.front().in <= shape_.groups))
+    throw ConfigError("MlpRegressor: a joint-local first layer takes its features plus " +
+                      std::to_string(shape_.groups) + " one-hot inputs");
   for (std::size_t i = 0; i < layers_.size(); ++i) {
     const DenseLayer& l = layers_[i];
     if (l.weight.size() != l.in * l.out || l.bias.size() != l.out ||
@@ -84,10 +94,11 @@ MlpRegressor::MlpRegressor(Normalisation normalisation, std::vector<DenseLayer> 
 }
 
 std::size_t MlpRegressor::input_size() const {
+  if (shape_.layout == MlpLayout::JointLocal) return (layers_.front().in - shape_.groups) * shape_.groups;
   return layers_.front().in;
 }
 std::size_t MlpRegressor::output_size() const {
-  return layers_.back().out;
+  return layers_.back().out * local_groups(shape_);
 }
 
 Matrix MlpRegressor::predict(const Matrix& x) const {
@@ -127,6 +138,11 @@ MlpRegressor MlpRegressor::train(const Matrix& x, const Matrix& y, const MlpConf
         "validation_fraction in (0, 1)");
   for (const std::size_t h : config.hidden_sizes)
     if (h == 0) throw ConfigError("MLP training: hidden layer sizes must be > 0");
+  const std::size_t groups = local_groups(config.shape);
+  if (groups == 0 || x.cols % groups != 0 || y.cols % groups != 0)
+    throw ConfigError("MLP training: a joint-local net over " + std::to_string(groups) +
+                      " joints needs input (" + std::to_string(x.cols) + ") and target (" +
+                      std::to_string(y.cols) + ") widths divisible by the joint count");
   const auto val_rows = static_cast<std::size_t>(
       std::llround(config.validation_fraction * static_cast<double>(x.rows)));
   if (val_rows == 0 || val_rows >= x.rows)
@@ -154,9 +170,10 @@ MlpRegressor MlpRegressor::train(const Matrix& x, const Matrix& y, const MlpConf
   const torch::Tensor y_val = gather_normalised(y, val_idx, norm.output_mean, norm.output_std);
 
   // torch.nn.Linear's default init: U(-1/sqrt(in), 1/sqrt(in)) for weights and biases.
-  std::vector<std::size_t> sizes{x.cols};
+  const bool local = config.shape.layout == MlpLayout::JointLocal;
+  std::vector<std::size_t> sizes{local ? x.cols / groups + groups : x.cols};
   sizes.insert(sizes.end(), config.hidden_sizes.begin(), config.hidden_sizes.end());
-  sizes.push_back(y.cols);
+  sizes.push_back(y.cols / groups);
   std::vector<torch::Tensor> weights, biases;
   std::vector<torch::Tensor> params;
   for (std::size_t i = 0; i + 1 < sizes.size(); ++i) {
@@ -183,7 +200,7 @@ MlpRegressor MlpRegressor::train(const Matrix& x, const Matrix& y, const MlpConf
     for (const auto& b : biases) best_b.push_back(b.detach().clone());
   };
   snapshot();
-  rep.best_val_loss = evaluate(weights, biases, x_val, y_val);
+  rep.best_val_loss = evaluate(config.shape, weights, biases, x_val, y_val);
   std::size_t epochs_without_progress = 0;
   const long n_train = static_cast<long>(train_idx.size());
   const long batch = static_cast<long>(config.batch_size);
@@ -203,7 +220,7 @@ MlpRegressor MlpRegressor::train(const Matrix& x, const Matrix& y, const MlpConf
       const torch::Tensor yb = y_train.index_select(0, idx);
       optimizer.zero_grad();
       const torch::Tensor loss =
-          torch::mse_loss(detail::forward_normalised(weights, biases, xb), yb);
+          torch::mse_loss(detail::forward_normalised(config.shape, weights, biases, xb), yb);
       loss.backward();
       optimizer.step();
       loss_sum += loss.item<double>() * static_cast<double>(idx.size(0));
@@ -213,7 +230,7 @@ MlpRegressor MlpRegressor::train(const Matrix& x, const Matrix& y, const MlpConf
     TrainProgress p;
     p.epoch = epoch;
     p.train_loss = loss_sum / static_cast<double>(seen);
-    p.val_loss = evaluate(weights, biases, x_val, y_val);
+    p.val_loss = evaluate(config.shape, weights, biases, x_val, y_val);
     rep.history.push_back(p);
     rep.epochs_run = epoch;
     if (progress) progress(p);
@@ -239,7 +256,7 @@ MlpRegressor MlpRegressor::train(const Matrix& x, const Matrix& y, const MlpConf
     layers.push_back(std::move(l));
   }
   if (report != nullptr) *report = rep;
-  return MlpRegressor(std::move(norm), std::move(layers));
+  return MlpRegressor(std::move(norm), std::move(layers), config.shape);
 }
 
 }  // namespace seedumi::learn

@@ -35,7 +35,23 @@ struct Normalisation {
   std::vector<float> output_std;
 };
 
+// How the network reads its input.
+//  Dense: one MLP over the whole input vector, all outputs at once.
+//  JointLocal: the input is feature-major, [feature 0 of joints 0..G-1 | feature 1 of ... ]
+//    (the history layout of core/mapping/history.hpp), and one MLP shared by all G joints maps
+//    joint j's own F features plus a one-hot joint id to joint j's outputs. Each exoskeleton
+//    encoder measures one joint, so this is the physical structure; a dense net instead learns
+//    cross-joint cues from babbling (which sweeps one joint at a time) that do not hold in whole-
+//    hand grasps, and replays them with ~10x the error of a per-joint polynomial.
+enum class MlpLayout : std::uint8_t { Dense, JointLocal };
+
+struct MlpShape {
+  MlpLayout layout = MlpLayout::Dense;
+  std::size_t groups = 1;  // JointLocal: joints sharing the net (input and output divisible by it)
+};
+
 struct MlpConfig {
+  MlpShape shape;
   std::vector<std::size_t> hidden_sizes{256, 256};
   double learning_rate = 1e-3;
   std::size_t batch_size = 256;
@@ -77,7 +93,9 @@ struct DenseLayer {
 // A trained MLP: ReLU hidden layers, linear output, normalisation folded around it.
 class MlpRegressor {
  public:
-  MlpRegressor(Normalisation normalisation, std::vector<DenseLayer> layers);
+  // For JointLocal the first layer takes F + groups inputs (own features + one-hot id) and the
+  // last one gives outputs/groups values per joint.
+  MlpRegressor(Normalisation normalisation, std::vector<DenseLayer> layers, MlpShape shape = {});
 
   // Throws ConfigError on shape mismatches, non-finite data or too few rows for the split.
   // `cancel` (optional) is polled between batches; a cancelled run keeps its best weights.
@@ -93,10 +111,12 @@ class MlpRegressor {
 
   const Normalisation& normalisation() const { return normalisation_; }
   const std::vector<DenseLayer>& layers() const { return layers_; }
+  const MlpShape& shape() const { return shape_; }
 
  private:
   Normalisation normalisation_;
   std::vector<DenseLayer> layers_;
+  MlpShape shape_;
 };
 
 }  // namespace seedumi::learn

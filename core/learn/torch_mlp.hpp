@@ -12,6 +12,7 @@
 namespace seedumi::learn::detail {
 
 struct TorchMlp {
+  MlpShape shape;
   torch::Tensor in_mean, in_std, out_mean, out_std;  // 1-D
   std::vector<torch::Tensor> weights;                // [out, in]
   std::vector<torch::Tensor> biases;                 // [out]
@@ -39,24 +40,37 @@ inline std::vector<float> to_vector(const torch::Tensor& t) {
   return std::vector<float>(p, p + c.numel());
 }
 
+// [B, F*G] feature-major -> [B, G, F+G]: each joint's own features, then its one-hot id.
+inline torch::Tensor joint_local_input(const torch::Tensor& h, long groups) {
+  const long batch = h.size(0);
+  const torch::Tensor own = h.reshape({batch, h.size(1) / groups, groups}).transpose(1, 2);
+  const torch::Tensor id = torch::eye(groups, h.options()).expand({batch, groups, groups});
+  return torch::cat({own, id}, 2);
+}
+
 // Hidden layers are ReLU, the last one linear; operates in normalised units.
-inline torch::Tensor forward_normalised(const std::vector<torch::Tensor>& weights,
+inline torch::Tensor forward_normalised(const MlpShape& shape,
+                                        const std::vector<torch::Tensor>& weights,
                                         const std::vector<torch::Tensor>& biases, torch::Tensor h) {
+  const long batch = h.size(0);
+  const bool local = shape.layout == MlpLayout::JointLocal;
+  if (local) h = joint_local_input(h, static_cast<long>(shape.groups));
   for (std::size_t i = 0; i < weights.size(); ++i) {
     h = torch::linear(h, weights[i], biases[i]);
     if (i + 1 < weights.size()) h = torch::relu(h);
   }
-  return h;
+  return local ? h.reshape({batch, -1}) : h;  // [B, G, o] -> [B, G*o], joint-major
 }
 
 // Raw units in, raw units out: exactly the ops of the exported TorchScript forward().
 inline torch::Tensor forward_raw(const TorchMlp& m, const torch::Tensor& x) {
   const torch::Tensor h = (x - m.in_mean) / m.in_std;
-  return forward_normalised(m.weights, m.biases, h) * m.out_std + m.out_mean;
+  return forward_normalised(m.shape, m.weights, m.biases, h) * m.out_std + m.out_mean;
 }
 
 inline TorchMlp to_torch(const MlpRegressor& model) {
   TorchMlp m;
+  m.shape = model.shape();
   const Normalisation& n = model.normalisation();
   m.in_mean = to_tensor(n.input_mean);
   m.in_std = to_tensor(n.input_std);

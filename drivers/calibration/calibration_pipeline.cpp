@@ -1,7 +1,9 @@
 #include "drivers/calibration/calibration_pipeline.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 
 #include "core/errors.hpp"
 #include "core/learn/mapping_finetune.hpp"
@@ -133,19 +135,95 @@ TrackingMetrics metrics_of(const std::vector<const Replay*>& replays) {
   return tracking_metrics(h, r, c);
 }
 
+bool is_unseen(const CalibrationOptions& o, SimObject object) {
+  return std::find(o.unseen_objects.begin(), o.unseen_objects.end(), object) !=
+         o.unseen_objects.end();
+}
+
+// g_φ rows of one paired replay: [q_r | h_h] -> e_r.
+void append_forward_rows(const Replay& r, Matrix& gx, Matrix& gy) {
+  const Matrix ctx = context_of(r.features);
+  std::vector<float> g_in;
+  for (std::size_t i = 0; i < r.human_rad.size(); ++i) {
+    g_in.clear();
+    for (std::size_t j = 0; j < kJointCount; ++j)
+      g_in.push_back(static_cast<float>(r.command_rad[i][j]));
+    g_in.insert(g_in.end(), ctx.row(i), ctx.row(i) + ctx.cols);
+    append_row(gx, g_in.data(), g_in.size());
+    append_joints(gy, r.robot_rad[i]);
+  }
+}
+
+// D_map for Eq. 1 from paired[first..]: (e_h ⊕ h_h, h_h, e_h, q_r) per row.
+learn::FineTuneData finetune_data(const std::vector<Replay>& paired, std::size_t first) {
+  learn::FineTuneData ft;
+  for (std::size_t e = first; e < paired.size(); ++e) {
+    const Replay& r = paired[e];
+    const Matrix ctx = context_of(r.features);
+    for (std::size_t i = 0; i < r.human_rad.size(); ++i) {
+      append_row(ft.x_human, r.features.row(i), r.features.cols);
+      append_row(ft.g_context, ctx.row(i), ctx.cols);
+      append_joints(ft.e_human, r.human_rad[i]);
+      append_joints(ft.q_replay, r.command_rad[i]);
+      ft.episode.push_back(static_cast<std::uint32_t>(e));
+    }
+  }
+  return ft;
+}
+
+using CommandsOf =
+    std::function<std::vector<JointVector>(const Demo& demo, const Matrix& features)>;
+
+// Replays every held-out demonstration through one mapping and scores the robot's encoders
+// against the human's, overall and per object.
+MappingEvaluation evaluate_mapping(const std::string& name, SimRobot& robot,
+                                   const std::vector<Demo>& heldout, const CommandsOf& commands_of,
+                                   const CalibrationOptions& o,
+                                   const std::function<void(const std::string&, const std::string&)>& say) {
+  std::vector<Replay> replays;
+  for (std::size_t i = 0; i < heldout.size(); ++i) {
+    const Demo& d = heldout[i];
+    Replay r;
+    r.object = d.object;
+    r.human_rad = d.human_rad;
+    const Matrix feat = features_of(d.human_rad, o.history_length);
+    replay_commands(robot, r, commands_of(d, feat), d.human_contact);
+    replays.push_back(std::move(r));
+    say("evaluate", name + " " + std::string(object_name(d.object)) + " (" + std::to_string(i + 1) +
+                        "/" + std::to_string(heldout.size()) + ")");
+  }
+  MappingEvaluation ev;
+  ev.name = name;
+  std::vector<const Replay*> all;
+  for (const auto& r : replays) all.push_back(&r);
+  ev.overall = metrics_of(all);
+  for (const SimObject object : kCalibrationObjects) {
+    std::vector<const Replay*> mine;
+    for (const auto& r : replays)
+      if (r.object == object) mine.push_back(&r);
+    if (!mine.empty()) ev.per_object.emplace(std::string(object_name(object)), metrics_of(mine));
+  }
+  return ev;
+}
+
 void validate(const CalibrationOptions& o) {
   if (!(o.babbling_s > 0.5) || !std::isfinite(o.babbling_s))
     throw ConfigError("calibration: babbling_s must be > 0.5 s");
   if (o.train_grasps_per_object == 0 || o.heldout_grasps_per_object == 0)
     throw ConfigError("calibration: at least one training and one held-out grasp per object");
   if (o.babbling_stride == 0) throw ConfigError("calibration: babbling_stride must be >= 1");
+  if (o.refine_rounds == 0) throw ConfigError("calibration: refine_rounds must be >= 1");
+  if (o.unseen_objects.size() >= kCalibrationObjects.size())
+    throw ConfigError("calibration: at least one object must be left for paired training");
   if (o.heldout_seed_offset < o.train_grasps_per_object * kCalibrationObjects.size())
     throw ConfigError("calibration: heldout_seed_offset overlaps the training seeds");
 }
 
-learn::MlpConfig mlp_config(const std::vector<std::size_t>& hidden, std::size_t epochs,
-                            std::uint64_t seed) {
+learn::MlpConfig mlp_config(learn::MlpLayout layout, const std::vector<std::size_t>& hidden,
+                            std::size_t epochs, std::uint64_t seed) {
   learn::MlpConfig c;
+  c.shape.layout = layout;
+  c.shape.groups = layout == learn::MlpLayout::JointLocal ? kJointCount : 1;
   c.hidden_sizes = hidden;
   c.max_epochs = epochs;
   c.patience_epochs = 5;
@@ -233,7 +311,7 @@ CalibrationReport run_calibration(const CalibrationOptions& o, const Calibration
     say("fit_f0", std::to_string(fx.rows) + " rows x " + std::to_string(fx.cols) + " features");
     learn::TrainReport f_report;
     const MlpRegressor f0 = MlpRegressor::train(
-        fx, fy, mlp_config(o.f_hidden, o.f_epochs, o.seed),
+        fx, fy, mlp_config(o.f_layout, o.f_hidden, o.f_epochs, o.seed),
         [&](const learn::TrainProgress& p) {
           say("fit_f0", "epoch " + std::to_string(p.epoch) + " val " + std::to_string(p.val_loss));
         },
@@ -244,107 +322,110 @@ CalibrationReport run_calibration(const CalibrationOptions& o, const Calibration
     popt.degree = o.polynomial_degree;
     const PolynomialBaseline poly = PolynomialBaseline::fit(b_enc, b_cmd, popt);
 
-    // Human demonstrations, then their paired replay through f_θ0.
-    std::vector<Replay> train;
+    // Human demonstrations (the unseen objects are left out of M.2 and only evaluated).
+    std::vector<Demo> demos;
     std::uint64_t next_seed = o.seed;
     for (const SimObject object : kCalibrationObjects) {
       report.objects.emplace_back(object_name(object));
+      if (is_unseen(o, object)) continue;
       for (std::size_t g = 0; g < o.train_grasps_per_object; ++g) {
         check_cancel(cancel);
         const std::uint64_t seed = next_seed++;
         report.train_seeds.push_back(seed);
-        Demo d = demonstrate(human, object, seed);
-        Replay r;
-        r.object = object;
-        r.human_rad = d.human_rad;
-        r.features = features_of(d.human_rad, o.history_length);
-        replay_commands(robot, r, predict_mlp(f0, r.features), d.human_contact);
-        say("paired_replay", std::string(object_name(object)) + " seed " + std::to_string(seed));
-        train.push_back(std::move(r));
+        demos.push_back(demonstrate(human, object, seed));
       }
     }
-
-    // M.2: g_φ on paired data (+ babbling), then Eq. 1.
-    Matrix gx = gx_babble;
-    Matrix gy = gy_babble;
-    learn::FineTuneData ft;
-    for (std::size_t e = 0; e < train.size(); ++e) {
-      const Replay& r = train[e];
-      const Matrix ctx = context_of(r.features);
-      for (std::size_t i = 0; i < r.human_rad.size(); ++i) {
-        std::vector<float> g_in;
-        for (std::size_t j = 0; j < kJointCount; ++j)
-          g_in.push_back(static_cast<float>(r.command_rad[i][j]));
-        g_in.insert(g_in.end(), ctx.row(i), ctx.row(i) + ctx.cols);
-        append_row(gx, g_in.data(), g_in.size());
-        append_joints(gy, r.robot_rad[i]);
-        append_row(ft.x_human, r.features.row(i), r.features.cols);
-        append_row(ft.g_context, ctx.row(i), ctx.cols);
-        append_joints(ft.e_human, r.human_rad[i]);
-        append_joints(ft.q_replay, r.command_rad[i]);
-        ft.episode.push_back(static_cast<std::uint32_t>(e));
-      }
-    }
-    report.paired_rows = ft.episode.size();
-    say("fit_g", std::to_string(gx.rows) + " rows");
-    learn::TrainReport g_report;
-    const MlpRegressor g = MlpRegressor::train(
-        gx, gy, mlp_config(o.g_hidden, o.g_epochs, o.seed + 1),
-        [&](const learn::TrainProgress& p) {
-          say("fit_g", "epoch " + std::to_string(p.epoch) + " val " + std::to_string(p.val_loss));
-        },
-        cancel, &g_report);
-    check_cancel(cancel);
-    report.g_val_loss = g_report.best_val_loss;
-    learn::FineTuneConfig fcfg;
-    fcfg.epochs = o.finetune_epochs;
-    fcfg.seed = o.seed;
-    learn::FineTuneReport ft_report;
-    const MlpRegressor f_plus = learn::fine_tune_mapping(
-        f0, g, ft, fcfg,
-        [&](const learn::FineTuneProgress& p) {
-          say("finetune", "epoch " + std::to_string(p.epoch) + " total " + std::to_string(p.total));
-        },
-        cancel, &ft_report);
-    check_cancel(cancel);
-
-    // Evaluation on held-out grasps: each mapping replayed on the robot.
-    const std::array<std::string, 3> names{"p_minus", "p_plus", "polynomial"};
-    std::array<std::vector<Replay>, 3> eval;
+    std::vector<Demo> heldout;
     next_seed = o.seed + o.heldout_seed_offset;
-    for (const SimObject object : kCalibrationObjects) {
-      for (std::size_t g2 = 0; g2 < o.heldout_grasps_per_object; ++g2) {
-        check_cancel(cancel);
+    for (const SimObject object : kCalibrationObjects)
+      for (std::size_t g = 0; g < o.heldout_grasps_per_object; ++g) {
         const std::uint64_t seed = next_seed++;
         report.heldout_seeds.push_back(seed);
-        const Demo d = demonstrate(human, object, seed);
-        const Matrix feat = features_of(d.human_rad, o.history_length);
-        const std::array<std::vector<JointVector>, 3> commands{
-            predict_mlp(f0, feat), predict_mlp(f_plus, feat), predict_poly(poly, d.human_rad)};
-        for (std::size_t m = 0; m < 3; ++m) {
-          Replay r;
-          r.object = object;
-          r.human_rad = d.human_rad;
-          replay_commands(robot, r, commands[m], d.human_contact);
-          eval[m].push_back(std::move(r));
-        }
-        say("evaluate", std::string(object_name(object)) + " seed " + std::to_string(seed));
+        heldout.push_back(demonstrate(human, object, seed));
       }
-    }
-    for (std::size_t m = 0; m < 3; ++m) {
-      MappingEvaluation ev;
-      ev.name = names[m];
-      std::vector<const Replay*> all;
-      for (const auto& r : eval[m]) all.push_back(&r);
-      ev.overall = metrics_of(all);
-      for (const SimObject object : kCalibrationObjects) {
-        std::vector<const Replay*> mine;
-        for (const auto& r : eval[m])
-          if (r.object == object) mine.push_back(&r);
-        ev.per_object.emplace(std::string(object_name(object)), metrics_of(mine));
+
+    // M.2, round by round: paired replay of the same demonstrations through the current mapping,
+    // g_φ refitted on every replay so far (+ babbling), then Eq. 1 from the current mapping.
+    MlpRegressor f_current = f0;
+    std::vector<Replay> paired;
+    learn::FineTuneConfig fcfg;
+    fcfg.epochs = o.finetune_epochs;
+    fcfg.beta = o.finetune_beta;
+    fcfg.lambda = o.finetune_lambda;
+    fcfg.learning_rate = o.finetune_learning_rate;
+    fcfg.seed = o.seed;
+    for (std::size_t round = 1; round <= o.refine_rounds; ++round) {
+      const std::string tag = "round " + std::to_string(round) + ": ";
+      std::vector<Replay> latest;
+      for (std::size_t d = 0; d < demos.size(); ++d) {
+        check_cancel(cancel);
+        Replay r;
+        r.object = demos[d].object;
+        r.human_rad = demos[d].human_rad;
+        r.features = features_of(r.human_rad, o.history_length);
+        replay_commands(robot, r, predict_mlp(f_current, r.features), demos[d].human_contact);
+        say("paired_replay", tag + std::string(object_name(r.object)) + " seed " +
+                                 std::to_string(report.train_seeds[d]) + " (" +
+                                 std::to_string(d + 1) + "/" + std::to_string(demos.size()) + ")");
+        latest.push_back(std::move(r));
       }
-      report.mappings.push_back(std::move(ev));
+      Matrix gx = gx_babble;
+      Matrix gy = gy_babble;
+      paired.insert(paired.end(), std::make_move_iterator(latest.begin()),
+                    std::make_move_iterator(latest.end()));
+      for (const Replay& r : paired) append_forward_rows(r, gx, gy);
+      // Eq. 1's replay term pulls toward the latest round's commands only.
+      const learn::FineTuneData ft = finetune_data(paired, paired.size() - demos.size());
+      if (round == 1) report.paired_rows = ft.episode.size();
+      say("fit_g", tag + std::to_string(gx.rows) + " rows");
+      learn::TrainReport g_report;
+      const MlpRegressor g = MlpRegressor::train(
+          gx, gy, mlp_config(o.g_layout, o.g_hidden, o.g_epochs, o.seed + round),
+          [&](const learn::TrainProgress& p) {
+            say("fit_g", tag + "epoch " + std::to_string(p.epoch) + " val " +
+                             std::to_string(p.val_loss));
+          },
+          cancel, &g_report);
+      check_cancel(cancel);
+      report.g_val_loss = g_report.best_val_loss;
+      learn::FineTuneReport ft_report;
+      f_current = learn::fine_tune_mapping(
+          f_current, g, ft, fcfg,
+          [&](const learn::FineTuneProgress& p) {
+            say("finetune", tag + "epoch " + std::to_string(p.epoch) + " total " +
+                                std::to_string(p.total));
+          },
+          cancel, &ft_report);
+      check_cancel(cancel);
+      RoundReport rr;
+      rr.round = round;
+      rr.g_val_loss = g_report.best_val_loss;
+      for (const auto& h : ft_report.history) rr.finetune_loss.push_back(h.total);
+      if (round < o.refine_rounds) {  // every round but the last is judged here; the last below
+        rr.p_plus = evaluate_mapping("p_plus_round" + std::to_string(round), robot, heldout,
+                                     [&](const Demo& d, const Matrix& feat) {
+                                       (void)d;
+                                       return predict_mlp(f_current, feat);
+                                     },
+                                     o, say);
+      }
+      report.rounds.push_back(std::move(rr));
     }
+
+    // Evaluation on held-out grasps: each mapping replayed on the robot.
+    report.mappings.push_back(evaluate_mapping(
+        "p_minus", robot, heldout,
+        [&](const Demo&, const Matrix& feat) { return predict_mlp(f0, feat); }, o, say));
+    report.mappings.push_back(evaluate_mapping(
+        "p_plus", robot, heldout,
+        [&](const Demo&, const Matrix& feat) { return predict_mlp(f_current, feat); }, o, say));
+    report.mappings.push_back(evaluate_mapping(
+        "polynomial", robot, heldout,
+        [&](const Demo& d, const Matrix&) { return predict_poly(poly, d.human_rad); }, o, say));
+    if (!report.rounds.empty()) report.rounds.back().p_plus = report.mappings[1];
+    report.f0_model = f0;
+    report.f_plus_model = f_current;
+    report.polynomial_model = poly;
   } catch (const Cancelled&) {
     report.cancelled = true;
   }
@@ -387,6 +468,18 @@ nlohmann::json to_json(const CalibrationReport& r) {
     maps[m.name] = std::move(e);
   }
   j["mappings"] = std::move(maps);
+  nlohmann::json rounds = nlohmann::json::array();
+  for (const auto& rr : r.rounds) {
+    nlohmann::json e{{"round", rr.round},
+                     {"g_val_loss", rr.g_val_loss},
+                     {"finetune_loss", rr.finetune_loss}};
+    if (rr.p_plus) e["p_plus"] = summary(rr.p_plus->overall);
+    rounds.push_back(std::move(e));
+  }
+  j["rounds"] = std::move(rounds);
+  nlohmann::json unseen = nlohmann::json::array();
+  for (const SimObject object : r.options.unseen_objects) unseen.push_back(object_name(object));
+  j["unseen_objects"] = std::move(unseen);
   return j;
 }
 

@@ -8,11 +8,14 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "core/learn/mlp_regressor.hpp"
 #include "core/mapping/metrics.hpp"
+#include "core/mapping/polynomial_baseline.hpp"
 #include "drivers/sim/sim_objects.hpp"
 
 namespace seedumi {
@@ -24,15 +27,26 @@ struct CalibrationOptions {
   std::size_t train_grasps_per_object = 3;    // paired episodes per object for M.2
   std::size_t heldout_grasps_per_object = 2;  // evaluation episodes per object (other seeds)
   std::size_t history_length = 4;             // K
+  // f: one net per joint (shared weights) by default; see learn::MlpLayout for why.
+  learn::MlpLayout f_layout = learn::MlpLayout::JointLocal;
+  learn::MlpLayout g_layout = learn::MlpLayout::JointLocal;
   std::vector<std::size_t> f_hidden{64, 64};
   std::vector<std::size_t> g_hidden{64, 64};
   std::size_t f_epochs = 30;
   std::size_t g_epochs = 30;
   std::size_t finetune_epochs = 10;
+  double finetune_beta = 0.1;     // Eq. 1 β: pull toward the replayed commands
+  double finetune_lambda = 0.01;  // Eq. 1 λ: temporal smoothness of the command
+  double finetune_learning_rate = 1e-4;
   std::size_t babbling_stride = 10;  // keep one babbling row in N for training (1 kHz is redundant)
   int polynomial_degree = 3;
   std::uint64_t seed = 1;
   std::uint64_t heldout_seed_offset = 100000;  // held-out grasp seeds start here
+  // M.2 replay-and-refine rounds: each replays the demonstrations through the current mapping,
+  // refits g on all replays so far and fine-tunes again (paper §4: "one more round on request").
+  std::size_t refine_rounds = 1;
+  // Objects left out of paired training and only evaluated: how P+ does on a new object.
+  std::vector<SimObject> unseen_objects;
 };
 CalibrationOptions calibration_options(CalibrationScale scale);
 
@@ -40,6 +54,13 @@ struct MappingEvaluation {
   std::string name;  // "p_minus", "p_plus", "polynomial"
   TrackingMetrics overall;
   std::map<std::string, TrackingMetrics> per_object;  // object_name -> metrics
+};
+
+struct RoundReport {
+  std::size_t round = 0;  // 1-based
+  double g_val_loss = 0.0;
+  std::vector<double> finetune_loss;         // Eq. 1 total per epoch
+  std::optional<MappingEvaluation> p_plus;  // the mapping after this round, held-out grasps
 };
 
 struct CalibrationReport {
@@ -52,6 +73,11 @@ struct CalibrationReport {
   double f0_val_loss = 0.0;  // normalised units
   double g_val_loss = 0.0;
   std::vector<MappingEvaluation> mappings;  // p_minus, p_plus, polynomial
+  std::vector<RoundReport> rounds;
+  // The fitted mappings (absent when cancelled before they existed).
+  std::optional<learn::MlpRegressor> f0_model;
+  std::optional<learn::MlpRegressor> f_plus_model;
+  std::optional<PolynomialBaseline> polynomial_model;
   bool cancelled = false;
   double wall_s = 0.0;
 };

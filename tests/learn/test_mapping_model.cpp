@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <random>
 
 #include "core/errors.hpp"
 #include "core/learn/mapping_model.hpp"
@@ -179,6 +180,132 @@ TEST(MappingModel, PythonLoadsTheTorchScriptModule) {
   std::ifstream out(dir / "y.txt");
   // Same inputs and graph; libtorch builds may differ in the last bits only.
   for (const float e : expected.data) {
+    double v = 0.0;
+    ASSERT_TRUE(out >> v);
+    EXPECT_NEAR(v, e, 1e-4);
+  }
+}
+
+namespace {
+
+// Feature-major input for G = 3 joints with F = 2 features each: column f*3 + j; joint j's
+// target depends on its own two features only, differently per joint.
+void make_joint_local(std::size_t rows, unsigned seed, Matrix& x, Matrix& y) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  x = Matrix(rows, 6);
+  y = Matrix(rows, 3);
+  for (std::size_t r = 0; r < rows; ++r) {
+    for (std::size_t c = 0; c < 6; ++c) x.at(r, c) = u(rng);
+    for (std::size_t j = 0; j < 3; ++j) {
+      const float a = x.at(r, j);
+      const float b = x.at(r, 3 + j);
+      y.at(r, j) = static_cast<float>(j + 1) * std::sin(a) + (j == 1 ? b * b : -0.5f * b);
+    }
+  }
+}
+
+MlpRegressor joint_local_model() {
+  Matrix x, y;
+  make_joint_local(3000, 21, x, y);
+  MlpConfig c = testdata::small_config();
+  c.shape = {MlpLayout::JointLocal, 3};
+  c.max_epochs = 40;
+  return MlpRegressor::train(x, y, c);
+}
+
+}  // namespace
+
+TEST(MappingModel, JointLocalNetLearnsPerJointFunctionsAndRoundTrips) {
+  const MlpRegressor model = joint_local_model();
+  EXPECT_EQ(model.input_size(), 6u);
+  EXPECT_EQ(model.output_size(), 3u);
+  EXPECT_EQ(model.layers().front().in, 2u + 3u);  // own features + one-hot joint id
+  Matrix x, y;
+  make_joint_local(400, 22, x, y);
+  EXPECT_LT(model.mse(x, y), 0.02 * testdata::mean_column_variance(y));
+
+  const fs::path dir = fresh_dir("joint_local");
+  ArtifactMetadata meta = metadata();
+  meta.input_layout = {{"encoders", 3}, {"encoder_history", 3}};
+  save_artifact(model, meta, dir);
+  MappingModel loaded = MappingModel::load(dir, expectation());
+  EXPECT_EQ(loaded.metadata().shape.layout, MlpLayout::JointLocal);
+  EXPECT_EQ(loaded.metadata().shape.groups, 3u);
+  const Matrix expected = model.predict(x);
+  EXPECT_EQ(loaded.predict(x).data, expected.data);
+  std::vector<float> out(3);
+  for (std::size_t r = 0; r < 50; ++r) {
+    ASSERT_EQ(loaded.infer(x.row(r), out.data()), InferStatus::Ok);
+    for (std::size_t c = 0; c < 3; ++c) EXPECT_NEAR(out[c], expected.at(r, c), 1e-5);
+  }
+
+  // Joint-local means joint-local: moving joint 2's features leaves joints 0 and 1 alone.
+  Matrix moved = x;
+  for (std::size_t r = 0; r < moved.rows; ++r) {
+    moved.at(r, 2) += 0.5f;
+    moved.at(r, 5) -= 0.5f;
+  }
+  const Matrix p = model.predict(moved);
+  for (std::size_t r = 0; r < p.rows; ++r) {
+    EXPECT_EQ(p.at(r, 0), expected.at(r, 0));
+    EXPECT_EQ(p.at(r, 1), expected.at(r, 1));
+  }
+}
+
+TEST(MappingModel, JointLocalRefusesWidthsNotDivisibleByTheJointCount) {
+  Matrix x(100, 7), y(100, 3);
+  MlpConfig c = testdata::small_config();
+  c.shape = {MlpLayout::JointLocal, 3};
+  EXPECT_THROW(MlpRegressor::train(x, y, c), ConfigError);
+}
+
+TEST(MappingModel, MetadataAndModuleMustAgreeOnTheLayout) {
+  const fs::path dir = saved_artifact("layout_mismatch");
+  nlohmann::json j;
+  {
+    std::ifstream in(dir / "metadata.json");
+    j = nlohmann::json::parse(in);
+  }
+  j["architecture"]["layout"] = "joint_local";
+  std::ofstream(dir / "metadata.json") << j.dump();
+  EXPECT_THROW(MappingModel::load(dir, expectation()), FormatError);
+  j["architecture"]["layout"] = "transformer";
+  std::ofstream(dir / "metadata.json") << j.dump();
+  try {
+    MappingModel::load(dir, expectation());
+    FAIL() << "an unknown layout loaded";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("transformer"), std::string::npos) << e.what();
+  }
+}
+
+TEST(MappingModel, PythonRunsTheJointLocalModule) {
+  if (std::system("/usr/bin/python3 -c 'import torch' >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "python3-torch is not installed";
+  const MlpRegressor model = joint_local_model();
+  const fs::path dir = fresh_dir("joint_local_python");
+  ArtifactMetadata meta = metadata();
+  meta.input_layout = {{"encoders", 3}, {"encoder_history", 3}};
+  save_artifact(model, meta, dir);
+  Matrix x, y;
+  make_joint_local(20, 23, x, y);
+  {
+    std::ofstream in(dir / "x.txt");
+    in.precision(9);
+    for (const float v : x.data) in << v << '\n';
+  }
+  std::ofstream(dir / "check.py")
+      << "import sys, torch\n"
+         "d = sys.argv[1]\n"
+         "m = torch.jit.load(d + '/model.pt')\n"
+         "x = torch.tensor([float(l) for l in open(d + '/x.txt')]).reshape(-1, 6)\n"
+         "with open(d + '/y.txt', 'w') as f:\n"
+         "    for v in m(x).flatten().tolist(): f.write(repr(v) + '\\n')\n";
+  const std::string cmd = "/usr/bin/python3 " + (dir / "check.py").string() + " " + dir.string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream out(dir / "y.txt");
+  for (const float e : model.predict(x).data) {
     double v = 0.0;
     ASSERT_TRUE(out >> v);
     EXPECT_NEAR(v, e, 1e-4);
