@@ -17,7 +17,9 @@
 namespace seedumi {
 
 // The schema version this build writes (PRAGMA user_version).
-inline constexpr int kCatalogSchemaVersion = 1;
+// 1: the first schema. 2: episode_markers. Older catalogs are upgraded in
+// place when opened, one version per transaction.
+inline constexpr int kCatalogSchemaVersion = 2;
 
 struct CatalogOptions {
   // How long a write waits for another process's write before IoError.
@@ -68,6 +70,17 @@ class Catalog {
   // Episode-relative ns. ConfigError unless both >= 0 and in < out.
   void set_trim(const std::string& uid, std::optional<TimeNs> trim_in_ns,
                 std::optional<TimeNs> trim_out_ns);
+
+  // Reviewers' timeline markers. t_ns is episode-relative. ConfigError for
+  // an unknown episode, t_ns < 0 or after the episode's end (ended_ns -
+  // started_ns, when it has ended), or a label over kMaxMarkerLabelBytes.
+  // Returns the new marker's id.
+  static constexpr std::size_t kMaxMarkerLabelBytes = 256;
+  std::int64_t add_marker(const std::string& uid, TimeNs t_ns, const std::string& label);
+  // ConfigError for an unknown episode or a marker id that is not one of its markers.
+  void remove_marker(const std::string& uid, std::int64_t marker_id);
+  // Ordered by time, then by when they were added. ConfigError for an unknown episode.
+  std::vector<EpisodeMarker> markers_of(const std::string& uid) const;
 
   // The bin. discard keeps the files and remembers the status; restore puts
   // it back. Both are no-ops when already in the wanted state; ConfigError

@@ -88,6 +88,18 @@ CREATE TABLE episode_links (
 );
 )sql";
 
+// Reviewers' timeline markers; they go with their episode (empty_bin).
+constexpr const char* kSchemaV2 = R"sql(
+CREATE TABLE episode_markers (
+  id INTEGER PRIMARY KEY,
+  episode_uid TEXT NOT NULL REFERENCES episodes(uid) ON DELETE CASCADE,
+  t_ns INTEGER NOT NULL CHECK (t_ns >= 0),
+  label TEXT NOT NULL DEFAULT '',
+  created_ns INTEGER NOT NULL
+);
+CREATE INDEX episode_markers_by_episode ON episode_markers(episode_uid, t_ns);
+)sql";
+
 // The paper's evaluation tasks (section 5.1).
 const std::array<TaskRecord, 5> kSeedTasks{{
     {"screw_driving", "Screw Driving",
@@ -149,14 +161,31 @@ void migrate_to_v1(Database& db) {
           "marking the file as a catalog");
 }
 
-// Each migration brings the schema from version - 1 to version. A later
-// version appends {2, &migrate_to_v2}; catalogs then upgrade step by step.
+void migrate_to_v2(Database& db) {
+  db.exec(kSchemaV2, "adding the episode_markers table");
+}
+
+// Each migration brings the schema from version - 1 to version, in its own
+// transaction with the new user_version (see migrate()): a new catalog runs
+// them all, an older one the missing ones, and a failing step leaves the
+// catalog at the version before it. A new version appends one line here and
+// bumps kCatalogSchemaVersion.
 struct Migration {
   int version;
   void (*apply)(Database&);
 };
-constexpr std::array<Migration, 1> kMigrations{{{1, &migrate_to_v1}}};
+constexpr std::array kMigrations{
+    Migration{1, &migrate_to_v1},
+    Migration{2, &migrate_to_v2},
+};
 static_assert(kMigrations.back().version == kCatalogSchemaVersion);
+constexpr bool migrations_are_consecutive() {
+  for (std::size_t i = 0; i < kMigrations.size(); ++i) {
+    if (kMigrations[i].version != static_cast<int>(i) + 1) return false;
+  }
+  return true;
+}
+static_assert(migrations_are_consecutive(), "one migration per version, from 1, in order");
 
 std::int64_t pragma_int(Database& db, const char* sql,
                         std::string_view doing = "reading a setting") {

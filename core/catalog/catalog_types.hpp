@@ -91,6 +91,16 @@ struct ReplayLink {
   TimeNs created_ns = 0;
 };
 
+// A timeline marker a reviewer put on an episode (the catalog's, not the
+// operator's marks recorded in the episode file).
+struct EpisodeMarker {
+  std::int64_t id = 0;  // the catalog's, for remove_marker
+  std::string episode_uid;
+  TimeNs t_ns = 0;  // episode-relative (the clock of trims), >= 0
+  std::string label;
+  TimeNs created_ns = 0;  // realtime
+};
+
 enum class SuccessFilter : std::uint8_t { Any, Success, Failure, Unlabelled };
 enum class DiscardedEpisodes : std::uint8_t { Exclude, Include };
 enum class EpisodeSortKey : std::uint8_t { StartedAt, Duration, Task, Object, Operator };

@@ -109,7 +109,7 @@ TEST(Catalog, FreshCatalogUsesWalVersionOneAndSeedsOnce) {
   }
   // The file itself says so, read by an independent connection.
   EXPECT_EQ(raw_pragma(file, "PRAGMA journal_mode"), "wal");
-  EXPECT_EQ(raw_pragma(file, "PRAGMA user_version"), "1");
+  EXPECT_EQ(raw_pragma(file, "PRAGMA user_version"), std::to_string(kCatalogSchemaVersion));
   EXPECT_EQ(raw_pragma(file, "SELECT count(*) FROM tasks"), "5");
   EXPECT_EQ(raw_pragma(file, "SELECT count(*) FROM objects"), "5");
 }
