@@ -42,6 +42,19 @@ std::vector<std::string> CatalogReview::replays_of(const std::string& human_uid)
   return out;
 }
 
+std::vector<EpisodeMarker> CatalogReview::markers(const std::string& uid) const {
+  return catalog_.markers_of(uid);
+}
+
+std::int64_t CatalogReview::add_marker(const std::string& uid, TimeNs t_ns,
+                                       const std::string& label) {
+  return catalog_.add_marker(uid, t_ns, label);
+}
+
+void CatalogReview::remove_marker(const std::string& uid, std::int64_t marker_id) {
+  catalog_.remove_marker(uid, marker_id);
+}
+
 std::vector<ReviewListing> CatalogReview::reviewable_episodes() const {
   EpisodeFilter filter;
   filter.sort_direction = SortDirection::Descending;

@@ -8,12 +8,14 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <thread>
 
 #include "core/catalog/catalog.hpp"
 #include "core/recorder/recording_controller.hpp"
 #include "core/review/paced_feed.hpp"
 #include "core/storage/episode_store.hpp"
 #include "core/stream/stream_hub.hpp"
+#include "core/time/clock.hpp"
 
 namespace seedumi::test {
 
@@ -27,11 +29,20 @@ inline double mean_level(const std::vector<std::uint8_t>& bgr) {
   return bgr.empty() ? 0.0 : sum / double(bgr.size());
 }
 
+// When record() stops the episode. The feed delivers its samples (stamped at
+// their real rate) faster than real time, so stopping once they are fed
+// makes the catalog's started..ended (wall clock) shorter than the samples'
+// span. AtLastSample waits until the clock reaches the last sample, as in a
+// real recording, so catalog times such as markers fit the whole episode.
+enum class StopTime : std::uint8_t { WhenFed, AtLastSample };
+
 class ReviewDataRoot {
  public:
   // Small frames by default: fast to encode.
-  explicit ReviewDataRoot(const std::filesystem::path& root, int frame_size = 64)
+  explicit ReviewDataRoot(const std::filesystem::path& root, int frame_size = 64,
+                          StopTime stop = StopTime::WhenFed)
       : frame_size_(frame_size),
+        stop_(stop),
         store_(DataRoot(root)),
         catalog_(std::make_unique<Catalog>(store_.root().catalog_path())),
         controller_(std::make_unique<RecordingController>(
@@ -62,7 +73,12 @@ class ReviewDataRoot {
                     std::memset(bgr, frame_level(index), std::size_t(w) * std::size_t(h) * 3);
                   };
     // The controller anchors the episode at start; the feed starts a little after it.
-    feed_paced_episode(hub_, controller_->current_started_monotonic_ns() + kFeedDelayNs, spec);
+    const TimeNs feed_start_ns = controller_->current_started_monotonic_ns() + kFeedDelayNs;
+    feed_paced_episode(hub_, feed_start_ns, spec);
+    if (stop_ == StopTime::AtLastSample) {
+      const TimeNs left_ns = feed_start_ns + spec.duration_ns - monotonic_now_ns();
+      if (left_ns > 0) std::this_thread::sleep_for(std::chrono::nanoseconds(left_ns));
+    }
     controller_->stop_episode();
     return uid;
   }
@@ -76,6 +92,7 @@ class ReviewDataRoot {
 
  private:
   int frame_size_;
+  StopTime stop_;
   StreamHub hub_;
   EpisodeStore store_;
   std::unique_ptr<Catalog> catalog_;

@@ -203,9 +203,11 @@ bool ReviewPanel::openEpisode(const QString& uid) {
   std::unique_ptr<ReviewEpisode> next;
   TrimSpan catalog_trim;
   std::vector<std::string> replays;
+  std::vector<EpisodeMarker> catalog_markers;
   try {
     next = std::make_unique<ReviewEpisode>(ReviewEpisode::open(catalog_->episode_folder(id)));
     catalog_trim = catalog_->trim(id);
+    catalog_markers = catalog_->markers(id);
     if (catalog_->kind(id) == EpisodeKind::HumanDemo) replays = catalog_->replays_of(id);
   } catch (const Error& e) {
     showMessage(tr("Cannot open episode %1: %2").arg(uid, QString::fromStdString(e.what())), true);
@@ -222,8 +224,10 @@ bool ReviewPanel::openEpisode(const QString& uid) {
   }
   episode_ = std::move(next);
   replay_.reset();
-  markers_ns_.clear();
-  for (const ReviewMarker& m : episode_->recorded_marks()) markers_ns_.push_back(m.t_ns);
+  recorded_marks_ns_.clear();
+  for (const ReviewMarker& m : episode_->recorded_marks()) recorded_marks_ns_.push_back(m.t_ns);
+  catalog_markers_ = std::move(catalog_markers);
+  updateMarkers();
   shown_frame_.reset();
 
   replay_uids_.clear();
@@ -244,7 +248,6 @@ bool ReviewPanel::openEpisode(const QString& uid) {
                                ? QString()
                                : QStringLiteral("  \u00B7  ") + QString::fromStdString(h.task)));
   timeline_->setDurationNs(episode_->duration_ns());
-  timeline_->setMarkers(markers_ns_);
   timeline_->setTrim(episode_->trim());
   discrepancy_->setTrim(episode_->trim());
   if (!replay_uids_.empty()) {

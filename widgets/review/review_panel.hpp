@@ -1,12 +1,14 @@
 #pragma once
 // Reviewing one episode: one timeline scrubs the traces, the fisheye frame and
 // (through playheadChanged / jointsAt) the 3D hand together; play, pause and
-// speed; markers; non-destructive trims on an undo stack, each written to the
-// catalog at once; and, for a human demo with robot replays in the catalog,
-// the replay's robot trace overlaid with the discrepancy plotted under it.
+// speed; markers (the operator's, recorded in the episode, and the
+// reviewers', kept in the catalog); non-destructive trims and marker edits
+// on one undo stack, each written to the catalog at once; and, for a human demo with robot replays
+// in the catalog, the replay's robot trace overlaid with the discrepancy plotted under it.
 //
 // Keys while the panel (or a view inside it) has focus: Space play/pause,
-// I / O in / out at the playhead, M marker, [ ] previous / next marker,
+// I / O in / out at the playhead, M marker, Shift+M or Delete removes the
+// catalog marker at the playhead, [ ] previous / next marker,
 // Left / Right one frame, Home / End, Ctrl+Z / Ctrl+Shift+Z undo / redo.
 // Space belongs to the review while it has focus; elsewhere in the studio
 // it keeps starting and stopping recordings.
@@ -33,6 +35,7 @@ class QUndoStack;
 namespace seedumi {
 
 class DiscrepancyPlot;
+struct MarkerOps;
 class FisheyeView;
 class ReviewTimeline;
 class TraceView;
@@ -44,6 +47,9 @@ class ReviewPanel : public QWidget {
   static constexpr std::int64_t kDiscrepancyBinNs = 50'000'000;  // 50 ms
   static constexpr std::int64_t kTraceWindowNs = 10'000'000'000;
   static constexpr double kSpeeds[] = {0.25, 0.5, 1.0, 2.0, 4.0};
+  // "The marker at the playhead" for removal: the nearest catalog marker
+  // within this distance ([ and ] land exactly on one).
+  static constexpr std::int64_t kMarkerPickNs = 100'000'000;
 
   // The catalog is not owned and may be null until setCatalog.
   explicit ReviewPanel(ReviewCatalog* catalog, QWidget* parent = nullptr);
@@ -59,7 +65,10 @@ class ReviewPanel : public QWidget {
   bool playing() const { return playing_; }
   double speed() const { return speed_; }
   TrimSpan trim() const;
+  // Every marker on the timeline (recorded and catalog), in time order.
   const std::vector<std::int64_t>& markersNs() const { return markers_ns_; }
+  // The catalog's markers of this episode, in time order, as last written.
+  const std::vector<EpisodeMarker>& catalogMarkers() const { return catalog_markers_; }
   // Index into episode()->frames() of the frame on screen.
   std::optional<std::size_t> shownFrame() const { return shown_frame_; }
   double lastSeekMs() const {
@@ -89,6 +98,7 @@ class ReviewPanel : public QWidget {
   void setOutAtPlayhead();
   void clearTrim();
   void addMarkerAtPlayhead();
+  void removeMarkerAtPlayhead();
   void jumpToNextMarker();
   void jumpToPreviousMarker();
   // 0: this episode's own robot-worn unit; 1..n: the n-th replay.
@@ -109,7 +119,11 @@ class ReviewPanel : public QWidget {
   void tick();
   void showMessage(const QString& text, bool error);
   void applyTrim(const TrimSpan& trim);
-  void applyMarkers(const std::vector<std::int64_t>& markers);
+  // The catalog write of a marker command's step; on refusal, a message.
+  std::optional<std::int64_t> putCatalogMarker(std::int64_t t_ns, const std::string& label);
+  bool takeCatalogMarker(std::int64_t marker_id);
+  MarkerOps markerOps();
+  void updateMarkers();  // markers_ns_ and the timeline from both sources
   void pushTrim(const TrimSpan& next, const QString& text);
   void updateFrame();
   void updateLabels();
@@ -127,6 +141,8 @@ class ReviewPanel : public QWidget {
   double speed_ = 1.0;
   QElapsedTimer play_clock_;
   std::int64_t play_origin_ns_ = 0;
+  std::vector<std::int64_t> recorded_marks_ns_;
+  std::vector<EpisodeMarker> catalog_markers_;
   std::vector<std::int64_t> markers_ns_;
   std::optional<std::size_t> shown_frame_;
   double last_seek_ms_ = 0.0;

@@ -8,6 +8,7 @@
 #include <QTest>
 #include <QUndoStack>
 
+#include "core/errors.hpp"
 #include "core/review/review_catalog.hpp"
 #include "tests/core/review_test_episode.hpp"
 #include "tests/core/temp_dir.hpp"
@@ -21,7 +22,42 @@ using namespace seedumi;
 
 namespace {
 constexpr std::int64_t kMs = 1'000'000;
-}
+
+// The real catalog, except that it can be told to refuse marker writes (a
+// locked or vanished catalog) to check that the panel then shows and undoes
+// nothing it did not store.
+class RefusingCatalog final : public ReviewCatalog {
+ public:
+  explicit RefusingCatalog(ReviewCatalog& real) : real_(real) {}
+  bool refuse = false;
+  std::filesystem::path episode_folder(const std::string& uid) const override {
+    return real_.episode_folder(uid);
+  }
+  EpisodeKind kind(const std::string& uid) const override { return real_.kind(uid); }
+  TrimSpan trim(const std::string& uid) const override { return real_.trim(uid); }
+  void set_trim(const std::string& uid, const TrimSpan& t) override { real_.set_trim(uid, t); }
+  std::vector<std::string> replays_of(const std::string& uid) const override {
+    return real_.replays_of(uid);
+  }
+  std::vector<EpisodeMarker> markers(const std::string& uid) const override {
+    return real_.markers(uid);
+  }
+  std::int64_t add_marker(const std::string& uid, TimeNs t_ns, const std::string& label) override {
+    if (refuse) throw IoError("catalog is busy (test)");
+    return real_.add_marker(uid, t_ns, label);
+  }
+  void remove_marker(const std::string& uid, std::int64_t id) override {
+    if (refuse) throw IoError("catalog is busy (test)");
+    real_.remove_marker(uid, id);
+  }
+  std::vector<ReviewListing> reviewable_episodes() const override {
+    return real_.reviewable_episodes();
+  }
+
+ private:
+  ReviewCatalog& real_;
+};
+}  // namespace
 
 class TstReviewPanel : public QObject {
   Q_OBJECT
@@ -29,7 +65,9 @@ class TstReviewPanel : public QObject {
  private slots:
   void initTestCase() {
     dir_ = std::make_unique<test::TempDir>("seedumi-review-panel");
-    root_ = std::make_unique<test::ReviewDataRoot>(dir_->path());
+    // Stopped at the last sample: the catalog's length is the episode's, so
+    // markers anywhere on the timeline fit it.
+    root_ = std::make_unique<test::ReviewDataRoot>(dir_->path(), 64, test::StopTime::AtLastSample);
     human_ = root_->record(3.0, EpisodeKind::HumanDemo, {1000 * kMs});
     replay_ = root_->record(3.0, EpisodeKind::RobotReplay);
     root_->catalog().link_replay(human_, replay_, "");
@@ -207,6 +245,111 @@ class TstReviewPanel : public QObject {
     panel.undoStack()->undo();
     QCOMPARE(panel.markersNs().size(), std::size_t{1});
     QCOMPARE(panel.timeline()->markersNs().size(), std::size_t{1});
+  }
+
+  void markersAreKeptInTheCatalogWithUndoRedo() {
+    RefusingCatalog catalog(*catalog_);
+    ReviewPanel panel(&catalog);
+    panel.show();
+    QVERIFY(panel.openEpisode(QString::fromStdString(human_)));
+    panel.setFocus();
+    const auto stored = [&] {
+      std::vector<std::int64_t> t;
+      for (const EpisodeMarker& m : root_->catalog().markers_of(human_)) t.push_back(m.t_ns);
+      return t;
+    };
+    const auto shown = [&] {
+      std::vector<std::int64_t> t;
+      for (const EpisodeMarker& m : panel.catalogMarkers()) t.push_back(m.t_ns);
+      return t;
+    };
+    QVERIFY(stored().empty());
+    const std::int64_t recorded = panel.markersNs().at(0);
+
+    // M: written to the catalog at once.
+    panel.seek(2000 * kMs);
+    QTest::keyClick(&panel, Qt::Key_M);
+    panel.seek(500 * kMs);
+    QTest::keyClick(&panel, Qt::Key_M);
+    QCOMPARE(stored(), (std::vector<std::int64_t>{500 * kMs, 2000 * kMs}));
+    QCOMPARE(shown(), stored());
+    QCOMPARE(panel.markersNs(), (std::vector<std::int64_t>{500 * kMs, recorded, 2000 * kMs}));
+    QCOMPARE(panel.timeline()->markersNs(), panel.markersNs());
+    QCOMPARE(panel.undoStack()->count(), 2);
+    QTest::keyClick(&panel, Qt::Key_M);  // one there already: nothing new
+    QCOMPARE(stored().size(), std::size_t{2});
+    QCOMPARE(panel.undoStack()->count(), 2);
+
+    // Undo and redo go through the catalog too.
+    panel.undoStack()->undo();
+    QCOMPARE(stored(), (std::vector<std::int64_t>{2000 * kMs}));
+    QCOMPARE(shown(), stored());
+    panel.undoStack()->undo();
+    QVERIFY(stored().empty());
+    QCOMPARE(panel.markersNs(), (std::vector<std::int64_t>{recorded}));
+    panel.undoStack()->redo();
+    panel.undoStack()->redo();
+    QCOMPARE(stored(), (std::vector<std::int64_t>{500 * kMs, 2000 * kMs}));
+    QCOMPARE(shown(), stored());
+    // Each catalog row the panel shows is the catalog's (ids follow the redo).
+    const auto rows = root_->catalog().markers_of(human_);
+    QCOMPARE(panel.catalogMarkers().at(0).id, rows.at(0).id);
+    QCOMPARE(panel.catalogMarkers().at(1).id, rows.at(1).id);
+
+    // Shift+M removes the catalog marker near the playhead; Delete too.
+    panel.seek(2000 * kMs + 40 * kMs);
+    QTest::keyClick(&panel, Qt::Key_M, Qt::ShiftModifier);
+    QCOMPARE(stored(), (std::vector<std::int64_t>{500 * kMs}));
+    panel.undoStack()->undo();  // puts it back
+    QCOMPARE(stored(), (std::vector<std::int64_t>{500 * kMs, 2000 * kMs}));
+    panel.undoStack()->redo();
+    QCOMPARE(stored(), (std::vector<std::int64_t>{500 * kMs}));
+    panel.seek(500 * kMs);
+    QTest::keyClick(&panel, Qt::Key_Delete);
+    QVERIFY(stored().empty());
+    QVERIFY(shown().empty());
+    // The recorded mark is not the catalog's: it stays, with a note.
+    panel.seek(recorded);
+    QTest::keyClick(&panel, Qt::Key_Delete);
+    QCOMPARE(panel.markersNs(), (std::vector<std::int64_t>{recorded}));
+    QVERIFY(panel.message().contains(QStringLiteral("recorded with the episode")));
+    panel.undoStack()->undo();
+    QCOMPARE(stored(), (std::vector<std::int64_t>{500 * kMs}));
+
+    // A fresh panel (a later session) loads them from the catalog.
+    {
+      ReviewPanel again(catalog_.get());
+      QVERIFY(again.openEpisode(QString::fromStdString(human_)));
+      QCOMPARE(again.markersNs(), (std::vector<std::int64_t>{500 * kMs, recorded}));
+      QCOMPARE(again.timeline()->markersNs(), again.markersNs());
+    }
+
+    // A catalog that refuses: a message, nothing shown, the undo stack as it
+    // was (its redo step, the Delete at 500 ms, kept).
+    const int steps = panel.undoStack()->count();
+    const int index = panel.undoStack()->index();
+    QVERIFY(panel.undoStack()->canRedo());
+    catalog.refuse = true;
+    panel.seek(1500 * kMs);
+    QTest::keyClick(&panel, Qt::Key_M);
+    QVERIFY(panel.message().contains(QStringLiteral("Marker not saved")));
+    QCOMPARE(panel.markersNs(), (std::vector<std::int64_t>{500 * kMs, recorded}));
+    QCOMPARE(panel.undoStack()->count(), steps);
+    QCOMPARE(panel.undoStack()->index(), index);
+    QCOMPARE(stored(), (std::vector<std::int64_t>{500 * kMs}));
+    panel.seek(500 * kMs);
+    QTest::keyClick(&panel, Qt::Key_Delete);
+    QVERIFY(panel.message().contains(QStringLiteral("Marker not removed")));
+    QCOMPARE(stored(), (std::vector<std::int64_t>{500 * kMs}));
+    QCOMPARE(panel.markersNs(), (std::vector<std::int64_t>{500 * kMs, recorded}));
+    // A redo the catalog refuses drops that step instead of pretending.
+    panel.undoStack()->redo();
+    QCOMPARE(stored(), (std::vector<std::int64_t>{500 * kMs}));
+    QCOMPARE(panel.undoStack()->count(), steps - 1);
+    catalog.refuse = false;
+
+    for (const EpisodeMarker& m : root_->catalog().markers_of(human_))
+      root_->catalog().remove_marker(human_, m.id);
   }
 
   void replayIsOverlaidWithItsDiscrepancy() {
