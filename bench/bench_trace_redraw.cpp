@@ -9,8 +9,15 @@
 //
 // QCustomPlot is timed in two layouts: `small_multiples` (20 axis rects of
 // 2 graphs, the picture TraceView draws) and `one_plot` (all 40 graphs in one
-// axis rect, its cheapest layout). Both get replot() plus render() into the
-// image; TraceView gets refresh() plus render(). Prints one JSON object.
+// axis rect). Both get replot() plus render() into the image; TraceView gets
+// refresh() plus render(). QCustomPlot is set up at its fastest for this
+// picture, as TraceView is: adaptive sampling on (it reduces the raw samples
+// to a few per pixel column itself) and 1-px lines without antialiasing, as
+// TraceView's (1.0-1.3x faster than its antialiased default). Its
+// phFastPolylines hint was tried and left off: 1.3-1.4x slower here (many
+// short segments). --rounds N repeats the whole comparison
+// (the machine is shared: a second round shows how much the figures move).
+// Prints one JSON object.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -18,6 +25,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <random>
 #include <string>
@@ -128,6 +136,7 @@ class QcpTraces {
     plot_.show();  // delivers the resize: QCustomPlot sizes its paint buffers there
     QApplication::processEvents();
     plot_.plotLayout()->clear();
+    plot_.setNotAntialiasedElements(QCP::aeAll);
     const int rects = layout == QcpLayout::SmallMultiples ? kJoints : 1;
     for (int i = 0; i < rects; ++i) {
       auto* rect = new QCPAxisRect(&plot_);
@@ -231,6 +240,14 @@ double process_cpu_ms() {
   return double(ts.tv_sec) * 1e3 + double(ts.tv_nsec) * 1e-6;
 }
 
+// The shared machine's load when the run ends (/proc/loadavg), to read the wall times by.
+double load_average_1min() {
+  std::ifstream in("/proc/loadavg");
+  double load = -1.0;
+  in >> load;
+  return load;
+}
+
 double ms_between(std::chrono::steady_clock::time_point a,
                   std::chrono::steady_clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
@@ -272,6 +289,7 @@ int main(int argc, char** argv) {
   if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
   QApplication app(argc, argv);
   int frames = 300;
+  int rounds = 2;
   std::filesystem::path png_dir;
   bool with_qcustomplot = true;
   for (int i = 1; i < argc; ++i) {
@@ -280,10 +298,13 @@ int main(int argc, char** argv) {
       with_qcustomplot = false;  // for profiling TraceView alone
     } else if (arg == "--frames" && i + 1 < argc) {
       frames = std::max(10, std::atoi(argv[++i]));
+    } else if (arg == "--rounds" && i + 1 < argc) {
+      rounds = std::max(1, std::atoi(argv[++i]));
     } else if (arg == "--png-dir" && i + 1 < argc) {
       png_dir = argv[++i];
     } else {
-      std::cerr << "usage: bench_trace_redraw [--frames N] [--png-dir DIR] [--traceview-only]\n";
+      std::cerr << "usage: bench_trace_redraw [--frames N] [--rounds N] [--png-dir DIR] "
+                   "[--traceview-only]\n";
       return 2;
     }
   }
@@ -291,76 +312,81 @@ int main(int argc, char** argv) {
   const SyntheticRows rows(frame_now_ns(kWarmupFrames + frames) / kSamplePeriodNs + 2);
   std::cout << "{\"bench\": \"trace_redraw\", \"channels\": " << 2 * kJoints
             << ", \"rate_hz\": 1000, \"window_s\": 10, \"frame_rate_hz\": " << kFrameRateHz
-            << ", \"frames\": " << frames << ", \"platform\": \""
+            << ", \"frames\": " << frames << ", \"rounds\": " << rounds << ", \"platform\": \""
             << QGuiApplication::platformName().toStdString() << "\", \"sizes\": [";
   const QSize sizes[] = {{820, 520}, {1280, 800}};
   bool first_size = true;
-  for (const QSize size : sizes) {
-    QImage image(size, QImage::Format_ARGB32_Premultiplied);
-    const std::string tag = std::to_string(size.width()) + "x" + std::to_string(size.height());
+  for (int round = 0; round < rounds; ++round) {
+    for (const QSize size : sizes) {
+      QImage image(size, QImage::Format_ARGB32_Premultiplied);
+      const std::string tag = std::to_string(size.width()) + "x" + std::to_string(size.height());
 
-    BenchSource source(rows);
-    TraceView view(channels(), kGridColumns);
-    view.setAttribute(Qt::WA_DontShowOnScreen);
-    view.resize(size);
-    view.show();
-    QApplication::processEvents();
-    source.now_ns_ = frame_now_ns(0);
-    view.setSource(&source);
-    const FrameTimes trace_times = time_frames(
-        kWarmupFrames, frames,
-        [&](int f) {
-          source.now_ns_ = frame_now_ns(f);
-          view.refresh();
-        },
-        [&] { view.render(&image); });
-    if (!png_dir.empty()) {
-      // The last frame as timed, then the other arrangement and a focused joint, to look at.
-      const auto save = [&](const std::string& name) {
-        view.render(&image);
-        image.save(QString::fromStdString((png_dir / (name + "-" + tag + ".png")).string()));
-      };
-      save("traceview");
-      view.setArrangement(TraceArrangement::SideBySide);
-      save("traceview-side_by_side");
-      view.focusChannel(6);
-      save("traceview-side_by_side-focus");
-      view.setArrangement(TraceArrangement::Overlaid);
-      view.showAllChannels();
-    }
-
-    FrameTimes qcp[2];
-    for (const QcpLayout layout : {QcpLayout::SmallMultiples, QcpLayout::OnePlot}) {
-      if (!with_qcustomplot) break;
-      QcpTraces plot(layout, size, rows);
-      plot.advance(frame_now_ns(0));
-      qcp[int(layout)] = time_frames(
-          kWarmupFrames, frames, [&](int f) { plot.advance(frame_now_ns(f)); },
-          [&] { plot.draw(image); });
-      if (!png_dir.empty()) {
-        image.save(QString::fromStdString(
-            (png_dir / ("qcustomplot-" +
-                        std::string(layout == QcpLayout::OnePlot ? "one_plot" : "small_multiples") +
-                        "-" + tag + ".png"))
-                .string()));
+      BenchSource source(rows);
+      TraceView view(channels(), kGridColumns);
+      view.setAttribute(Qt::WA_DontShowOnScreen);
+      view.resize(size);
+      view.show();
+      QApplication::processEvents();
+      source.now_ns_ = frame_now_ns(0);
+      view.setSource(&source);
+      const FrameTimes trace_times = time_frames(
+          kWarmupFrames, frames,
+          [&](int f) {
+            source.now_ns_ = frame_now_ns(f);
+            view.refresh();
+          },
+          [&] { view.render(&image); });
+      if (!png_dir.empty() && round == 0) {
+        // The last frame as timed, then the other arrangement and a focused joint, to look at.
+        const auto save = [&](const std::string& name) {
+          view.render(&image);
+          image.save(QString::fromStdString((png_dir / (name + "-" + tag + ".png")).string()));
+        };
+        save("traceview");
+        view.setArrangement(TraceArrangement::SideBySide);
+        save("traceview-side_by_side");
+        view.focusChannel(6);
+        save("traceview-side_by_side-focus");
+        view.setArrangement(TraceArrangement::Overlaid);
+        view.showAllChannels();
       }
+
+      FrameTimes qcp[2];
+      for (const QcpLayout layout : {QcpLayout::SmallMultiples, QcpLayout::OnePlot}) {
+        if (!with_qcustomplot) break;
+        QcpTraces plot(layout, size, rows);
+        plot.advance(frame_now_ns(0));
+        qcp[int(layout)] = time_frames(
+            kWarmupFrames, frames, [&](int f) { plot.advance(frame_now_ns(f)); },
+            [&] { plot.draw(image); });
+        if (!png_dir.empty() && round == 0) {
+          image.save(QString::fromStdString(
+              (png_dir /
+               ("qcustomplot-" +
+                std::string(layout == QcpLayout::OnePlot ? "one_plot" : "small_multiples") + "-" +
+                tag + ".png"))
+                  .string()));
+        }
+      }
+      const double tv_median_ms = stats_of(trace_times.total_ms).median_ms;
+      std::cout << (first_size ? "" : ", ") << "{\"round\": " << round + 1 << ", \"size\": \""
+                << tag << "\", \"traceview\": " << json(trace_times);
+      if (with_qcustomplot) {
+        std::cout << ", \"qcustomplot_small_multiples\": " << json(qcp[0])
+                  << ", \"qcustomplot_one_plot\": " << json(qcp[1])
+                  << ", \"ratio_median_qcp_small_multiples_over_traceview\": "
+                  << stats_of(qcp[0].total_ms).median_ms / tv_median_ms
+                  << ", \"ratio_median_qcp_one_plot_over_traceview\": "
+                  << stats_of(qcp[1].total_ms).median_ms / tv_median_ms
+                  << ", \"ratio_cpu_median_qcp_small_multiples_over_traceview\": "
+                  << stats_of(qcp[0].cpu_ms).median_ms / stats_of(trace_times.cpu_ms).median_ms
+                  << ", \"ratio_cpu_median_qcp_one_plot_over_traceview\": "
+                  << stats_of(qcp[1].cpu_ms).median_ms / stats_of(trace_times.cpu_ms).median_ms;
+      }
+      std::cout << "}" << std::flush;
+      first_size = false;
     }
-    const double tv_median_ms = stats_of(trace_times.total_ms).median_ms;
-    std::cout << (first_size ? "" : ", ") << "{\"size\": \"" << tag
-              << "\", \"traceview\": " << json(trace_times);
-    if (with_qcustomplot) {
-      std::cout << ", \"qcustomplot_small_multiples\": " << json(qcp[0])
-                << ", \"qcustomplot_one_plot\": " << json(qcp[1])
-                << ", \"ratio_median_qcp_small_multiples_over_traceview\": "
-                << stats_of(qcp[0].total_ms).median_ms / tv_median_ms
-                << ", \"ratio_median_qcp_one_plot_over_traceview\": "
-                << stats_of(qcp[1].total_ms).median_ms / tv_median_ms
-                << ", \"ratio_cpu_median_qcp_small_multiples_over_traceview\": "
-                << stats_of(qcp[0].cpu_ms).median_ms / stats_of(trace_times.cpu_ms).median_ms;
-    }
-    std::cout << "}" << std::flush;
-    first_size = false;
   }
-  std::cout << "]}" << std::endl;
+  std::cout << "], \"load_average_1min_after\": " << load_average_1min() << "}" << std::endl;
   return 0;
 }

@@ -18,6 +18,8 @@ void TraceView::SideBuffer::append(const TraceSamples& samples) {
     // A different stream or a clock that went back (a replay restarted): start over.
     width = samples.width;
     first_row = 0;
+    erased = 0;
+    ++generation;
     t_ns.clear();
     values.clear();
   }
@@ -37,6 +39,7 @@ void TraceView::SideBuffer::drop_before(std::int64_t t_ns_min) {
   if (first_row > 0 && first_row >= t_ns.size() / 2) {
     t_ns.erase(t_ns.begin(), t_ns.begin() + static_cast<std::ptrdiff_t>(first_row));
     values.erase(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(first_row * width));
+    erased += first_row;
     first_row = 0;
   }
 }
@@ -60,6 +63,7 @@ void TraceView::setSource(const TraceSource* source) {
   source_ = source;
   invalidateBackground();  // the legend says whether a source is connected
   for (auto& b : buffers_) b = SideBuffer{};
+  for (auto& g : grid_columns_cache_) g.valid = false;
   refresh();
 }
 
@@ -218,18 +222,46 @@ double TraceView::latestDiscrepancyRad(int channel) const {
   return static_cast<double>(hv) - static_cast<double>(rv);
 }
 
-std::vector<DecimatedColumn> TraceView::decimateAll(TraceSide side, int columns) const {
-  const auto n = static_cast<std::size_t>(std::max(0, columns));
-  std::vector<DecimatedColumn> out;
+TraceView::Columns TraceView::gridColumns(TraceSide side, int columns) {
+  GridColumns& g = grid_columns_cache_[static_cast<int>(side)];
   const SideBuffer& b = buffer(side);
-  if (b.rows() > 0 && n > 0) {
-    const std::span<const std::int64_t> t(b.t_ns.data() + b.first_row, b.rows());
-    const std::span<const float> v(b.values.data() + b.first_row * b.width, b.rows() * b.width);
-    out = decimate_min_max_all(t, v, b.width, now_ns_ - window_ns_, now_ns_, n);
+  const auto n = static_cast<std::size_t>(std::max(0, columns));
+  if (n == 0) {
+    g.linear.clear();
+    return {};
   }
-  // Channel-major, so padding or cutting to the channel count keeps channels aligned.
-  out.resize(channels_.size() * n);
-  return out;
+  // Integer bucket width: the n columns span window_ns_ to within n ns.
+  const std::int64_t bucket_ns =
+      std::max<std::int64_t>(1, window_ns_ / static_cast<std::int64_t>(n));
+  const std::int64_t last = bucket_of(now_ns_, bucket_ns);
+  const bool rebuild = !g.valid || g.decimator.columnCount() != n ||
+                       g.decimator.bucketNs() != bucket_ns ||
+                       g.decimator.channels() != channels_.size() || g.generation != b.generation ||
+                       last < g.decimator.lastBucket();
+  if (rebuild) {
+    g.decimator.reset(channels_.size(), n, bucket_ns, last);
+    g.valid = true;
+    g.generation = b.generation;
+    g.fed_rows = b.erased + b.first_row;
+  } else {
+    g.decimator.advanceTo(last);
+  }
+  // Rows already folded in stay folded in; rows dropped from the buffer unfed
+  // were out of the window. Rows stamped after the last bucket wait for it.
+  const std::size_t from = static_cast<std::size_t>(
+      std::max<std::uint64_t>(b.first_row, g.fed_rows >= b.erased ? g.fed_rows - b.erased : 0));
+  if (from < b.t_ns.size() && b.width > 0) {
+    const auto begin = b.t_ns.begin() + static_cast<std::ptrdiff_t>(from);
+    const auto end = std::partition_point(
+        begin, b.t_ns.end(), [&](std::int64_t t) { return bucket_of(t, bucket_ns) <= last; });
+    const auto rows = static_cast<std::size_t>(end - begin);
+    g.decimator.addRows(std::span<const std::int64_t>(&*begin, rows),
+                        std::span<const float>(b.values.data() + from * b.width, rows * b.width),
+                        b.width);
+    g.fed_rows = b.erased + from + rows;
+  }
+  g.decimator.copyColumns(g.linear);
+  return g.linear;
 }
 
 std::vector<DecimatedColumn> TraceView::decimateOne(TraceSide side, int channel,

@@ -95,6 +95,10 @@ class TraceView : public QWidget {
   struct SideBuffer {
     std::size_t width = 0;
     std::size_t first_row = 0;  // rows before it are out of the window, awaiting compaction
+    // Row numbers that survive compaction: row i of t_ns is row (erased + i) of
+    // the stream, until the stream starts over (generation changes).
+    std::uint64_t erased = 0;
+    std::uint64_t generation = 0;
     std::vector<std::int64_t> t_ns;
     std::vector<float> values;
     std::size_t rows() const { return t_ns.size() - first_row; }
@@ -146,8 +150,20 @@ class TraceView : public QWidget {
   void paintTraces(QPainter& p, const QRect& plot, Range range, double pen_width, Columns human,
                    Columns robot) const;
   Range fittedRange(int channel, Columns human, Columns robot) const;
-  // Channel-major columns of every channel over the window (channels_.size() * columns).
-  std::vector<DecimatedColumn> decimateAll(TraceSide side, int columns) const;
+  // The grid's columns of one side, kept between frames: time buckets of
+  // window / columns, so a frame folds in only the rows that arrived since the
+  // last and forgets the buckets that left; everything is recomputed only when
+  // the column count, the window or the stream changes.
+  struct GridColumns {
+    BucketDecimator decimator;
+    bool valid = false;
+    std::uint64_t generation = 0;
+    std::uint64_t fed_rows = 0;           // stream row number up to which rows are folded in
+    std::vector<DecimatedColumn> linear;  // channel-major, oldest first, for painting
+  };
+  // Brings the side's grid columns to now_ns_ at `columns` columns and returns
+  // them channel-major (channels_.size() * columns).
+  Columns gridColumns(TraceSide side, int columns);
   std::vector<DecimatedColumn> decimateOne(TraceSide side, int channel, int columns) const;
   const SideBuffer& buffer(TraceSide side) const { return buffers_[static_cast<int>(side)]; }
 
@@ -157,6 +173,11 @@ class TraceView : public QWidget {
   std::int64_t window_ns_ = kDefaultWindowNs;
   std::int64_t now_ns_ = 0;
   SideBuffer buffers_[2];
+  GridColumns grid_columns_cache_[2];
+  // Reused between frames by paintTraces, so a repaint allocates nothing.
+  mutable std::vector<QPoint> scratch_points_;
+  mutable std::vector<QPoint> scratch_bottom_;
+  mutable std::vector<int> scratch_runs_;
   int focused_ = kNoFocus;
   TraceArrangement arrangement_ = TraceArrangement::Overlaid;
   std::vector<bool> visible_;

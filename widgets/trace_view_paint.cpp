@@ -35,15 +35,61 @@ void TraceView::paintTraces(QPainter& p, const QRect& plot, Range range, double 
   }
   if ((human.empty() && robot.empty()) || columns <= 0 || plot.height() <= 0) return;
   const double span = range.upper - range.lower;
-  const auto y_of = [&](float v) {
-    return plot.bottom() + 1.0 - (static_cast<double>(v) - range.lower) / span * plot.height();
-  };
-  const auto x_of = [&](int i) { return plot.left() + i + 0.5; };
   const int max_gap = std::max<int>(
       1, static_cast<int>(static_cast<double>(columns) * double(kGapBreakNs) / double(window_ns_)));
+  // Thin traces are drawn in whole pixels, without antialiasing: integer
+  // vertices take the raster engine's Bresenham path, and points that land on
+  // the same pixel are dropped, so a column costs one to four vertices. The
+  // one focused plot draws a wider, antialiased pen on fractional vertices.
+  const bool thin = pen_width <= 1.0;
+  const double scale = thin ? 16.0 : 256.0;  // subpixel bits of the stored vertices
+  // Vertices as fixed-point pixels, clamped far outside the plot: a wild sample
+  // must not overflow the cast, and off-plot is clipped anyway.
+  const double y_lo = plot.top() - 4.0 * plot.height();
+  const double y_hi = plot.bottom() + 4.0 * plot.height();
+  const auto y_of = [&](float v) {
+    const double y =
+        thin ? plot.bottom() - (static_cast<double>(v) - range.lower) / span * (plot.height() - 1)
+             : plot.bottom() + 1.0 - (static_cast<double>(v) - range.lower) / span * plot.height();
+    return static_cast<int>(std::lround(std::clamp(y, y_lo, y_hi) * (thin ? 1.0 : scale)));
+  };
+  const auto x_of = [&](int i) {
+    return thin ? plot.left() + i : (plot.left() * 2 + i * 2 + 1) * 128;
+  };
+  std::vector<QPoint>& pts = scratch_points_;
+  // Run r is pts[runs[r], runs[r + 1]): a line or polygon of its own.
+  std::vector<int>& runs = scratch_runs_;
+  const auto push = [&](int x, int y) {
+    if (static_cast<int>(pts.size()) == runs.back() || pts.back() != QPoint(x, y)) {
+      pts.emplace_back(x, y);
+    }
+  };
+  const auto draw_runs = [&](bool polygon) {
+    for (std::size_t r = 0; r + 1 < runs.size(); ++r) {
+      const int count = runs[r + 1] - runs[r];
+      if (count < (polygon ? 4 : 2)) continue;
+      const QPoint* first = pts.data() + runs[r];
+      if (thin) {
+        if (polygon) {
+          p.drawPolygon(first, count);
+        } else {
+          p.drawPolyline(first, count);
+        }
+        continue;
+      }
+      QPolygonF poly(count);
+      for (int k = 0; k < count; ++k) poly[k] = QPointF(first[k]) / scale;
+      if (polygon) {
+        p.drawPolygon(poly);
+      } else {
+        p.drawPolyline(poly);
+      }
+    }
+  };
 
   p.save();
   p.setClipRect(plot);
+  runs.assign(1, 0);
   if (!human.empty() && !robot.empty()) {
     // Discrepancy band: one polygon per run of columns where both sides have data,
     // bridging short gaps exactly as the traces do, so band and lines break together.
@@ -52,62 +98,63 @@ void TraceView::paintTraces(QPainter& p, const QRect& plot, Range range, double 
     // Without antialiasing: the traces drawn on top give the band its edges, and
     // antialiased translucent fills cost more than everything else in the view.
     p.setRenderHint(QPainter::Antialiasing, false);
-    QPolygonF top;
-    QPolygonF bottom;
-    const auto flush_band = [&] {
-      if (top.size() > 1) {
-        std::reverse(bottom.begin(), bottom.end());
-        p.drawPolygon(top + bottom);
-      }
-      top.clear();
+    // Per run: the human edge left to right, then the robot edge back.
+    std::vector<QPoint>& bottom = scratch_bottom_;
+    pts.clear();
+    bottom.clear();
+    runs.assign(1, 0);
+    const auto flush = [&] {
+      if (bottom.empty()) return;
+      pts.insert(pts.end(), bottom.rbegin(), bottom.rend());
       bottom.clear();
+      runs.push_back(static_cast<int>(pts.size()));
     };
     int band_gap = 0;
     for (int i = 0; i < columns; ++i) {
       const DecimatedColumn& h = human[static_cast<std::size_t>(i)];
       const DecimatedColumn& r = robot[static_cast<std::size_t>(i)];
       if (h.empty() || r.empty()) {
-        if (++band_gap > max_gap) flush_band();
+        if (++band_gap > max_gap) flush();
         continue;
       }
       band_gap = 0;
-      top << QPointF(x_of(i), y_of(h.last));
-      bottom << QPointF(x_of(i), y_of(r.last));
+      pts.emplace_back(x_of(i), y_of(h.last));
+      bottom.emplace_back(x_of(i), y_of(r.last));
     }
-    flush_band();
+    flush();
+    draw_runs(true);
   }
   // Robot first so the human reference stays on top where they coincide.
   p.setBrush(Qt::NoBrush);
   for (const Columns* side : {&robot, &human}) {
     if (side->empty()) continue;
-    // Polylines, not one QPainterPath: the raster engine's fast path for thin
-    // lines is several times cheaper than stroking a path with many vertical steps.
-    std::vector<QPolygonF> runs;
-    int empty_run = max_gap + 1;
+    pts.clear();
+    runs.assign(1, 0);
+    int empty_run = 0;
     for (int i = 0; i < columns; ++i) {
       const DecimatedColumn& c = (*side)[static_cast<std::size_t>(i)];
       if (c.empty()) {
         ++empty_run;
         continue;
       }
-      if (empty_run > max_gap || runs.empty()) runs.emplace_back();
-      const double x = x_of(i);
-      QPolygonF& run = runs.back();
-      run << QPointF(x, y_of(c.first));
-      if (c.min != c.first || c.max != c.first) {
-        run << QPointF(x, y_of(c.min)) << QPointF(x, y_of(c.max));
+      if (empty_run > max_gap && static_cast<int>(pts.size()) > runs.back()) {
+        runs.push_back(static_cast<int>(pts.size()));
       }
-      if (c.last != c.max) run << QPointF(x, y_of(c.last));
       empty_run = 0;
+      const int x = x_of(i);
+      // first -> min -> max -> last covers the column's whole range; the
+      // spike of one sample is its min or max, so it is drawn.
+      push(x, y_of(c.first));
+      push(x, y_of(c.min));
+      push(x, y_of(c.max));
+      push(x, y_of(c.last));
     }
-    // A one-pixel cosmetic pen takes the raster engine's fast antialiased-line
-    // path (about 5x cheaper than a stroked 1.4 px pen, measured on 20 multiples);
-    // the single focused plot can afford a wider, stroked pen.
+    runs.push_back(static_cast<int>(pts.size()));
     QPen pen(side == &human ? trace_colors::human() : trace_colors::robot(), pen_width);
-    pen.setCosmetic(pen_width <= 1.0);
-    p.setRenderHint(QPainter::Antialiasing, true);
+    pen.setCosmetic(thin);
+    p.setRenderHint(QPainter::Antialiasing, !thin);
     p.setPen(pen);
-    for (const QPolygonF& run : runs) p.drawPolyline(run);
+    draw_runs(false);
   }
   p.restore();
 }
@@ -315,21 +362,30 @@ void TraceView::paintEvent(QPaintEvent*) {
   const bool has_data = buffer(TraceSide::Human).rows() > 0 || buffer(TraceSide::Robot).rows() > 0;
   ensureGridBackground(has_data);
   QPainter p(this);
-  p.drawImage(0, 0, background_);
+  // In bands of 64 rows: Qt's raster engine hands a blit taller than ~96 rows to
+  // its thread pool, and on a loaded machine waking those threads costs more
+  // wall time than the copy itself (~0.1 ms).
+  constexpr int kBlitRowsPx = 64;
+  for (int y = 0; y < height(); y += kBlitRowsPx) {
+    const QRect band(0, y, width(), std::min(kBlitRowsPx, height() - y));
+    p.drawImage(band, background_,
+                QRectF(QPointF(band.topLeft()) * background_.devicePixelRatio(),
+                       QSizeF(band.size()) * background_.devicePixelRatio()));
+  }
   if (!has_data || visibleChannelCount() == 0) return;
-  p.setRenderHint(QPainter::Antialiasing, true);
-  // One pass per side over the buffered rows serves all multiples: every plot
-  // has the same width, so one column count fits them all.
+  // Every plot has the same width, so one set of columns per side serves all
+  // multiples; it is kept between frames and only the new rows are folded in.
   int first_shown = 0;
   while (!channelVisible(first_shown)) ++first_shown;
   const int columns = std::max(0, cellPlotRects(first_shown).front().width() - 2);
-  const auto human = decimateAll(TraceSide::Human, columns);
-  const auto robot = decimateAll(TraceSide::Robot, columns);
+  const Columns human = gridColumns(TraceSide::Human, columns);
+  const Columns robot = gridColumns(TraceSide::Robot, columns);
   const auto n = static_cast<std::size_t>(columns);
+  if (human.size() < channels_.size() * n || robot.size() < channels_.size() * n) return;
   for (int c = 0; c < channelCount(); ++c) {
     if (!channelVisible(c)) continue;
     const std::size_t at = static_cast<std::size_t>(c) * n;
-    paintCell(p, c, cellRect(c), Columns(human).subspan(at, n), Columns(robot).subspan(at, n));
+    paintCell(p, c, cellRect(c), human.subspan(at, n), robot.subspan(at, n));
   }
 }
 

@@ -1,4 +1,7 @@
-// decimate_min_max: the first/min/max/last reduction behind every trace.
+// decimate_min_max: the first/min/max/last reduction behind every trace, and
+// BucketDecimator, the columns a live view keeps between frames, checked
+// against the brute-force decimate_buckets.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -25,6 +28,32 @@ struct Series {
 };
 
 constexpr std::int64_t kMs = 1'000'000;
+
+bool same_column(const DecimatedColumn& a, const DecimatedColumn& b) {
+  return a.count == b.count && a.first == b.first && a.min == b.min && a.max == b.max &&
+         a.last == b.last;
+}
+
+// One row as it arrived: `seq` orders rows of equal stamps the way they came.
+struct ArrivedRow {
+  std::int64_t t_ns;
+  std::uint64_t seq;
+  std::vector<float> values;
+};
+
+// decimate_buckets over the rows sorted by time (stably: equal stamps in arrival order).
+std::vector<DecimatedColumn> reference_columns(std::vector<ArrivedRow> rows, std::size_t width,
+                                               const seedumi::BucketDecimator& d) {
+  std::stable_sort(rows.begin(), rows.end(),
+                   [](const ArrivedRow& a, const ArrivedRow& b) { return a.t_ns < b.t_ns; });
+  std::vector<std::int64_t> t;
+  std::vector<float> v;
+  for (const ArrivedRow& r : rows) {
+    t.push_back(r.t_ns);
+    v.insert(v.end(), r.values.begin(), r.values.end());
+  }
+  return seedumi::decimate_buckets(t, v, width, d.bucketNs(), d.firstBucket(), d.columnCount());
+}
 
 }  // namespace
 
@@ -218,7 +247,180 @@ class TstTraceDecimation : public QObject {
     QCOMPARE(total, 100u);
   }
 
+  void bucketsFloorNegativeTimes() {
+    QCOMPARE(seedumi::bucket_of(0, 10), std::int64_t(0));
+    QCOMPARE(seedumi::bucket_of(9, 10), std::int64_t(0));
+    QCOMPARE(seedumi::bucket_of(10, 10), std::int64_t(1));
+    QCOMPARE(seedumi::bucket_of(-1, 10), std::int64_t(-1));
+    QCOMPARE(seedumi::bucket_of(-10, 10), std::int64_t(-1));
+    QCOMPARE(seedumi::bucket_of(-11, 10), std::int64_t(-2));
+  }
+
+  void alignedBucketsMatchTheWindowedDecimation() {
+    // When the window is a whole number of buckets, both reductions cut the same columns.
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> value(-1.f, 1.f);
+    Series s;
+    s.width = 3;
+    for (std::int64_t t = -5000 * kMs; t < 5000 * kMs; t += 1 + std::int64_t(rng() % (3 * kMs))) {
+      s.add(t, {value(rng), value(rng), value(rng)});
+    }
+    const std::int64_t bucket_ns = 7 * kMs;
+    const std::int64_t first = -300;
+    const std::size_t n = 500;
+    const auto buckets = seedumi::decimate_buckets(s.t_ns, s.values, 3, bucket_ns, first, n);
+    const auto windowed = seedumi::decimate_min_max_all(s.t_ns, s.values, 3, first * bucket_ns,
+                                                        (first + std::int64_t(n)) * bucket_ns, n);
+    QCOMPARE(buckets.size(), windowed.size());
+    std::uint32_t total = 0;
+    for (std::size_t i = 0; i < buckets.size(); ++i) {
+      QVERIFY2(same_column(buckets[i], windowed[i]), qPrintable(QString::number(i)));
+      total += buckets[i].count;
+    }
+    QVERIFY(total > 3000u);  // the data really fell into the buckets
+  }
+
+  void incrementalColumnsEqualAFullRecomputation() {
+    // A live stream fed the way TraceView feeds it: batches of rows of irregular
+    // period with gaps and NaNs, the window sliding by 0 to more than its width,
+    // rows of the still-open last bucket arriving out of order, rows stamped past
+    // the last bucket held back until it moves there, and resizes (a new column
+    // count or bucket width: recomputed from the retained rows). After every step
+    // the kept columns must equal decimate_buckets over everything that arrived.
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> value(-3.f, 3.f);
+    constexpr std::size_t kWidth = 4;
+    std::size_t n = 120;
+    std::int64_t bucket_ns = 5 * kMs;
+    std::int64_t now = 1000 * kMs;
+    seedumi::BucketDecimator d;
+    d.reset(kWidth, n, bucket_ns, seedumi::bucket_of(now, bucket_ns));
+    std::vector<ArrivedRow> arrived;  // what the decimator has been given
+    std::vector<ArrivedRow> pending;  // stamped past the last bucket, held back
+    std::uint64_t seq = 0;
+    std::int64_t next_t = now - 400 * kMs;
+    int out_of_order_batches = 0;
+    int slides_past_the_window = 0;
+    const auto feed = [&](std::vector<ArrivedRow> rows) {
+      std::vector<std::int64_t> t;
+      std::vector<float> v;
+      for (ArrivedRow& r : rows) {
+        r.seq = seq++;
+        t.push_back(r.t_ns);
+        v.insert(v.end(), r.values.begin(), r.values.end());
+        arrived.push_back(std::move(r));
+      }
+      d.addRows(t, v, kWidth);
+    };
+    const auto release_pending = [&] {
+      std::vector<ArrivedRow> ready;
+      std::vector<ArrivedRow> later;
+      for (ArrivedRow& r : pending) {
+        (seedumi::bucket_of(r.t_ns, bucket_ns) <= d.lastBucket() ? ready : later)
+            .push_back(std::move(r));
+      }
+      pending = std::move(later);
+      feed(std::move(ready));
+    };
+    for (int step = 0; step < 600; ++step) {
+      // New rows up to a little past now.
+      std::vector<ArrivedRow> batch;
+      const std::int64_t until = now + std::int64_t(rng() % (3 * kMs));
+      while (next_t < until) {
+        ArrivedRow r{next_t, 0, {}};
+        for (std::size_t c = 0; c < kWidth; ++c) {
+          r.values.push_back(rng() % 50 == 0 ? std::numeric_limits<float>::quiet_NaN()
+                                             : value(rng));
+        }
+        batch.push_back(std::move(r));
+        next_t += rng() % 40 == 0 ? std::int64_t(rng() % (80 * kMs))  // a gap
+                                  : std::int64_t(rng() % (2 * kMs));  // may repeat a stamp
+      }
+      std::vector<ArrivedRow> now_rows;
+      for (ArrivedRow& r : batch) {
+        (seedumi::bucket_of(r.t_ns, bucket_ns) <= d.lastBucket() ? now_rows : pending)
+            .push_back(std::move(r));
+      }
+      // The open last bucket's rows in shuffled order.
+      const auto open = std::stable_partition(now_rows.begin(), now_rows.end(), [&](auto& r) {
+        return seedumi::bucket_of(r.t_ns, bucket_ns) < d.lastBucket();
+      });
+      if (now_rows.end() - open > 2) {
+        std::shuffle(open, now_rows.end(), rng);
+        ++out_of_order_batches;
+      }
+      feed(std::move(now_rows));
+      if (step % 150 == 149) {
+        // Resize: other columns and buckets, recomputed from every row still retained.
+        n = 60 + rng() % 200;
+        bucket_ns = std::int64_t(1 + rng() % 9) * kMs + std::int64_t(rng() % 1000);
+        d.reset(kWidth, n, bucket_ns, seedumi::bucket_of(now, bucket_ns));
+        std::vector<ArrivedRow> again = std::move(arrived);
+        for (ArrivedRow& r : pending) again.push_back(std::move(r));
+        pending.clear();
+        arrived.clear();
+        std::stable_sort(again.begin(), again.end(),
+                         [](const auto& a, const auto& b) { return a.t_ns < b.t_ns; });
+        std::vector<ArrivedRow> in_reach;
+        for (ArrivedRow& r : again) {
+          (seedumi::bucket_of(r.t_ns, bucket_ns) <= d.lastBucket() ? in_reach : pending)
+              .push_back(std::move(r));
+        }
+        feed(std::move(in_reach));
+      }
+      // Slide: mostly a frame's worth, sometimes not at all, sometimes past the window.
+      const auto kind = static_cast<std::uint32_t>(rng() % 20);
+      const std::int64_t advance_ns = kind == 0   ? 0
+                                      : kind == 1 ? std::int64_t(n + 5) * bucket_ns
+                                                  : std::int64_t(rng() % (25 * kMs));
+      if (kind == 1) ++slides_past_the_window;
+      now += advance_ns;
+      next_t = std::max(next_t, now - 50 * kMs);
+      d.advanceTo(seedumi::bucket_of(now, bucket_ns));
+      release_pending();
+      // Rows that left the window are gone for good, as in the view.
+      std::erase_if(arrived, [&](const ArrivedRow& r) {
+        return seedumi::bucket_of(r.t_ns, bucket_ns) < d.firstBucket();
+      });
+
+      std::vector<DecimatedColumn> kept;
+      d.copyColumns(kept);
+      const auto want = reference_columns(arrived, kWidth, d);
+      QCOMPARE(kept.size(), want.size());
+      for (std::size_t i = 0; i < kept.size(); ++i) {
+        if (!same_column(kept[i], want[i])) {
+          QFAIL(qPrintable(QStringLiteral("step %1, column %2 of channel %3: count %4 vs %5")
+                               .arg(step)
+                               .arg(i % n)
+                               .arg(i / n)
+                               .arg(kept[i].count)
+                               .arg(want[i].count)));
+        }
+      }
+    }
+    QVERIFY(out_of_order_batches > 20);
+    QVERIFY(slides_past_the_window > 5);
+  }
+
+  void slidingBackEmptiesTheColumns() {
+    seedumi::BucketDecimator d;
+    d.reset(1, 10, 1 * kMs, 100);
+    const std::vector<std::int64_t> t{95 * kMs};
+    const std::vector<float> v{1.f};
+    d.addRows(t, v, 1);
+    std::vector<DecimatedColumn> out;
+    d.copyColumns(out);
+    QCOMPARE(out[4].count, 1u);  // bucket 95 of [91, 100]
+    d.advanceTo(99);             // a clock that went back
+    d.copyColumns(out);
+    for (const auto& c : out) QVERIFY(c.empty());
+    QCOMPARE(d.firstBucket(), std::int64_t(90));
+  }
+
   void badArgumentsThrow() {
+    QVERIFY_THROWS_EXCEPTION(std::invalid_argument, seedumi::BucketDecimator().reset(1, 0, 1, 0));
+    QVERIFY_THROWS_EXCEPTION(std::invalid_argument, seedumi::BucketDecimator().reset(1, 4, 0, 0));
+    QVERIFY_THROWS_EXCEPTION(std::invalid_argument, seedumi::decimate_buckets({}, {}, 1, 0, 0, 4));
     Series s;
     s.add(0, {1.f});
     QVERIFY_THROWS_EXCEPTION(std::invalid_argument,

@@ -2,6 +2,7 @@
 // overlaid and side-by-side arrangements, and showing a subset of joints
 // (directly and through TraceViewToolbar).
 #include <cmath>
+#include <random>
 #include <stdexcept>
 
 #include <QAction>
@@ -38,8 +39,10 @@ class FakeTraceSource final : public TraceSource {
     TraceSamples out;
     out.width = 20;
     if (shape_ == Shape::Nothing) return out;
-    for (std::int64_t t = now_ - 10'000 * kMs; t < now_; t += kMs) {
-      if (t < since_ns) continue;
+    // On a whole-millisecond grid, whatever the clock: the same rows for every request.
+    const std::int64_t oldest = (now_ - 10'000 * kMs + kMs - 1) / kMs * kMs;
+    for (std::int64_t t = oldest; t < now_; t += kMs) {
+      if (t < since_ns || (t >= gap_begin_ns && t < gap_end_ns)) continue;
       out.t_ns.push_back(t);
       const double t_s = double(t) * 1e-9;
       for (int c = 0; c < 20; ++c) {
@@ -57,6 +60,9 @@ class FakeTraceSource final : public TraceSource {
     return out;
   }
   std::int64_t now_ = kNow;
+  // No rows in [gap_begin_ns, gap_end_ns): a sensor that dropped out.
+  std::int64_t gap_begin_ns = 0;
+  std::int64_t gap_end_ns = 0;
   mutable std::vector<std::int64_t> requests;
 
  private:
@@ -277,6 +283,36 @@ class TstTraceView : public QObject {
     QCOMPARE(arrangementFromName(arrangementName(TraceArrangement::SideBySide)),
              TraceArrangement::SideBySide);
     QCOMPARE(arrangementFromName(QStringLiteral("garbage")), TraceArrangement::Overlaid);
+  }
+
+  void framesAfterFramesDrawWhatOneFreshFrameDraws() {
+    // The grid keeps its columns between frames and folds in only new rows; after
+    // many uneven refreshes, a gap in the data and a resize, it must draw exactly
+    // what a view that decimated everything at once draws.
+    FakeTraceSource source(FakeTraceSource::Shape::Waves);
+    source.gap_begin_ns = kNow + 9'000 * kMs;
+    source.gap_end_ns = kNow + 9'400 * kMs;
+    TraceView live(hand_like_channels(), 4);
+    live.resize(820, 520);
+    live.setSource(&source);
+    std::mt19937 rng(5);
+    for (int frame = 0; frame < 400; ++frame) {
+      // Uneven frame times, ~14 s in all: the buffer is compacted on the way.
+      source.now_ += 1 + std::int64_t(rng() % 70) * kMs;
+      live.refresh();
+      if (frame == 250) live.resize(700, 480);                // other columns: recomputed once
+      if (frame % 40 == 0 || frame > 250) (void)live.grab();  // painted, so folded in
+    }
+    TraceView fresh(hand_like_channels(), 4);
+    fresh.resize(700, 480);
+    fresh.setSource(&source);
+    const QImage a = live.grab().toImage();
+    const QImage b = fresh.grab().toImage();
+    QCOMPARE(a.size(), b.size());
+    QVERIFY(a == b);
+    // And the picture is not trivially equal: both sides are drawn.
+    QVERIFY(test::count_near(a, live.cellRect(5), trace_colors::human(), 10) > 50);
+    QVERIFY(test::count_near(a, live.cellRect(5), trace_colors::robot(), 10) > 50);
   }
 
   // Cost of one repaint of 20 multiples, 2 x 10,000 rows each. Prints a figure,
