@@ -100,8 +100,11 @@ int run_calibrate(const GlobalOptions& global, const CalibrateOptions& o) {
   try {
     report = run_calibration(
         options,
-        [](const std::string& stage, const std::string& what) {
-          std::cerr << "[" << stage << "] " << what << "\n";
+        [](const CalibrationProgress& p) {
+          // Babbling reports every 1000 ticks; one line per simulated 10 s is plenty.
+          if (p.stage == CalibrationStage::Babbling && (p.has_sample || p.done % 10000 != 0))
+            return;
+          std::cerr << describe(p) << "\n";
         },
         &cancel);
   } catch (...) {

@@ -1,6 +1,6 @@
 # seedumi_calibration: the end-to-end calibration pipeline on the sim rig (babbling, f_θ0,
 # paired replay, g_φ, Eq. 1 fine-tuning, held-out evaluation).
-add_library(seedumi_calibration STATIC calibration_pipeline.cpp)
+add_library(seedumi_calibration STATIC calibration_pipeline.cpp calibration_session.cpp calibration_data.cpp)
 target_include_directories(seedumi_calibration PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(seedumi_calibration PUBLIC seedumi_drivers_sim seedumi_learn seedumi_core)
 seedumi_warnings(seedumi_calibration)
@@ -18,3 +18,6 @@ if(SEEDUMI_BUILD_TESTS)
     gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS calibration TIMEOUT 300)
   endforeach()
 endif()
+
+# Paired replay over the catalog (human_demo -> robot_replay episodes) and D_map alignment.
+target_sources(seedumi_calibration PRIVATE paired_replay_catalog.cpp paired_dataset.cpp)

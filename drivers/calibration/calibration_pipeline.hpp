@@ -7,12 +7,15 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <limits>
+#include <memory>
 #include <map>
 #include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "core/hand/hand_layout.hpp"
 #include "core/learn/mlp_regressor.hpp"
 #include "core/mapping/metrics.hpp"
 #include "core/mapping/polynomial_baseline.hpp"
@@ -61,6 +64,7 @@ struct RoundReport {
   double g_val_loss = 0.0;
   std::vector<double> finetune_loss;         // Eq. 1 total per epoch
   std::optional<MappingEvaluation> p_plus;  // the mapping after this round, held-out grasps
+  std::vector<double> g_loss;               // g_φ validation loss per epoch
 };
 
 struct CalibrationReport {
@@ -71,6 +75,7 @@ struct CalibrationReport {
   std::vector<std::uint64_t> heldout_seeds;  // grasp seeds used for evaluation
   std::vector<std::string> objects;
   double f0_val_loss = 0.0;  // normalised units
+  std::vector<double> f0_loss;  // f_θ0 validation loss per epoch
   double g_val_loss = 0.0;
   std::vector<MappingEvaluation> mappings;  // p_minus, p_plus, polynomial
   std::vector<RoundReport> rounds;
@@ -82,12 +87,78 @@ struct CalibrationReport {
   double wall_s = 0.0;
 };
 
-using CalibrationProgress = std::function<void(const std::string& stage, const std::string& what)>;
+enum class CalibrationStage : std::uint8_t {
+  Babbling,         // M.1 motor babbling on the robot
+  FitMapping,       // f_θ0 (and the polynomial baseline) on babbling
+  Demonstrations,   // human grasps per calibration object (training and held-out)
+  PairedReplay,     // the training grasps replayed on the robot through the current mapping
+  FitForwardModel,  // g_φ on every replay so far (+ babbling)
+  FineTune,         // Eq. 1
+  Evaluate,         // P−, P+ and the polynomial replayed for the held-out grasps
+};
+// "babbling", "fit_f0", "demonstrate", "paired_replay", "fit_g", "finetune", "evaluate".
+std::string stage_name(CalibrationStage stage);
 
-// Throws ConfigError for bad options; DegenerateRunError when babbling left a joint unmoved.
-// A set cancel flag stops between stages (and inside training); the report says cancelled.
+// One progress event. done/total count samples (babbling), epochs (fits, fine-tuning) or
+// episodes (demonstrations, replays, evaluation).
+struct CalibrationProgress {
+  CalibrationStage stage = CalibrationStage::Babbling;
+  std::size_t round = 0;  // M.2 round (1-based) for replay, g and fine-tuning; 0 otherwise
+  std::size_t done = 0;
+  std::size_t total = 0;
+  double train_loss = std::numeric_limits<double>::quiet_NaN();  // fits: per epoch;
+  double val_loss = std::numeric_limits<double>::quiet_NaN();    // fine-tuning: Eq. 1 total
+  std::string detail;  // object or mapping name
+  // Babbling: the latest tick, for live traces (valid when has_sample).
+  bool has_sample = false;
+  JointVector command_rad{};
+  JointVector encoder_rad{};
+};
+using CalibrationProgressFn = std::function<void(const CalibrationProgress&)>;
+// The text form of an event, as the command line prints it.
+std::string describe(const CalibrationProgress& p);
+
+enum class StageResult : std::uint8_t { Done, Cancelled };
+
+// The pipeline one stage at a time, for the studio's wizard and for run_calibration: babble →
+// fit_initial → demonstrate → refine_round (as often as wanted) → evaluate. Each stage may be
+// cancelled (its partial result is dropped and it can be run again); calling one before the
+// stages it needs is a ConfigError that says which comes first. One thread at a time.
+class CalibrationSession {
+ public:
+  explicit CalibrationSession(CalibrationOptions options);  // ConfigError for bad options
+  ~CalibrationSession();
+  CalibrationSession(const CalibrationSession&) = delete;
+  CalibrationSession& operator=(const CalibrationSession&) = delete;
+
+  // DegenerateRunError when babbling left a joint unmoved.
+  StageResult babble(const CalibrationProgressFn& progress = {},
+                     const std::atomic<bool>* cancel = nullptr);
+  StageResult fit_initial(const CalibrationProgressFn& progress = {},
+                          const std::atomic<bool>* cancel = nullptr);
+  StageResult demonstrate(const CalibrationProgressFn& progress = {},
+                          const std::atomic<bool>* cancel = nullptr);
+  // One M.2 round: paired replay through the current mapping, g_φ, Eq. 1. Every round after the
+  // first is preceded by scoring the current P+ on the held-out grasps (report().rounds).
+  StageResult refine_round(const CalibrationProgressFn& progress = {},
+                           const std::atomic<bool>* cancel = nullptr);
+  StageResult evaluate(const CalibrationProgressFn& progress = {},
+                       const std::atomic<bool>* cancel = nullptr);
+
+  std::size_t rounds_done() const;
+  const CalibrationOptions& options() const;
+  const CalibrationReport& report() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
+};
+
+// All stages with options.refine_rounds rounds. Throws ConfigError for bad options;
+// DegenerateRunError when babbling left a joint unmoved. A set cancel flag stops within the
+// current stage; the report says cancelled.
 CalibrationReport run_calibration(const CalibrationOptions& options,
-                                  const CalibrationProgress& progress = {},
+                                  const CalibrationProgressFn& progress = {},
                                   const std::atomic<bool>* cancel = nullptr);
 
 nlohmann::json to_json(const CalibrationReport& report);

@@ -16,11 +16,12 @@ TEST(CalibrationPipeline, TinyRunEndToEndGivesFiniteMetricsForAllThreeMappings) 
   const CalibrationOptions options = calibration_options(CalibrationScale::Tiny);
   std::set<std::string> stages;
   const CalibrationReport report = run_calibration(
-      options, [&](const std::string& stage, const std::string&) { stages.insert(stage); });
+      options, [&](const CalibrationProgress& p) { stages.insert(stage_name(p.stage)); });
   ASSERT_FALSE(report.cancelled);
   EXPECT_GT(report.babbling_samples, 0U);
   EXPECT_GT(report.paired_rows, 0U);
-  for (const char* s : {"babbling", "fit_f0", "paired_replay", "fit_g", "finetune", "evaluate"})
+  for (const char* s :
+       {"babbling", "fit_f0", "demonstrate", "paired_replay", "fit_g", "finetune", "evaluate"})
     EXPECT_TRUE(stages.count(s)) << s;
 
   // Held-out grasps are other seeds than the training ones.
@@ -67,6 +68,73 @@ TEST(CalibrationPipeline, OverlappingHeldOutSeedsAreRejected) {
   CalibrationOptions options = calibration_options(CalibrationScale::Tiny);
   options.heldout_seed_offset = 1;
   EXPECT_THROW(run_calibration(options), ConfigError);
+}
+
+}  // namespace
+}  // namespace seedumi
+
+namespace seedumi {
+namespace {
+
+TEST(CalibrationSession, StagesOutOfOrderSayWhatComesFirst) {
+  CalibrationSession session(calibration_options(CalibrationScale::Tiny));
+  try {
+    session.fit_initial();
+    FAIL() << "fit without babbling";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("babbling"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(session.refine_round(), ConfigError);
+  EXPECT_THROW(session.evaluate(), ConfigError);
+}
+
+TEST(CalibrationSession, TwoRoundsReportEachRoundAndACancelledRoundChangesNothing) {
+  CalibrationOptions options = calibration_options(CalibrationScale::Tiny);
+  options.unseen_objects = {SimObject::SpongeBlock};
+  CalibrationSession session(options);
+  std::size_t babbling_samples_seen = 0;
+  std::size_t fit_epochs_seen = 0;
+  ASSERT_EQ(session.babble([&](const CalibrationProgress& p) {
+    if (p.has_sample) ++babbling_samples_seen;
+  }),
+            StageResult::Done);
+  EXPECT_GT(babbling_samples_seen, 100U);  // one per simulated second of babbling
+  ASSERT_EQ(session.fit_initial([&](const CalibrationProgress& p) {
+    if (p.stage == CalibrationStage::FitMapping && std::isfinite(p.val_loss)) ++fit_epochs_seen;
+  }),
+            StageResult::Done);
+  EXPECT_EQ(fit_epochs_seen, session.report().f0_loss.size());
+  ASSERT_EQ(session.demonstrate(), StageResult::Done);
+  // The unseen object is evaluated but never trained on.
+  EXPECT_EQ(session.report().train_seeds.size(), 4 * options.train_grasps_per_object);
+  EXPECT_EQ(session.report().heldout_seeds.size(), 5 * options.heldout_grasps_per_object);
+  ASSERT_EQ(session.refine_round(), StageResult::Done);
+  const auto f_after_round1 = session.report().f_plus_model->layers().front().weight;
+
+  std::atomic<bool> cancel{false};
+  std::size_t events = 0;
+  EXPECT_EQ(session.refine_round(
+                [&](const CalibrationProgress&) {
+                  if (++events == 3) cancel.store(true);
+                },
+                &cancel),
+            StageResult::Cancelled);
+  EXPECT_EQ(session.rounds_done(), 1U);
+  EXPECT_EQ(session.report().f_plus_model->layers().front().weight, f_after_round1);
+
+  ASSERT_EQ(session.refine_round(), StageResult::Done);
+  ASSERT_EQ(session.evaluate(), StageResult::Done);
+  const CalibrationReport& r = session.report();
+  ASSERT_EQ(r.rounds.size(), 2U);
+  ASSERT_TRUE(r.rounds[0].p_plus.has_value());
+  ASSERT_TRUE(r.rounds[1].p_plus.has_value());
+  EXPECT_FALSE(r.rounds[0].finetune_loss.empty());
+  EXPECT_FALSE(r.rounds[1].g_loss.empty());
+  ASSERT_EQ(r.mappings.size(), 3U);
+  EXPECT_TRUE(r.mappings[1].per_object.count("sponge_block"));
+  const nlohmann::json j = to_json(r);
+  EXPECT_EQ(j["rounds"].size(), 2U);
+  EXPECT_EQ(j["unseen_objects"][0], "sponge_block");
 }
 
 }  // namespace
