@@ -1,10 +1,11 @@
-// Frame rate of the 3D hands view: both hands animating (every joint on its
-// own sine, human and robot out of phase), the panel alone in a window of
-// --width x --height, --frames frames each refreshed, repainted and finished
-// (glFinish) before the next. Prints JSON. Run under Xvfb for llvmpipe:
+// Frame rate of the 3D hands view as the user sees it: both hands animating
+// (every joint on its own sine, human and robot out of phase), the panel alone
+// in a top-level window of --width x --height, --frames frames each refreshed,
+// rendered and presented (the GL window's swap; frameSwapped is counted and
+// must match) before the next. Prints JSON. Run under Xvfb for llvmpipe:
 //   xvfb-run -a -s "-screen 0 1280x800x24" build/bench/bench_exo_view [--frames 300]
 //       [--width 1280] [--height 800] [--software] [--no-hands] [--png FILE]
-// --no-hands measures what a frame costs without geometry (clear, compose, present).
+// --no-hands measures what a frame costs without geometry (clear, overlay, present).
 // Named exo_view_bench.cpp so the bench/ glob (bench_*.cpp, core only) skips it.
 #include <sys/resource.h>
 
@@ -19,13 +20,10 @@
 #include <vector>
 
 #include <QApplication>
-#include <QOpenGLContext>
-#include <QOpenGLFunctions>
-#include <QOpenGLWidget>
 #include <QWindow>
 
 #include "core/errors.hpp"
-#include "widgets/exo/exo_gl_view.hpp"
+#include "widgets/exo/exo_gl_window.hpp"
 #include "widgets/exo/exo_panel.hpp"
 
 using namespace seedumi;
@@ -140,22 +138,30 @@ int main(int argc, char** argv) {
   for (int i = 0; i < 200 && !(panel.windowHandle() && panel.windowHandle()->isExposed()); ++i) {
     QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
   }
-  auto* gl = dynamic_cast<ExoGlView*>(panel.view());
+  ExoGlWindow* gl = panel.glWindow();
+  int frames_swapped = 0;
+  if (gl != nullptr) {
+    QObject::connect(gl, &QOpenGLWindow::frameSwapped, [&frames_swapped] { ++frames_swapped; });
+  }
   auto one_frame = [&] {
-    panel.refresh();
-    panel.view()->repaint();
-    QCoreApplication::processEvents();
-    if (gl != nullptr && gl->context() != nullptr) {
-      gl->makeCurrent();
-      gl->context()->functions()->glFinish();
-      gl->doneCurrent();
+    panel.refresh();  // new poses; the view schedules a frame (update())
+    if (gl != nullptr) {
+      // As in the studio: Qt delivers the update request (QT_QPA_UPDATE_IDLE_TIME,
+      // 5 ms by default), paintGL runs and the window swaps. Wait for that swap.
+      const int target = frames_swapped + 1;
+      while (frames_swapped < target)
+        QCoreApplication::processEvents(QEventLoop::WaitForMoreEvents);
+    } else {
+      panel.view()->repaint();
     }
+    QCoreApplication::processEvents();
   };
   constexpr double kFrameStepS = 1.0 / 60.0;
   for (int i = 0; i < 20; ++i) {  // warm-up: shader compile, first uploads
     source.t_s += kFrameStepS;
     one_frame();
   }
+  const int swapped_before = frames_swapped;
   std::vector<double> ms;
   ms.reserve(static_cast<std::size_t>(args.frames));
   const auto start = std::chrono::steady_clock::now();
@@ -170,10 +176,8 @@ int main(int argc, char** argv) {
   const double total_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double cpu_s = process_cpu_s() - cpu_start_s;
-  if (!args.png.empty()) {
-    panel.grab().save(QString::fromStdString(args.png), "PNG");
-    if (gl) gl->grabFramebuffer().save(QString::fromStdString(args.png + ".fb.png"), "PNG");
-  }
+  const int presented = frames_swapped - swapped_before;
+  if (!args.png.empty()) panel.grabView().save(QString::fromStdString(args.png), "PNG");
 
   std::size_t triangles = 0;
   for (const auto* m : {&models->hand, &models->exo}) {
@@ -200,7 +204,15 @@ int main(int argc, char** argv) {
     return getloadavg(load, 1) == 1 ? load[0] : -1.0;
   }();
   out["triangles_per_frame"] = triangles;
-  if (gl != nullptr) out["draw_calls_per_frame"] = gl->lastDrawCalls();
+  if (gl != nullptr) {
+    out["draw_calls_per_frame"] = gl->lastDrawCalls();
+    out["frames_presented"] = presented;
+  }
   std::cout << out.dump(2) << std::endl;
+  if (gl != nullptr && presented != args.frames) {
+    std::cerr << "bench_exo_view: error: " << presented << " of " << args.frames
+              << " frames were presented\n";
+    return 1;
+  }
   return 0;
 }

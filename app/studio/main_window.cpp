@@ -244,7 +244,9 @@ void MainWindow::writeScreenshot(const std::filesystem::path& file) {
     std::filesystem::create_directories(file.parent_path(), ec);
   }
   refreshViews();  // the picture shows the state of now, not of the last display tick
-  const QPixmap shot = grab();
+  QPixmap shot = grab();
+  // The 3D view is a native GL window, blank in grab(): its picture is read back and painted in.
+  if (exo_ != nullptr) exo_->paintViewOnto(shot, *this);
   if (shot.isNull() || !shot.save(QString::fromStdString(file.string()), "PNG")) {
     throw IoError("cannot write screenshot " + file.string());
   }

@@ -1,6 +1,7 @@
 #include "widgets/exo/exo_interaction.hpp"
 
 #include <QFontMetrics>
+#include <QKeyEvent>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QWheelEvent>
@@ -10,7 +11,29 @@
 namespace seedumi {
 
 ExoInteraction::ExoInteraction(const ExoScene& scene) : scene_(scene) {
+  picker_ = [this](QPointF pixel, QSize viewport_px) {
+    return scene_.pick(camera_.ray(pixel, viewport_px));
+  };
   camera_.frame(scene_.restBounds());
+}
+
+void ExoInteraction::resetCamera(QSize viewport_px) {
+  camera_ = OrbitCamera{};
+  camera_.frame(scene_.restBounds());
+  drag_ = Drag::None;
+  repick(viewport_px);
+}
+
+bool ExoInteraction::mouseDoubleClick(const QMouseEvent& event, QSize viewport_px) {
+  if (event.button() != Qt::LeftButton) return false;
+  resetCamera(viewport_px);
+  return true;
+}
+
+bool ExoInteraction::keyPress(const QKeyEvent& event, QSize viewport_px) {
+  if (event.key() != Qt::Key_Home) return false;
+  resetCamera(viewport_px);
+  return true;
 }
 
 bool ExoInteraction::mousePress(const QMouseEvent& event) {
@@ -59,7 +82,7 @@ bool ExoInteraction::leave() {
 
 void ExoInteraction::repick(QSize viewport_px) {
   hovered_.reset();
-  if (mouse_px_) hovered_ = scene_.pick(camera_.ray(*mouse_px_, viewport_px));
+  if (mouse_px_) hovered_ = picker_(*mouse_px_, viewport_px);
 }
 
 QString ExoInteraction::hoverText() const {
@@ -90,7 +113,8 @@ void ExoInteraction::paintOverlay(QPainter& painter, QSize viewport_px) const {
                      QObject::tr("No joint data yet"));
   }
   const QString hover = hoverText();
-  const QString hint = QObject::tr("drag: orbit   wheel: zoom   right drag: pan");
+  const QString hint =
+      QObject::tr("drag: orbit   wheel: zoom   right drag: pan   Home / double-click: reset");
   const int bottom = viewport_px.height() - 8;
   if (!hover.isEmpty()) {
     const QRect box(4, bottom - 2 * line - 6, fm.horizontalAdvance(hover) + 12, line + 4);

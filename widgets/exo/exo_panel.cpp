@@ -5,9 +5,11 @@
 #include <QOffscreenSurface>
 #include <QOpenGLContext>
 #include <QOpenGLFunctions>
+#include <QPainter>
+#include <QPixmap>
 #include <QVBoxLayout>
 
-#include "widgets/exo/exo_gl_view.hpp"
+#include "widgets/exo/exo_gl_window.hpp"
 #include "widgets/exo/exo_sketch_view.hpp"
 
 namespace seedumi {
@@ -54,9 +56,12 @@ ExoPanel::ExoPanel(std::shared_ptr<const ExoModels> models, HandPoseSource* sour
   if (request == ExoRenderRequest::Auto) probe = probe_opengl();
   if (probe.usable) {
     path_ = ExoRenderPath::OpenGL;
-    gl_view_ = new ExoGlView(scene_, this);
-    gl_view_->setToolTip(tr("OpenGL: %1").arg(probe.detail));
-    layout->addWidget(gl_view_, 1);
+    gl_window_ = new ExoGlWindow(scene_);
+    gl_container_ = QWidget::createWindowContainer(gl_window_, this);  // owns the window
+    gl_container_->setObjectName(QStringLiteral("exo_gl_container"));
+    gl_container_->setMinimumSize(160, 160);
+    gl_container_->setToolTip(tr("OpenGL: %1").arg(probe.detail));
+    layout->addWidget(gl_container_, 1);
   } else {
     path_ = ExoRenderPath::Software;
     note_ = new QLabel(softwareNote(), this);
@@ -76,7 +81,7 @@ ExoPanel::~ExoPanel() = default;
 void ExoPanel::refresh() {
   if (source_ == nullptr) return;
   scene_.setPoses(source_->poses());
-  if (gl_view_) gl_view_->sceneChanged();
+  if (gl_window_) gl_window_->sceneChanged();
   if (sketch_view_) sketch_view_->sceneChanged();
 }
 
@@ -85,15 +90,40 @@ QString ExoPanel::noteText() const {
 }
 
 QWidget* ExoPanel::view() const {
-  return gl_view_ ? static_cast<QWidget*>(gl_view_) : static_cast<QWidget*>(sketch_view_);
+  return gl_container_ ? gl_container_ : static_cast<QWidget*>(sketch_view_);
+}
+
+QObject* ExoPanel::inputTarget() const {
+  return gl_window_ ? static_cast<QObject*>(gl_window_) : static_cast<QObject*>(sketch_view_);
+}
+
+QImage ExoPanel::grabView() const {
+  return gl_window_ ? gl_window_->grabImage() : sketch_view_->grab().toImage();
+}
+
+void ExoPanel::paintViewOnto(QPixmap& shot, const QWidget& grabbed) const {
+  if (gl_window_ == nullptr || !gl_container_->isVisible()) return;
+  if (&grabbed != gl_container_ && !grabbed.isAncestorOf(gl_container_)) return;
+  const QImage image = gl_window_->grabImage();
+  if (image.isNull()) return;
+  QPainter painter(&shot);
+  painter.drawImage(QRect(gl_container_->mapTo(&grabbed, QPoint(0, 0)), gl_container_->size()),
+                    image);
 }
 
 ExoInteraction& ExoPanel::interaction() {
-  return gl_view_ ? gl_view_->interaction() : sketch_view_->interaction();
+  return gl_window_ ? gl_window_->interaction() : sketch_view_->interaction();
+}
+
+void ExoPanel::resetCamera() {
+  interaction().resetCamera(view()->size());
+  if (gl_window_) gl_window_->update();
+  if (sketch_view_) sketch_view_->update();
 }
 
 QString ExoPanel::hoverText() const {
-  return gl_view_ ? gl_view_->interaction().hoverText() : sketch_view_->interaction().hoverText();
+  return gl_window_ ? gl_window_->interaction().hoverText()
+                    : sketch_view_->interaction().hoverText();
 }
 
 QWidget* make_exo_error_panel(const QString& reason, QWidget* parent) {

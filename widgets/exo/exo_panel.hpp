@@ -3,7 +3,9 @@
 // hands with the exoskeleton layer. It decides once, at construction, whether
 // OpenGL is usable here; where it is not (the offscreen platform, a broken
 // driver) it shows the software sketch under a visible note instead of
-// creating a GL widget, which would crash Qt 6.4 on such platforms.
+// creating a GL window, which would crash Qt 6.4 on such platforms.
+// The OpenGL view is a native window in a container: QWidget::grab() of an
+// ancestor shows a blank there, so screenshots go through paintViewOnto().
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -15,10 +17,12 @@
 #include "widgets/exo/hand_pose_source.hpp"
 
 class QLabel;
+class QObject;
+class QPixmap;
 
 namespace seedumi {
 
-class ExoGlView;
+class ExoGlWindow;
 class ExoInteraction;
 class ExoSketchView;
 
@@ -48,8 +52,19 @@ class ExoPanel : public QWidget {
 
   ExoRenderPath renderPath() const { return path_; }
   QString noteText() const;  // empty on the OpenGL path
+  // The widget showing the hands (on the OpenGL path, the window container).
   QWidget* view() const;
+  // Where mouse and key events for the view go: the GL window or the sketch widget.
+  QObject* inputTarget() const;
+  ExoGlWindow* glWindow() const { return gl_window_; }  // nullptr on the software path
+  // The view's picture as the user sees it (the GL image read back explicitly).
+  QImage grabView() const;
+  // Paints grabView() over `shot`, a QWidget::grab() of `grabbed` (an ancestor),
+  // where the view sits; nothing when the view is hidden (a tab behind) or software.
+  void paintViewOnto(QPixmap& shot, const QWidget& grabbed) const;
   ExoInteraction& interaction();
+  // The start-up camera (Home or double-click on the view does the same).
+  void resetCamera();
   const ExoScene& scene() const { return scene_; }
   QString hoverText() const;
 
@@ -57,7 +72,8 @@ class ExoPanel : public QWidget {
   HandPoseSource* source_;
   ExoScene scene_;
   ExoRenderPath path_ = ExoRenderPath::Software;
-  ExoGlView* gl_view_ = nullptr;
+  ExoGlWindow* gl_window_ = nullptr;
+  QWidget* gl_container_ = nullptr;
   ExoSketchView* sketch_view_ = nullptr;
   QLabel* note_ = nullptr;
 };

@@ -46,22 +46,28 @@ std::optional<ScenePick> ExoScene::pick(const model::Ray& world_ray) const {
       const model::HandModel& m = model(layer);
       const auto hit = model::pick_link(m, linkWorld(side, layer), world_ray);
       if (!hit || (best && best->distance <= hit->distance)) continue;
-      ScenePick p;
-      p.side = side;
-      p.layer = layer;
-      p.link = hit->link;
-      p.distance = hit->distance;
-      const model::ModelLink& link = m.links()[hit->link];
-      p.link_name = link.name;
-      if (link.parent_joint) {
-        const model::ModelJoint& j = m.joints()[*link.parent_joint];
-        p.joint_name = j.name;
-        p.layout_index = j.layout_index;
-      }
-      best = std::move(p);
+      best = makePick(side, layer, hit->link, hit->distance);
     }
   }
   return best;
+}
+
+ScenePick ExoScene::makePick(HandSide side, HandLayer layer, std::size_t link,
+                             double distance) const {
+  const model::HandModel& m = model(layer);
+  ScenePick p;
+  p.side = side;
+  p.layer = layer;
+  p.link = link;
+  p.distance = distance;
+  const model::ModelLink& l = m.links().at(link);
+  p.link_name = l.name;
+  if (l.parent_joint) {
+    const model::ModelJoint& j = m.joints()[*l.parent_joint];
+    p.joint_name = j.name;
+    p.layout_index = j.layout_index;
+  }
+  return p;
 }
 
 std::string ExoScene::describe(const ScenePick& pick) const {

@@ -48,8 +48,11 @@ class ExoScene {
   bool visible(HandSide side) const;
   const std::vector<model::RigidTransform>& linkWorld(HandSide side, HandLayer layer) const;
 
-  // The nearest link of any visible hand and layer the ray meets.
+  // The nearest link of any visible hand and layer the ray meets (its box: the
+  // software view's picking; the OpenGL view reads an ID buffer instead).
   std::optional<ScenePick> pick(const model::Ray& world_ray) const;
+  // The pick for a known link (names and joint filled in), e.g. from an ID buffer.
+  ScenePick makePick(HandSide side, HandLayer layer, std::size_t link, double distance) const;
   // One line for the overlay: the joint and both sides' angles.
   std::string describe(const ScenePick& pick) const;
   // Both hands at the zero pose, to frame the camera.

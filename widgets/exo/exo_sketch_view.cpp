@@ -1,5 +1,6 @@
 #include "widgets/exo/exo_sketch_view.hpp"
 
+#include <QKeyEvent>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QWheelEvent>
@@ -22,6 +23,7 @@ constexpr int kBoxEdges[12][2] = {{0, 1}, {2, 3}, {4, 5}, {6, 7}, {0, 2}, {1, 3}
 ExoSketchView::ExoSketchView(const ExoScene& scene, QWidget* parent)
     : QWidget(parent), scene_(scene), interaction_(scene) {
   setMouseTracking(true);
+  setFocusPolicy(Qt::ClickFocus);  // Home resets the camera once the view was clicked
   setAttribute(Qt::WA_OpaquePaintEvent);
 }
 
@@ -107,6 +109,18 @@ void ExoSketchView::paintEvent(QPaintEvent*) {
 
 void ExoSketchView::mousePressEvent(QMouseEvent* event) {
   if (interaction_.mousePress(*event)) update();
+}
+
+void ExoSketchView::mouseDoubleClickEvent(QMouseEvent* event) {
+  if (interaction_.mouseDoubleClick(*event, size())) update();
+}
+
+void ExoSketchView::keyPressEvent(QKeyEvent* event) {
+  if (interaction_.keyPress(*event, size())) {
+    update();
+    return;
+  }
+  QWidget::keyPressEvent(event);
 }
 
 void ExoSketchView::mouseMoveEvent(QMouseEvent* event) {

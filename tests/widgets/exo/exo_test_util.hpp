@@ -5,8 +5,11 @@
 #include <QColor>
 #include <QCoreApplication>
 #include <QImage>
+#include <QKeyEvent>
 #include <QMouseEvent>
+#include <QWheelEvent>
 #include <QWidget>
+#include <QWindow>
 
 #include "widgets/exo/exo_interaction.hpp"
 #include "widgets/exo/exo_panel.hpp"
@@ -59,18 +62,54 @@ inline QPointF link_centre_px(ExoPanel& panel, HandSide side, HandLayer layer, c
   return *panel.interaction().camera().project(w, panel.view()->size());
 }
 
-inline void send_mouse(QWidget* w, QEvent::Type type, QPointF pos, Qt::MouseButton button,
-                       Qt::MouseButtons held) {
-  QMouseEvent e(type, pos, w->mapToGlobal(pos), button, held, Qt::NoModifier);
-  QCoreApplication::sendEvent(w, &e);
+// Events go to the panel's input target: the GL window or the sketch widget.
+inline QPointF to_global(QObject* target, QPointF pos) {
+  if (auto* w = qobject_cast<QWidget*>(target)) return w->mapToGlobal(pos);
+  if (auto* win = qobject_cast<QWindow*>(target)) return win->mapToGlobal(pos.toPoint());
+  return pos;
 }
 
-inline void drag(QWidget* w, QPointF from, QPointF to, Qt::MouseButton button) {
-  send_mouse(w, QEvent::MouseButtonPress, from, button, button);
+inline void send_mouse(QObject* target, QEvent::Type type, QPointF pos, Qt::MouseButton button,
+                       Qt::MouseButtons held) {
+  QMouseEvent e(type, pos, to_global(target, pos), button, held, Qt::NoModifier);
+  QCoreApplication::sendEvent(target, &e);
+}
+
+inline void drag(QObject* target, QPointF from, QPointF to, Qt::MouseButton button) {
+  send_mouse(target, QEvent::MouseButtonPress, from, button, button);
   for (int i = 1; i <= 5; ++i) {
-    send_mouse(w, QEvent::MouseMove, from + (to - from) * (i / 5.0), Qt::NoButton, button);
+    send_mouse(target, QEvent::MouseMove, from + (to - from) * (i / 5.0), Qt::NoButton, button);
   }
-  send_mouse(w, QEvent::MouseButtonRelease, to, button, Qt::NoButton);
+  send_mouse(target, QEvent::MouseButtonRelease, to, button, Qt::NoButton);
+}
+
+inline void send_key(QObject* target, int key) {
+  QKeyEvent press(QEvent::KeyPress, key, Qt::NoModifier);
+  QCoreApplication::sendEvent(target, &press);
+}
+
+// The camera after orbit, zoom and pan, then Home (or a double-click) must be
+// the start-up camera again.
+struct CameraState {
+  float yaw_rad, pitch_rad, distance_m;
+  QVector3D target;
+  explicit CameraState(const OrbitCamera& c)
+      : yaw_rad(c.yawRad()),
+        pitch_rad(c.pitchRad()),
+        distance_m(c.distanceM()),
+        target(c.target()) {}
+  bool operator==(const CameraState& o) const {
+    return yaw_rad == o.yaw_rad && pitch_rad == o.pitch_rad && distance_m == o.distance_m &&
+           target == o.target;
+  }
+};
+
+inline void move_camera_away(ExoPanel& panel) {
+  drag(panel.inputTarget(), QPointF(300, 200), QPointF(380, 240), Qt::LeftButton);
+  drag(panel.inputTarget(), QPointF(300, 200), QPointF(340, 220), Qt::RightButton);
+  QWheelEvent wheel(QPointF(300, 200), to_global(panel.inputTarget(), QPointF(300, 200)), QPoint(),
+                    QPoint(0, 240), Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+  QCoreApplication::sendEvent(panel.inputTarget(), &wheel);
 }
 
 }  // namespace seedumi::test

@@ -1,8 +1,13 @@
 // The 3D hands panel on a real (Xvfb + Mesa llvmpipe) OpenGL context: it
-// takes the OpenGL path, draws both hands in their colours, names the joint
-// under the mouse, and orbiting changes the picture.
-#include <QOpenGLWidget>
+// takes the OpenGL path, draws both hands in their colours, names exactly the
+// link drawn under the mouse (ID buffer), orbiting changes the picture, Home
+// resets the camera, and a grab of an ancestor gets the GL image painted in.
+#include <QPixmap>
 #include <QTest>
+#include <QVBoxLayout>
+
+#include "widgets/exo/exo_gl_window.hpp"
+#include "widgets/exo/exo_palette.hpp"
 
 #include "tests/widgets/exo/exo_test_util.hpp"
 #include "widgets/exo/exo_interaction.hpp"
@@ -13,10 +18,7 @@ using namespace seedumi::test;
 class TstExoGlView : public QObject {
   Q_OBJECT
  private:
-  static QImage frame(ExoPanel& panel) {
-    auto* gl = qobject_cast<QOpenGLWidget*>(panel.view());
-    return gl->grabFramebuffer();
-  }
+  static QImage frame(ExoPanel& panel) { return panel.grabView(); }
 
  private slots:
   void xvfbHasOpenGl() {
@@ -29,7 +31,8 @@ class TstExoGlView : public QObject {
     ExoPanel panel(source_tree_models(), &poses);
     QCOMPARE(panel.renderPath(), ExoRenderPath::OpenGL);
     QVERIFY(panel.noteText().isEmpty());
-    QVERIFY(qobject_cast<QOpenGLWidget*>(panel.view()) != nullptr);
+    QVERIFY(panel.glWindow() != nullptr);
+    QCOMPARE(panel.inputTarget(), static_cast<QObject*>(panel.glWindow()));
     panel.resize(640, 480);
     panel.show();
     QVERIFY(QTest::qWaitForWindowExposed(&panel));
@@ -58,14 +61,99 @@ class TstExoGlView : public QObject {
     QVERIFY(QTest::qWaitForWindowExposed(&panel));
     panel.refresh();
     const QPointF at = link_centre_px(panel, HandSide::Robot, HandLayer::Hand, "little_proximal");
-    send_mouse(panel.view(), QEvent::MouseMove, at, Qt::NoButton, Qt::NoButton);
+    send_mouse(panel.inputTarget(), QEvent::MouseMove, at, Qt::NoButton, Qt::NoButton);
     QVERIFY2(panel.hoverText().startsWith(QStringLiteral("little_mcp_flex")),
              qPrintable(panel.hoverText()));
-    // The hover line is on screen (the overlay above the GL image, as a grab shows it).
-    const QImage with_hover = panel.grab().toImage();
-    send_mouse(panel.view(), QEvent::MouseMove, QPointF(3, 470), Qt::NoButton, Qt::NoButton);
+    // The hover line is on screen (the overlay painted over the GL image).
+    const QImage with_hover = frame(panel);
+    send_mouse(panel.inputTarget(), QEvent::MouseMove, QPointF(3, 470), Qt::NoButton, Qt::NoButton);
     QVERIFY(panel.hoverText().isEmpty());
-    QVERIFY(differing_pixels(with_hover, panel.grab().toImage()) > 200);
+    QVERIFY(differing_pixels(with_hover, frame(panel)) > 200);
+  }
+
+  // The ID buffer names a link exactly where one is drawn: over a grid of
+  // pixels, hover is set iff the picture there is not background. The link
+  // boxes (the software path's ray cast) cover background too, which this
+  // test would catch.
+  void hoverIsExactOnTheDrawnPixels() {
+    FixedPoses poses;
+    poses.value.robot_rad = JointVector{};
+    ExoPanel panel(source_tree_models(), &poses);
+    panel.resize(640, 480);
+    panel.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&panel));
+    panel.refresh();
+    const QImage picture = frame(panel);  // mouse outside: no hover line
+    const QRgb background = exo_palette::background().rgb();
+    const QSize viewport = panel.view()->size();
+    int hits = 0;
+    int box_only = 0;
+    for (int y = 40; y < 440; y += 12) {
+      for (int x = 4; x < 636; x += 12) {
+        send_mouse(panel.inputTarget(), QEvent::MouseMove, QPointF(x, y), Qt::NoButton,
+                   Qt::NoButton);
+        const bool drawn = picture.pixel(x, y) != background;
+        const bool hovered = panel.interaction().hovered().has_value();
+        QVERIFY2(drawn == hovered, qPrintable(QStringLiteral("pixel (%1, %2): drawn %3, hover '%4'")
+                                                  .arg(x)
+                                                  .arg(y)
+                                                  .arg(drawn)
+                                                  .arg(panel.hoverText())));
+        hits += hovered ? 1 : 0;
+        const auto box =
+            panel.scene().pick(panel.interaction().camera().ray(QPointF(x, y), viewport));
+        box_only += (box && !drawn) ? 1 : 0;
+      }
+    }
+    QVERIFY2(hits > 100, qPrintable(QStringLiteral("hits: %1").arg(hits)));
+    QVERIFY2(box_only > 0, "the boxes should cover some background: the test would not tell");
+  }
+
+  void homeAndDoubleClickResetTheCamera() {
+    FixedPoses poses;
+    poses.value.robot_rad = JointVector{};
+    ExoPanel panel(source_tree_models(), &poses);
+    panel.resize(640, 480);
+    panel.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&panel));
+    panel.refresh();
+    const QImage start_image = frame(panel);
+    const CameraState start(panel.interaction().camera());
+    move_camera_away(panel);
+    QVERIFY(!(CameraState(panel.interaction().camera()) == start));
+    QVERIFY(differing_pixels(start_image, frame(panel)) > 5000);
+    send_key(panel.inputTarget(), Qt::Key_Home);
+    QVERIFY(CameraState(panel.interaction().camera()) == start);
+    QEvent leave(QEvent::Leave);  // no hover line: the start picture had none
+    QCoreApplication::sendEvent(panel.inputTarget(), &leave);
+    QCOMPARE(differing_pixels(start_image, frame(panel)), 0);
+
+    move_camera_away(panel);
+    send_mouse(panel.inputTarget(), QEvent::MouseButtonDblClick, QPointF(200, 200), Qt::LeftButton,
+               Qt::LeftButton);
+    QVERIFY(CameraState(panel.interaction().camera()) == start);
+  }
+
+  // QWidget::grab() shows a window container blank; paintViewOnto puts the
+  // GL picture where the view sits (the studio's screenshots do this).
+  void grabOfAnAncestorGetsTheGlImage() {
+    FixedPoses poses;
+    poses.value.robot_rad = JointVector{};
+    QWidget outer;
+    auto* layout = new QVBoxLayout(&outer);
+    layout->setContentsMargins(30, 20, 10, 10);
+    auto* panel = new ExoPanel(source_tree_models(), &poses);
+    layout->addWidget(panel);
+    outer.resize(680, 520);
+    outer.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&outer));
+    panel->refresh();
+    QPixmap shot = outer.grab();
+    const QRect where(panel->view()->mapTo(&outer, QPoint(0, 0)), panel->view()->size());
+    QCOMPARE(count_pixels(shot.toImage().copy(where), orangeish), 0);  // blank container
+    panel->paintViewOnto(shot, outer);
+    QVERIFY(count_pixels(shot.toImage().copy(where), orangeish) > 2000);
+    QCOMPARE(differing_pixels(shot.toImage().copy(where), frame(*panel)), 0);
   }
 
   void orbitChangesTheImage() {
@@ -77,7 +165,7 @@ class TstExoGlView : public QObject {
     QVERIFY(QTest::qWaitForWindowExposed(&panel));
     panel.refresh();
     const QImage before = frame(panel);
-    drag(panel.view(), QPointF(300, 200), QPointF(420, 260), Qt::LeftButton);
+    drag(panel.inputTarget(), QPointF(300, 200), QPointF(420, 260), Qt::LeftButton);
     const QImage after = frame(panel);
     QVERIFY(differing_pixels(before, after) > 5000);
     // Still the robot hand, seen from elsewhere.

@@ -94,6 +94,30 @@ class TstExoPanel : public QObject {
     QVERIFY(panel.interaction().camera().distanceM() < distance);
   }
 
+  void homeAndDoubleClickResetTheCamera() {
+    FixedPoses poses;
+    poses.value.robot_rad = JointVector{};
+    ExoPanel panel(source_tree_models(), &poses);
+    panel.resize(640, 480);
+    panel.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&panel));
+    panel.refresh();
+    const CameraState start(panel.interaction().camera());
+    move_camera_away(panel);
+    QVERIFY(!(CameraState(panel.interaction().camera()) == start));
+    send_key(panel.inputTarget(), Qt::Key_Home);
+    QVERIFY(CameraState(panel.interaction().camera()) == start);
+
+    move_camera_away(panel);
+    send_mouse(panel.inputTarget(), QEvent::MouseButtonDblClick, QPointF(200, 200), Qt::LeftButton,
+               Qt::LeftButton);
+    QVERIFY(CameraState(panel.interaction().camera()) == start);
+    // Another key leaves the camera where it is.
+    move_camera_away(panel);
+    send_key(panel.inputTarget(), Qt::Key_End);
+    QVERIFY(!(CameraState(panel.interaction().camera()) == start));
+  }
+
   void cameraRayAndProjectionAgree() {
     OrbitCamera cam;
     const QSize vp(640, 480);
