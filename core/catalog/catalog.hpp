@@ -17,9 +17,9 @@
 namespace seedumi {
 
 // The schema version this build writes (PRAGMA user_version).
-// 1: the first schema. 2: episode_markers. Older catalogs are upgraded in
-// place when opened, one version per transaction.
-inline constexpr int kCatalogSchemaVersion = 2;
+// 1: the first schema. 2: episode_markers. 3: mapping_models. Older catalogs
+// are upgraded in place when opened, one version per transaction.
+inline constexpr int kCatalogSchemaVersion = 3;
 
 struct CatalogOptions {
   // How long a write waits for another process's write before IoError.
@@ -103,6 +103,25 @@ class Catalog {
                    const std::string& mapping_uid);
   std::vector<ReplayLink> replays_of(const std::string& human_uid) const;
   std::optional<ReplayLink> source_of(const std::string& replay_uid) const;
+
+  // Fitted mappings (docs/CATALOG.md). register_mapping adds a candidate (or a
+  // rejected model when its validation failed); ConfigError for a duplicate or
+  // unsafe uid, an empty rig, an unknown parent, a path outside the data root.
+  void register_mapping(const MappingRecord& mapping);
+  // Makes the mapping its rig's active one and retires the previous active one,
+  // in one transaction. ConfigError for an unknown uid or a model whose
+  // validation failed: such a model is never activated.
+  void activate_mapping(const std::string& uid);
+  // active -> retired (the rig then has no active mapping), candidate -> rejected.
+  void retire_mapping(const std::string& uid);
+  void reject_mapping(const std::string& uid);
+  std::optional<MappingRecord> get_mapping(const std::string& uid) const;
+  std::optional<MappingRecord> active_mapping(const std::string& rig) const;
+  // Newest first; an empty rig lists every rig's.
+  std::vector<MappingRecord> mappings(const std::string& rig = {}) const;
+  // Records the mapping that drove an episode (robot replays, teleoperation);
+  // ConfigError for an unknown episode or mapping.
+  void set_episode_mapping(const std::string& episode_uid, const std::string& mapping_uid);
 
   std::vector<TaskRecord> tasks() const;
   std::vector<ObjectRecord> objects() const;

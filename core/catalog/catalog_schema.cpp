@@ -100,6 +100,27 @@ CREATE TABLE episode_markers (
 CREATE INDEX episode_markers_by_episode ON episode_markers(episode_uid, t_ns);
 )sql";
 
+// Fitted encoder-to-command mappings. At most one active per rig (the partial
+// unique index); a model that failed validation can only be 'rejected'.
+constexpr const char* kSchemaV3 = R"sql(
+CREATE TABLE mapping_models (
+  uid TEXT PRIMARY KEY NOT NULL,
+  rig TEXT NOT NULL,
+  kind TEXT NOT NULL,
+  relative_path TEXT NOT NULL,
+  status TEXT NOT NULL CHECK (status IN ('candidate', 'active', 'retired', 'rejected')),
+  validation TEXT NOT NULL CHECK (validation IN ('passed', 'failed')),
+  metrics_json TEXT NOT NULL DEFAULT '{}',
+  parent_uid TEXT REFERENCES mapping_models(uid),
+  notes TEXT NOT NULL DEFAULT '',
+  created_ns INTEGER NOT NULL,
+  activated_ns INTEGER,
+  CHECK (status <> 'active' OR validation = 'passed')
+);
+CREATE UNIQUE INDEX mapping_models_one_active_per_rig ON mapping_models(rig) WHERE status = 'active';
+CREATE INDEX mapping_models_by_rig ON mapping_models(rig, created_ns);
+)sql";
+
 // The paper's evaluation tasks (section 5.1).
 const std::array<TaskRecord, 5> kSeedTasks{{
     {"screw_driving", "Screw Driving",
@@ -165,6 +186,10 @@ void migrate_to_v2(Database& db) {
   db.exec(kSchemaV2, "adding the episode_markers table");
 }
 
+void migrate_to_v3(Database& db) {
+  db.exec(kSchemaV3, "adding the mapping_models table");
+}
+
 // Each migration brings the schema from version - 1 to version, in its own
 // transaction with the new user_version (see migrate()): a new catalog runs
 // them all, an older one the missing ones, and a failing step leaves the
@@ -177,6 +202,7 @@ struct Migration {
 constexpr std::array kMigrations{
     Migration{1, &migrate_to_v1},
     Migration{2, &migrate_to_v2},
+    Migration{3, &migrate_to_v3},
 };
 static_assert(kMigrations.back().version == kCatalogSchemaVersion);
 constexpr bool migrations_are_consecutive() {

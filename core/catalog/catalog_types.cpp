@@ -56,6 +56,22 @@ std::optional<EpisodeStatus> episode_status_from_name(std::string_view name) {
   return std::nullopt;
 }
 
+namespace {
+constexpr std::array<std::string_view, 4> kMappingStatusNames{"candidate", "active", "retired",
+                                                              "rejected"};
+}  // namespace
+
+std::string_view mapping_status_name(MappingStatus status) {
+  return kMappingStatusNames.at(static_cast<std::size_t>(status));
+}
+
+std::optional<MappingStatus> mapping_status_from_name(std::string_view name) {
+  for (std::size_t i = 0; i < kMappingStatusNames.size(); ++i) {
+    if (kMappingStatusNames[i] == name) return static_cast<MappingStatus>(i);
+  }
+  return std::nullopt;
+}
+
 std::string make_episode_uid(TimeNs realtime_ns, std::uint32_t random) {
   return make_uid("ep", realtime_ns, random);
 }

@@ -101,6 +101,26 @@ struct EpisodeMarker {
   TimeNs created_ns = 0;  // realtime
 };
 
+// A fitted encoder-to-command mapping (an artifact folder in the data root).
+enum class MappingStatus : std::uint8_t { Candidate, Active, Retired, Rejected };
+enum class MappingValidation : std::uint8_t { Passed, Failed };
+std::string_view mapping_status_name(MappingStatus status);
+std::optional<MappingStatus> mapping_status_from_name(std::string_view name);
+
+struct MappingRecord {
+  std::string uid;
+  std::string rig;            // e.g. "sim", or a rig file's name
+  std::string kind;           // "p_plus", "p_minus", "polynomial"
+  std::string relative_path;  // the artifact folder, relative to the data root
+  MappingStatus status = MappingStatus::Candidate;
+  MappingValidation validation = MappingValidation::Passed;
+  std::string metrics_json = "{}";  // the evaluation that judged it
+  std::string parent_uid;           // the mapping it was fine-tuned from (empty: none)
+  std::string notes;
+  TimeNs created_ns = 0;
+  std::optional<TimeNs> activated_ns;
+};
+
 enum class SuccessFilter : std::uint8_t { Any, Success, Failure, Unlabelled };
 enum class DiscardedEpisodes : std::uint8_t { Exclude, Include };
 enum class EpisodeSortKey : std::uint8_t { StartedAt, Duration, Task, Object, Operator };

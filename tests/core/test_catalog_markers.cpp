@@ -76,7 +76,7 @@ fs::path make_v1_catalog(const TempDir& dir, std::string& uid) {
   }
   raw_exec(file,
            "BEGIN; DROP INDEX episode_markers_by_episode; DROP TABLE episode_markers; "
-           "PRAGMA user_version = 1; COMMIT;");
+           "DROP TABLE mapping_models; PRAGMA user_version = 1; COMMIT;");
   return file;
 }
 
@@ -101,7 +101,7 @@ TEST(CatalogMarkers, AddListAndRemoveInTimeOrder) {
   std::int64_t late = 0;
   {
     Catalog c(file);
-    EXPECT_EQ(c.schema_version(), 2);
+    EXPECT_EQ(c.schema_version(), kCatalogSchemaVersion);
     uid = add_episode(c, 1, 10);
     other = add_episode(c, 2, 10);
     EXPECT_TRUE(c.markers_of(uid).empty());
@@ -207,7 +207,7 @@ TEST(CatalogMigration, AVersion1CatalogIsUpgradedInPlace) {
   ASSERT_EQ(table_count(file, "episode_markers"), "0");
   {
     Catalog c(file);
-    EXPECT_EQ(c.schema_version(), 2);
+    EXPECT_EQ(c.schema_version(), kCatalogSchemaVersion);
     const auto e = c.get_episode(uid);
     ASSERT_TRUE(e.has_value());
     EXPECT_EQ(e->notes, "kept across the upgrade");
@@ -216,14 +216,14 @@ TEST(CatalogMigration, AVersion1CatalogIsUpgradedInPlace) {
     EXPECT_TRUE(c.markers_of(uid).empty());
     c.add_marker(uid, 3 * kNsPerSecond, "after the upgrade");
   }
-  EXPECT_EQ(raw_value(file, "PRAGMA user_version"), "2");
+  EXPECT_EQ(raw_value(file, "PRAGMA user_version"), std::to_string(kCatalogSchemaVersion));
   EXPECT_EQ(table_count(file, "episode_markers"), "1");
   EXPECT_EQ(table_count(file, "episode_markers_by_episode"), "1");
   EXPECT_EQ(raw_value(file, "SELECT count(*) FROM episodes"), "1");
   EXPECT_EQ(raw_value(file, "SELECT count(*) FROM tasks"), "5");
   // Opening again migrates nothing more.
   Catalog again(file);
-  EXPECT_EQ(again.schema_version(), 2);
+  EXPECT_EQ(again.schema_version(), kCatalogSchemaVersion);
   EXPECT_EQ(again.markers_of(uid).size(), 1u);
 }
 
@@ -241,7 +241,7 @@ TEST(CatalogMigration, AFailedUpgradeLeavesTheVersion1CatalogAsItWas) {
   // With the obstacle gone, the same file upgrades.
   raw_exec(file, "DROP INDEX episode_markers_by_episode");
   Catalog c(file);
-  EXPECT_EQ(c.schema_version(), 2);
+  EXPECT_EQ(c.schema_version(), kCatalogSchemaVersion);
   c.add_marker(uid, 0, "");
 }
 
@@ -249,9 +249,10 @@ TEST(CatalogMigration, ANewerCatalogIsStillRefused) {
   TempDir dir;
   const fs::path file = dir.path() / "catalog.sqlite";
   { Catalog c(file); }
-  raw_exec(file, "PRAGMA user_version = 3");
+  const std::string newer = std::to_string(kCatalogSchemaVersion + 1);
+  raw_exec(file, "PRAGMA user_version = " + newer);
   const std::string why = error_of<FormatError>([&] { Catalog c(file); });
-  EXPECT_NE(why.find("schema version 3"), std::string::npos) << why;
+  EXPECT_NE(why.find("schema version " + newer), std::string::npos) << why;
   EXPECT_NE(why.find(file.string()), std::string::npos) << why;
-  EXPECT_EQ(raw_value(file, "PRAGMA user_version"), "3");
+  EXPECT_EQ(raw_value(file, "PRAGMA user_version"), newer);
 }
