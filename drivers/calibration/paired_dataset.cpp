@@ -38,8 +38,8 @@ TimedJointStream encoders_of(const EpisodeReader& reader, const std::string& str
   const std::size_t rows = stream_rows(reader, stream, min_rows);
   const std::vector<EncoderSample> samples = reader.read_encoders(stream, 0, rows);
   TimedJointStream s;
-  s.origin_host_ns = origin_host_ns ? *origin_host_ns
-                                    : (samples.empty() ? 0 : samples.front().t.host_ns);
+  s.origin_host_ns =
+      origin_host_ns ? *origin_host_ns : (samples.empty() ? 0 : samples.front().t.host_ns);
   for (const EncoderSample& e : samples) {
     JointVector v = e.angle_rad;
     for (std::size_t j = 0; j < kJointCount; ++j)

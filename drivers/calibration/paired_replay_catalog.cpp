@@ -72,8 +72,7 @@ ReplayMapping ReplayMapping::load(const ReplayMappingSource& source, std::size_t
     const std::filesystem::path folder = source.path.lexically_normal();
     impl->uid = (folder.has_filename() ? folder : folder.parent_path()).filename().string();
     check_mapping_uid(impl->uid, source.path);
-    learn::MappingModel model =
-        learn::MappingModel::load(source.path, {wuji_joint_names(), k});
+    learn::MappingModel model = learn::MappingModel::load(source.path, {wuji_joint_names(), k});
     const std::size_t want = HistoryFeatures::feature_count(k);
     const auto layout = learn::standard_input_layout(kJointCount, k);
     const auto& got = model.metadata().input_layout;
@@ -99,9 +98,15 @@ ReplayMapping ReplayMapping::load(const ReplayMappingSource& source, std::size_t
   return ReplayMapping(std::move(impl));
 }
 
-const std::string& ReplayMapping::uid() const { return impl_->uid; }
-const ReplayMappingSource& ReplayMapping::source() const { return impl_->source; }
-std::size_t ReplayMapping::history_length_k() const { return impl_->k; }
+const std::string& ReplayMapping::uid() const {
+  return impl_->uid;
+}
+const ReplayMappingSource& ReplayMapping::source() const {
+  return impl_->source;
+}
+std::size_t ReplayMapping::history_length_k() const {
+  return impl_->k;
+}
 
 void ReplayMapping::reset() {
   impl_->history.reset();
@@ -158,10 +163,10 @@ void check_replay_sources(const Catalog& catalog, const std::vector<std::string>
                         std::string(episode_kind_name(e->kind)) +
                         " episode; only human_demo episodes can be replayed");
     if (e->status != EpisodeStatus::Complete && e->status != EpisodeStatus::Recovered)
-      throw ConfigError("paired replay: episode '" + uid + "' is " +
-                        std::string(episode_status_name(e->status)) +
-                        "; only finished (complete or recovered) episodes can be replayed" +
-                        (e->status == EpisodeStatus::Discarded ? " (restore it from the bin)" : ""));
+      throw ConfigError(
+          "paired replay: episode '" + uid + "' is " + std::string(episode_status_name(e->status)) +
+          "; only finished (complete or recovered) episodes can be replayed" +
+          (e->status == EpisodeStatus::Discarded ? " (restore it from the bin)" : ""));
     if (e->relative_path.empty())
       throw ConfigError("paired replay: episode '" + uid + "' has no files on disk");
   }
@@ -243,8 +248,8 @@ class ReplayRecording {
     const bool failed = recorder->failed();
     recorder.reset();
     if (footer) {
-      const EpisodeStatus status = whole && !failed ? EpisodeStatus::Complete
-                                                    : EpisodeStatus::Recovered;
+      const EpisodeStatus status =
+          whole && !failed ? EpisodeStatus::Complete : EpisodeStatus::Recovered;
       const std::filesystem::path folder =
           store_.commit(staged, std::string(episode_status_name(status)));
       catalog_.finish_episode(record_.uid, status, ended_ns,
@@ -293,8 +298,8 @@ ReplayedEpisode replay_one(EpisodeStore& store, Catalog& catalog, const TimedJoi
   std::size_t next = 0;
   std::optional<JointVector> command;
   while (next < human.t_rel_ns.size() && !command) {
-    command = mapping.command({static_cast<double>(human.t_rel_ns[next]) * 1e-9,
-                               human.value_rad[next]});
+    command =
+        mapping.command({static_cast<double>(human.t_rel_ns[next]) * 1e-9, human.value_rad[next]});
     ++next;
   }
   if (!command)
@@ -337,8 +342,8 @@ ReplayedEpisode replay_one(EpisodeStore& store, Catalog& catalog, const TimedJoi
       {"source_episode_uid", src.uid},
       {"source_time_origin_host_ns", std::to_string(human.origin_host_ns)},
       {"replay_origin_host_ns", std::to_string(origin_ns)},
-      {"mapping_kind", mapping.source().kind == ReplayMappingKind::Learned ? "learned"
-                                                                           : "polynomial"},
+      {"mapping_kind",
+       mapping.source().kind == ReplayMappingKind::Learned ? "learned" : "polynomial"},
       {"mapping_path", std::filesystem::absolute(mapping.source().path).string()},
       {"history_length_k", std::to_string(mapping.history_length_k())},
       {"robot_tick_hz", "1000"},
@@ -435,14 +440,15 @@ PairedReplayBatch replay_human_episodes(const DataRoot& root, Catalog& catalog,
                                         const std::vector<std::string>& human_uids,
                                         ReplayMapping& mapping, const PairedReplayOptions& o) {
   if (o.rig != "sim")
-    throw ConfigError("paired replay: rig '" + o.rig + "': only the simulated robot ('sim') "
+    throw ConfigError("paired replay: rig '" + o.rig +
+                      "': only the simulated robot ('sim') "
                       "can replay for now");
   o.guard.validate();
   check_replay_sources(catalog, human_uids);
   if (mapping.history_length_k() != o.history_length_k)
     throw ConfigError("paired replay: the mapping was loaded for K=" +
-                      std::to_string(mapping.history_length_k()) + " but the rig builds K=" +
-                      std::to_string(o.history_length_k));
+                      std::to_string(mapping.history_length_k()) +
+                      " but the rig builds K=" + std::to_string(o.history_length_k));
   root.ensure_writable();
   EpisodeStore store(root);
   std::mt19937 rng(std::random_device{}());

@@ -74,7 +74,7 @@ struct PairedReplayProgress {
 struct PairedReplayOptions {
   std::size_t history_length_k = kDefaultReplayHistoryK;
   CommandGuardConfig guard;
-  std::string rig = "sim";             // only the simulated robot for now
+  std::string rig = "sim";                // only the simulated robot for now
   std::string station = "paired-replay";  // the catalog session's station
   std::function<void(const PairedReplayProgress&)> progress;
   std::size_t progress_every_ticks = 250;
@@ -101,7 +101,7 @@ struct ReplayedEpisode {
 };
 
 struct PairedReplayBatch {
-  std::string session_uid;  // the catalog session the replays belong to
+  std::string session_uid;               // the catalog session the replays belong to
   std::vector<ReplayedEpisode> replays;  // every replay recorded, partial ones included
   bool cancelled = false;
   std::string error;  // non-empty: the batch stopped here; earlier replays are kept
