@@ -94,9 +94,19 @@ void TraceView::paintTraces(QPainter& p, const QRect& plot, Range range, double 
     // Discrepancy band: one polygon per run of columns where both sides have data,
     // bridging short gaps exactly as the traces do, so band and lines break together.
     p.setPen(Qt::NoPen);
-    p.setBrush(trace_colors::discrepancy_fill());
-    // Without antialiasing: the traces drawn on top give the band its edges, and
-    // antialiased translucent fills cost more than everything else in the view.
+    // Opaque, the translucent fill already blended over the plot's background:
+    // the same colour, but the raster engine fills opaque spans inline where it
+    // hands translucent ones to its thread pool (costly on a loaded machine).
+    // The one visible difference: the dashed zero line does not show through.
+    const QColor fill = trace_colors::discrepancy_fill();
+    const QColor under = trace_colors::plot_background();
+    const double alpha = fill.alphaF();
+    const auto mix = [&](int a, int b) {
+      return static_cast<int>(std::lround(alpha * a + (1.0 - alpha) * b));
+    };
+    p.setBrush(QColor(mix(fill.red(), under.red()), mix(fill.green(), under.green()),
+                      mix(fill.blue(), under.blue())));
+    // Without antialiasing: the traces drawn on top give the band its edges.
     p.setRenderHint(QPainter::Antialiasing, false);
     // Per run: the human edge left to right, then the robot edge back.
     std::vector<QPoint>& bottom = scratch_bottom_;
