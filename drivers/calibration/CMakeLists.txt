@@ -21,3 +21,10 @@ endif()
 
 # Paired replay over the catalog (human_demo -> robot_replay episodes) and D_map alignment.
 target_sources(seedumi_calibration PRIVATE paired_replay_catalog.cpp paired_dataset.cpp)
+
+# The CLI's `calibrate replay` is tested here with the pipeline it drives (app/ is always built).
+if(TARGET drivers_calibration_test_calibrate_replay_cli)
+  target_sources(drivers_calibration_test_calibrate_replay_cli
+                 PRIVATE ${PROJECT_SOURCE_DIR}/app/cli/cmd_calibrate_replay.cpp)
+  target_link_libraries(drivers_calibration_test_calibrate_replay_cli PRIVATE seedumi_cli_lib)
+endif()

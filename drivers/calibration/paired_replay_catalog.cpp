@@ -149,6 +149,30 @@ std::vector<std::string> PairedReplayBatch::complete_replay_uids() const {
   return out;
 }
 
+std::optional<ReplayMappingSource> find_replay_mapping(
+    const DataRoot& root, const Catalog& catalog, const std::string& rig,
+    const std::optional<ReplayMappingSource>& explicit_source) {
+  if (explicit_source) return explicit_source;
+  if (const auto active = catalog.active_mapping(rig))
+    return ReplayMappingSource{ReplayMappingKind::Learned, root.path() / active->relative_path};
+  const std::filesystem::path dir = root.path() / "mappings";
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return std::nullopt;
+  std::optional<ReplayMappingSource> newest;
+  std::filesystem::file_time_type newest_time{};
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const auto meta = entry.path() / learn::kMetadataFileName;
+    if (!std::filesystem::is_regular_file(meta, ec)) continue;
+    const auto t = std::filesystem::last_write_time(meta, ec);
+    if (ec) continue;
+    if (!newest || t > newest_time) {
+      newest = ReplayMappingSource{ReplayMappingKind::Learned, entry.path()};
+      newest_time = t;
+    }
+  }
+  return newest;
+}
+
 void check_replay_sources(const Catalog& catalog, const std::vector<std::string>& human_uids) {
   if (human_uids.empty()) throw ConfigError("paired replay: no human episodes given");
   for (std::size_t i = 0; i < human_uids.size(); ++i) {

@@ -108,6 +108,13 @@ struct PairedReplayBatch {
   std::vector<std::string> complete_replay_uids() const;
 };
 
+// The mapping a replay on `rig` goes through, in one place so the CLI and the studio agree: the
+// explicit one when given; else the rig's active mapping in the catalog; else the newest
+// artifact folder (with metadata.json) under <data root>/mappings/. nullopt when there is none.
+std::optional<ReplayMappingSource> find_replay_mapping(
+    const DataRoot& root, const Catalog& catalog, const std::string& rig,
+    const std::optional<ReplayMappingSource>& explicit_source = std::nullopt);
+
 // Checks, before anything runs, that every uid is a finished (complete or recovered, not
 // discarded) human_demo with a folder; ConfigError naming the first bad uid. Empty list too.
 void check_replay_sources(const Catalog& catalog, const std::vector<std::string>& human_uids);
