@@ -1,22 +1,21 @@
 # seedumi: the command-line tool for scripts and CI. The same pipeline as the
 # studio, headless.
 add_library(seedumi_cli_lib STATIC cli_context.cpp cmd_record.cpp cmd_catalog.cpp cmd_inspect.cpp
-                                   json_views.cpp cmd_encoders.cpp cmd_rig.cpp stop_signals.cpp)
+                                   json_views.cpp cmd_encoders.cpp cmd_rig.cpp cmd_mapping.cpp stop_signals.cpp)
 target_include_directories(seedumi_cli_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(seedumi_cli_lib PUBLIC seedumi_drivers_all seedumi_drivers_sim seedumi_drivers_serial seedumi_drivers seedumi_core CLI11::CLI11)
 seedumi_warnings(seedumi_cli_lib)
 
-add_executable(seedumi main.cpp)
-target_link_libraries(seedumi PRIVATE seedumi_cli_lib)
+# `seedumi calibrate` links the calibration pipeline (libtorch). Ctrl-C stays a
+# clean stop with libtorch's threads because stop_signals.cpp uses a handler,
+# not thread masks. seedumi-calibrate is the same command on its own.
+add_executable(seedumi main.cpp cmd_calibrate.cpp)
+target_link_libraries(seedumi PRIVATE seedumi_cli_lib seedumi_calibration)
 seedumi_warnings(seedumi)
 
-# The calibration pipeline links libtorch; see calibrate_main.cpp for why it is
-# its own program.
-if(TARGET seedumi_calibration)
-  add_executable(seedumi-calibrate calibrate_main.cpp cmd_calibrate.cpp)
-  target_link_libraries(seedumi-calibrate PRIVATE seedumi_calibration seedumi_cli_lib)
-  seedumi_warnings(seedumi-calibrate)
-endif()
+add_executable(seedumi-calibrate calibrate_main.cpp cmd_calibrate.cpp)
+target_link_libraries(seedumi-calibrate PRIVATE seedumi_calibration seedumi_cli_lib)
+seedumi_warnings(seedumi-calibrate)
 
 # calibrate replay (app/cli/cmd_calibrate_replay.cpp): paired replay of catalog episodes.
 if(TARGET seedumi-calibrate)

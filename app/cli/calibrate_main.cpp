@@ -1,8 +1,5 @@
-// seedumi-calibrate: the mapping calibration pipeline (babbling, f_θ0, paired
-// replay, forward model, Eq. 1 fine-tuning, evaluation) as its own program.
-// It is apart from `seedumi` on purpose: it links libtorch, whose OpenBLAS
-// starts threads before main with every signal unblocked, which would turn
-// Ctrl-C during `seedumi record` into a kill instead of a clean stop.
+// seedumi-calibrate: `seedumi calibrate` on its own (the mapping calibration
+// pipeline: babbling, f_θ0, paired replay, forward model, Eq. 1, evaluation).
 #include <iostream>
 
 #include "app/cli/cmd_calibrate.hpp"

@@ -4,13 +4,19 @@
 #include "app/cli/cmd_calibrate.hpp"
 
 #include <atomic>
+#include <cmath>
+#include <fstream>
+#include <random>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "app/cli/cli_context.hpp"
 #include "app/cli/stop_signals.hpp"
 #include "core/errors.hpp"
+#include "core/learn/mapping_model.hpp"
+#include "core/time/clock.hpp"
 #include "drivers/calibration/calibration_pipeline.hpp"
 
 namespace seedumi::cli {
@@ -29,6 +35,8 @@ struct CalibrateOptions {
   long finetune_epochs = -1;
   std::size_t refine_rounds = 1;
   std::vector<std::string> unseen_objects;
+  bool save = false;
+  bool activate = false;
   bool json = false;
 };
 
@@ -59,6 +67,63 @@ void print_text(const nlohmann::json& j) {
   }
 }
 
+// P+ passes when it is finite and no worse than P− where the method must help (contact) and
+// within 10 % of it in free space; a model that fails is stored as rejected, never activated.
+bool passes_validation(const CalibrationReport& r, std::string& why) {
+  const TrackingMetrics& minus = r.mappings.at(0).overall;
+  const TrackingMetrics& plus = r.mappings.at(1).overall;
+  const double pc = plus.contact.overall_rmse_rad;
+  const double pf = plus.free_space.overall_rmse_rad;
+  if (!std::isfinite(pc) || !std::isfinite(pf)) {
+    why = "P+ has non-finite held-out errors";
+    return false;
+  }
+  if (pc > minus.contact.overall_rmse_rad) {
+    why = "P+ tracks worse than P- under contact on the held-out grasps";
+    return false;
+  }
+  if (pf > 1.1 * minus.free_space.overall_rmse_rad) {
+    why = "P+ is more than 10 % worse than P- in free space on the held-out grasps";
+    return false;
+  }
+  return true;
+}
+
+// Writes P+ (and the polynomial and the report beside it) to <data>/mappings/<uid>/ and
+// registers it in the catalog. Returns the record.
+MappingRecord save_mapping(CliContext& ctx, const std::string& rig, const CalibrationReport& r,
+                           const nlohmann::json& report_json) {
+  const TimeNs now = realtime_now_ns();
+  MappingRecord m;
+  m.uid = make_mapping_uid(now, static_cast<std::uint32_t>(std::random_device{}()));
+  m.rig = rig;
+  m.kind = "p_plus";
+  m.relative_path = "mappings/" + m.uid;
+  m.created_ns = now;
+  std::string why;
+  m.validation = passes_validation(r, why) ? MappingValidation::Passed : MappingValidation::Failed;
+  m.notes = why;
+  nlohmann::json metrics = report_json["mappings"];
+  for (auto& [name, e] : metrics.items()) e.erase("per_object");
+  m.metrics_json = metrics.dump();
+
+  const std::filesystem::path folder = ctx.root().path() / m.relative_path;
+  learn::ArtifactMetadata meta;
+  for (const auto& joint : HandLayout::wuji().joints()) meta.joint_order.emplace_back(joint.name);
+  meta.history_length_k = r.options.history_length;
+  meta.input_layout = learn::standard_input_layout(kJointCount, r.options.history_length);
+  for (const auto seed : r.train_seeds) meta.training_episodes.push_back("sim-grasp-" + std::to_string(seed));
+  for (const auto& [name, e] : metrics.items()) {
+    meta.metrics.emplace_back(name + "_free_rmse_rad", e["free_rmse_rad"].get<double>());
+    meta.metrics.emplace_back(name + "_contact_rmse_rad", e["contact_rmse_rad"].get<double>());
+  }
+  learn::save_artifact(*r.f_plus_model, meta, folder);
+  r.polynomial_model->save(folder / "polynomial.json");
+  std::ofstream(folder / "report.json") << report_json.dump(2) << '\n';
+  ctx.catalog().register_mapping(m);
+  return m;
+}
+
 int run_calibrate(const GlobalOptions& global, const CalibrateOptions& o) {
   if (o.rig != "sim")
     throw ConfigError("unknown rig '" + o.rig +
@@ -83,8 +148,8 @@ int run_calibrate(const GlobalOptions& global, const CalibrateOptions& o) {
     }
     options.unseen_objects.push_back(*object);
   }
-  // Signals are blocked before the watcher starts, so only it sees Ctrl-C.
-  block_stop_signals();
+  // Ctrl-C sets a pending stop; the watcher turns it into the cancel flag.
+  install_stop_signals();
   std::atomic<bool> cancel{false};
   std::atomic<bool> done{false};
   std::thread watcher([&] {
@@ -114,13 +179,32 @@ int run_calibrate(const GlobalOptions& global, const CalibrateOptions& o) {
   }
   done.store(true);
   watcher.join();
-  const nlohmann::json j = to_json(report);
+  nlohmann::json j = to_json(report);
+  int exit_code = report.cancelled ? 130 : 0;
+  if (!report.cancelled && (o.save || o.activate)) {
+    CliContext ctx(global);
+    const MappingRecord m = save_mapping(ctx, o.rig, report, j);
+    j["saved"] = {{"uid", m.uid},
+                  {"folder", (ctx.root().path() / m.relative_path).string()},
+                  {"validation", m.validation == MappingValidation::Passed ? "passed" : "failed"}};
+    std::cerr << "calibrate: saved " << m.uid << " to " << (ctx.root().path() / m.relative_path).string()
+              << "\n";
+    if (m.validation == MappingValidation::Failed) {
+      std::cerr << "calibrate: " << m.uid << " failed validation (" << m.notes
+                << "); it is stored as rejected and was not activated\n";
+      if (o.activate) exit_code = 4;
+    } else if (o.activate) {
+      ctx.catalog().activate_mapping(m.uid);
+      j["saved"]["active"] = true;
+      std::cerr << "calibrate: " << m.uid << " is now the active mapping of rig '" << o.rig << "'\n";
+    }
+  }
   if (global.json || o.json) {
     std::cout << j.dump(2) << std::endl;
   } else if (!report.cancelled) {
     print_text(j);
   }
-  return report.cancelled ? 130 : 0;
+  return exit_code;
 }
 
 }  // namespace
@@ -146,6 +230,10 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
                   "replay-and-refine rounds of M.2 (2 = one more round)");
   all->add_option("--unseen-object", opts->unseen_objects,
                   "leave this object out of paired training and only evaluate on it (repeatable)");
+  all->add_flag("--save", opts->save,
+                "write P+ to <data>/mappings/<uid>/ and register it in the catalog");
+  all->add_flag("--activate", opts->activate,
+                "--save, then make it the rig's active mapping if it passes validation");
   all->add_flag("--json", opts->json, "machine-readable output");
   all->callback(
       [opts, &run] { run = [opts](const GlobalOptions& g) { return run_calibrate(g, *opts); }; });

@@ -87,7 +87,7 @@ int run_encoders(const GlobalOptions& global, const EncodersOptions& o) {
   if (o.serial.empty() && !std::filesystem::exists(o.port, ec)) {
     throw IoError("encoders: serial port " + o.port + " does not exist");
   }
-  block_stop_signals();
+  install_stop_signals();
   SerialEncoderConfig cfg;
   cfg.port_path = o.port;
   cfg.serial_number = o.serial;

@@ -46,7 +46,7 @@ int run_record(const GlobalOptions& global, const RecordOptions& o) {
   if (o.episodes < 1) throw ConfigError("--episodes must be >= 1");
   const auto kind = episode_kind_from_name(o.kind);
   if (!kind) throw ConfigError("unknown --kind '" + o.kind + "'");
-  block_stop_signals();
+  install_stop_signals();
 
   CliContext ctx(global);
   for (const auto& r : ctx.recovered_at_start()) {

@@ -1,7 +1,9 @@
-// seedumi: record, recover, list and inspect episodes from scripts and CI.
+// seedumi: record, recover, list and inspect episodes, calibrate mappings, from scripts and CI.
 #include <iostream>
 
 #include "app/cli/cli_context.hpp"
+#include "app/cli/cmd_calibrate.hpp"
+#include "app/cli/cmd_mapping.hpp"
 #include "app/cli/cmd_encoders.hpp"
 #include "app/cli/cmd_rig.hpp"
 #include "core/errors.hpp"
@@ -22,6 +24,8 @@ int main(int argc, char** argv) {
   add_label_commands(app, run);
   add_encoders_command(app, run);
   add_rig_command(app, run);
+  add_mapping_command(app, run);
+  add_calibrate_command(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

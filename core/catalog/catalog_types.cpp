@@ -80,6 +80,10 @@ std::string make_session_uid(TimeNs realtime_ns, std::uint32_t random) {
   return make_uid("ss", realtime_ns, random);
 }
 
+std::string make_mapping_uid(TimeNs realtime_ns, std::uint32_t random) {
+  return make_uid("map", realtime_ns, random);
+}
+
 namespace catalog_detail {
 
 using catalog_sql::Database;

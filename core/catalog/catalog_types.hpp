@@ -149,5 +149,6 @@ struct EpisodeFilter {
 // for a time before 1970.
 std::string make_episode_uid(TimeNs realtime_ns, std::uint32_t random);
 std::string make_session_uid(TimeNs realtime_ns, std::uint32_t random);
+std::string make_mapping_uid(TimeNs realtime_ns, std::uint32_t random);
 
 }  // namespace seedumi
