@@ -1,6 +1,9 @@
 // Benchmark of the encoder-to-command mapping: training time on 10 min of 100 Hz synthetic
-// 20-joint data (60 000 samples, K = 8 history) and real-time inference per step.
-// Prints JSON. Usage: learn_bench [max_epochs=100] [artifact_dir=/tmp/seedumi_learn_bench]
+// 20-joint data (60 000 samples, K = 8 history), real-time inference per step, and Eq. 1
+// fine-tuning at paper scale (250 paired episodes of ~3.5 s at 1 kHz = 875 000 rows).
+// Prints JSON. Usage:
+//   learn_bench [max_epochs=100] [artifact_dir=/tmp/seedumi_learn_bench]
+//               [layout=joint-local|dense] [hidden=64,64] [finetune_epochs=0 (skip)]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -9,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/learn/mapping_finetune.hpp"
 #include "core/learn/mapping_model.hpp"
 #include "core/mapping/history.hpp"
 
@@ -27,7 +31,7 @@ double seconds_since(Clock::time_point t0) {
 
 // Smooth encoder trajectories (sums of slow sinusoids) and a nonlinear, direction-dependent
 // command: the shape of the problem M.1 solves (kinematics + hysteresis), with a known answer.
-void make_data(std::size_t samples, Matrix& x, Matrix& y) {
+void make_data(std::size_t samples, Matrix& x, Matrix& y, bool cross_joint) {
   const std::size_t width = seedumi::HistoryFeatures::feature_count(kK);
   std::vector<std::vector<float>> enc(samples + kK, std::vector<float>(kJoints));
   for (std::size_t t = 0; t < enc.size(); ++t)
@@ -56,7 +60,8 @@ void make_data(std::size_t samples, Matrix& x, Matrix& y) {
     for (std::size_t c = 0; c < width; ++c) row[c] = static_cast<float>(f.values[c]);
     for (std::size_t j = 0; j < kJoints; ++j) {
       const float e = enc[t][j];
-      const float next = enc[t][(j + 1) % kJoints];
+      // A joint-local net cannot see the neighbour joint; give it a target it can represent.
+      const float next = cross_joint ? enc[t][(j + 1) % kJoints] : 0.0f;
       const float closing = row[kJoints * (2 + kK) + j];
       y.at(i, j) = std::tanh(1.5f * e) + 0.3f * e * next + (closing > 0.5f ? -0.05f : 0.05f);
     }
@@ -69,13 +74,28 @@ void make_data(std::size_t samples, Matrix& x, Matrix& y) {
 int main(int argc, char** argv) {
   const std::size_t max_epochs = argc > 1 ? std::strtoul(argv[1], nullptr, 10) : 100;
   const std::string dir = argc > 2 ? argv[2] : "/tmp/seedumi_learn_bench";
+  const std::string layout = argc > 3 ? argv[3] : "joint-local";
+  const std::string hidden_arg = argc > 4 ? argv[4] : "64,64";
+  const std::size_t finetune_epochs = argc > 5 ? std::strtoul(argv[5], nullptr, 10) : 0;
   const std::size_t samples = 60000;
+  const bool local = layout == "joint-local";
+  if (!local && layout != "dense") {
+    std::fprintf(stderr, "learn_bench: layout '%s': expected joint-local or dense\n", layout.c_str());
+    return 2;
+  }
+  std::vector<std::size_t> hidden;
+  for (std::size_t pos = 0; pos < hidden_arg.size();) {
+    const std::size_t comma = std::min(hidden_arg.find(',', pos), hidden_arg.size());
+    hidden.push_back(std::strtoul(hidden_arg.substr(pos, comma - pos).c_str(), nullptr, 10));
+    pos = comma + 1;
+  }
 
   Matrix x, y;
-  make_data(samples, x, y);
+  make_data(samples, x, y, !local);
 
   MlpConfig config;
-  config.hidden_sizes = {256, 256};
+  config.shape = local ? MlpShape{MlpLayout::JointLocal, kJoints} : MlpShape{};
+  config.hidden_sizes = hidden;
   config.batch_size = 256;
   config.max_epochs = max_epochs;
   config.patience_epochs = 5;
@@ -113,12 +133,52 @@ int main(int argc, char** argv) {
   for (int i = 0; i < 2000; ++i) (void)rt.predict(one);
   const double jit_us = seconds_since(t_jit) * 1e6 / 2000.0;
 
+  // Eq. 1 at paper scale: f and a forward model g of the same shape, 875 000 rows.
+  double finetune_s = 0.0;
+  std::size_t finetune_rows = 0;
+  if (finetune_epochs > 0) {
+    Matrix fx, fy;
+    make_data(875000, fx, fy, !local);
+    FineTuneData data;
+    data.x_human = fx;
+    data.q_replay = fy;
+    data.e_human = Matrix(fx.rows, kJoints);
+    data.g_context = Matrix(fx.rows, fx.cols - kJoints);
+    for (std::size_t r = 0; r < fx.rows; ++r) {
+      for (std::size_t j = 0; j < kJoints; ++j) data.e_human.at(r, j) = fx.at(r, j);
+      for (std::size_t c = 0; c < data.g_context.cols; ++c)
+        data.g_context.at(r, c) = fx.at(r, c + kJoints);
+      data.episode.push_back(static_cast<std::uint32_t>(r / 3500));
+    }
+    // g: (q, h) -> e, fitted briefly on a slice (its quality does not change the timing).
+    Matrix gx(20000, fx.cols), gy(20000, kJoints);
+    for (std::size_t r = 0; r < gx.rows; ++r) {
+      for (std::size_t j = 0; j < kJoints; ++j) gx.at(r, j) = fy.at(r, j);
+      for (std::size_t c = kJoints; c < fx.cols; ++c) gx.at(r, c) = fx.at(r, c);
+      for (std::size_t j = 0; j < kJoints; ++j) gy.at(r, j) = fx.at(r, j);
+    }
+    MlpConfig gc = config;
+    gc.max_epochs = 2;
+    const MlpRegressor g = MlpRegressor::train(gx, gy, gc);
+    FineTuneConfig fc;
+    fc.epochs = finetune_epochs;
+    const auto t_ft = Clock::now();
+    (void)fine_tune_mapping(model, g, data, fc);
+    finetune_s = seconds_since(t_ft);
+    finetune_rows = fx.rows;
+  }
+
+  std::string hidden_json;
+  for (const std::size_t h : hidden) hidden_json += (hidden_json.empty() ? "" : ",") + std::to_string(h);
   std::printf(
-      "{\"bench\":\"learn\",\"samples\":%zu,\"input_width\":%zu,\"joints\":%zu,\"k\":%zu,"
-      "\"hidden\":[256,256],\"train_s\":%.2f,\"epochs_run\":%zu,\"best_epoch\":%zu,"
+      "{\"bench\":\"learn\",\"layout\":\"%s\",\"samples\":%zu,\"input_width\":%zu,"
+      "\"joints\":%zu,\"k\":%zu,\"finetune_rows\":%zu,\"finetune_epochs\":%zu,"
+      "\"finetune_s\":%.1f,"
+      "\"hidden\":[%s],\"train_s\":%.2f,\"epochs_run\":%zu,\"best_epoch\":%zu,"
       "\"stop\":\"%s\",\"best_val_mse_normalised\":%.6f,\"infer_us_median\":%.2f,"
       "\"infer_us_p90_block\":%.2f,\"torchscript_forward_us\":%.2f,\"infer_failures\":%zu}\n",
-      samples, x.cols, kJoints, kK, train_s, report.epochs_run, report.best_epoch,
+      layout.c_str(), samples, x.cols, kJoints, kK, finetune_rows, finetune_epochs, finetune_s,
+      hidden_json.c_str(), train_s, report.epochs_run, report.best_epoch,
       report.stop == TrainStop::EarlyStopping ? "early_stopping"
       : report.stop == TrainStop::Cancelled   ? "cancelled"
                                               : "max_epochs",

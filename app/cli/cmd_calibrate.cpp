@@ -33,7 +33,9 @@ struct CalibrateOptions {
   double lambda = -1.0;
   double finetune_lr = -1.0;
   long finetune_epochs = -1;
-  std::size_t refine_rounds = 1;
+  std::size_t refine_rounds = 0;  // 0: the scale's default
+  std::size_t train_grasps = 0;
+  std::size_t heldout_grasps = 0;
   std::vector<std::string> unseen_objects;
   bool save = false;
   bool activate = false;
@@ -137,7 +139,9 @@ int run_calibrate(const GlobalOptions& global, const CalibrateOptions& o) {
   if (o.lambda >= 0.0) options.finetune_lambda = o.lambda;
   if (o.finetune_lr > 0.0) options.finetune_learning_rate = o.finetune_lr;
   if (o.finetune_epochs > 0) options.finetune_epochs = static_cast<std::size_t>(o.finetune_epochs);
-  options.refine_rounds = o.refine_rounds;
+  if (o.refine_rounds > 0) options.refine_rounds = o.refine_rounds;
+  if (o.train_grasps > 0) options.train_grasps_per_object = o.train_grasps;
+  if (o.heldout_grasps > 0) options.heldout_grasps_per_object = o.heldout_grasps;
   for (const std::string& name : o.unseen_objects) {
     const std::optional<SimObject> object = object_from_name(name);
     if (!object || *object == SimObject::FreeSpace) {
@@ -228,6 +232,8 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
   all->add_option("--finetune-epochs", opts->finetune_epochs, "fine-tuning epochs");
   all->add_option("--refine-rounds", opts->refine_rounds,
                   "replay-and-refine rounds of M.2 (2 = one more round)");
+  all->add_option("--train-grasps", opts->train_grasps, "paired training grasps per object");
+  all->add_option("--heldout-grasps", opts->heldout_grasps, "held-out grasps per object");
   all->add_option("--unseen-object", opts->unseen_objects,
                   "leave this object out of paired training and only evaluate on it (repeatable)");
   all->add_flag("--save", opts->save,

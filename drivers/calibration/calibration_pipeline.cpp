@@ -115,6 +115,10 @@ nlohmann::json to_json(const CalibrationReport& r) {
   nlohmann::json maps = nlohmann::json::object();
   for (const auto& m : r.mappings) {
     nlohmann::json e = summary(m.overall);
+    // Per joint, HandLayout order: what the report's heatmap shows.
+    e["joint_free_rmse_rad"] = m.overall.free_space.rmse_rad;
+    e["joint_contact_rmse_rad"] = m.overall.contact.rmse_rad;
+    e["joint_lag_s"] = m.overall.lag.lag_s;
     nlohmann::json per = nlohmann::json::object();
     for (const auto& [name, metrics] : m.per_object) per[name] = summary(metrics);
     e["per_object"] = std::move(per);
@@ -134,6 +138,9 @@ nlohmann::json to_json(const CalibrationReport& r) {
   nlohmann::json unseen = nlohmann::json::array();
   for (const SimObject object : r.options.unseen_objects) unseen.push_back(object_name(object));
   j["unseen_objects"] = std::move(unseen);
+  nlohmann::json joints = nlohmann::json::array();
+  for (const auto& joint : HandLayout::wuji().joints()) joints.push_back(std::string(joint.name));
+  j["joint_names"] = std::move(joints);
   return j;
 }
 
