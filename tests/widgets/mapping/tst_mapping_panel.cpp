@@ -1,0 +1,174 @@
+// The file-backed mapping registry (add / activate / reject, the file as a
+// fresh reader sees it, refusals) and the Mapping panel over it: it lists the
+// models, shows the active one's metrics and provenance, and "Make active"
+// switches the rig back to an earlier model.
+#include <fstream>
+
+#include <QLabel>
+#include <QPushButton>
+#include <QTableWidget>
+#include <QtTest>
+
+#include <nlohmann/json.hpp>
+
+#include "core/errors.hpp"
+#include "tests/widgets/mapping/wizard_test_util.hpp"
+#include "widgets/mapping/calibration_plots.hpp"
+#include "widgets/mapping/file_mapping_registry.hpp"
+#include "widgets/mapping/mapping_artifact.hpp"
+#include "widgets/mapping/mapping_panel.hpp"
+
+using namespace seedumi;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string metrics(double p_plus_contact) {
+  nlohmann::json j;
+  j["scale"] = "tiny";
+  j["mappings"]["p_plus"] = {{"free_rmse_rad", 0.01}, {"contact_rmse_rad", p_plus_contact},
+                             {"all_rmse_rad", 0.02}};
+  j["mappings"]["p_minus"] = {{"free_rmse_rad", 0.012}, {"contact_rmse_rad", 0.09},
+                              {"all_rmse_rad", 0.03}};
+  j["train_seeds"] = {1, 2, 3};
+  j["options"] = {{"babbling_s", 200.0}, {"history_length_k", 4}};
+  return j.dump();
+}
+
+MappingEntry entry(const fs::path& root, const std::string& uid, TimeNs created_ns) {
+  MappingEntry e;
+  e.uid = uid;
+  e.rig = "sim";
+  e.folder = root / "mappings" / uid;
+  e.created_ns = created_ns;
+  return e;
+}
+
+}  // namespace
+
+class TstMappingPanel : public QObject {
+  Q_OBJECT
+ private slots:
+  void uidsAreValidAndDistinct();
+  void registryActivatesRetiresAndPersists();
+  void registryRefusesBadRequests();
+  void panelListsModelsAndSwitchesActive();
+};
+
+void TstMappingPanel::uidsAreValidAndDistinct() {
+  const TimeNs t = TimeNs(1'797'000'000) * kNsPerSecond;  // 2026-12-13T...Z
+  const std::string a = new_mapping_uid(t, 0x3fa2);
+  QCOMPARE(a.size(), std::string("map-YYYYMMDD-HHMMSS-xxxx").size());
+  QVERIFY(a.rfind("map-2026", 0) == 0);
+  QVERIFY(a.substr(a.size() - 4) == "3fa2");
+  QVERIFY(new_mapping_uid(t, 0x3fa3) != a);
+}
+
+void TstMappingPanel::registryActivatesRetiresAndPersists() {
+  const fs::path root = test::fresh_root("registry");
+  const fs::path file = FileMappingRegistry::default_file(root);
+  {
+    FileMappingRegistry r(file);
+    QVERIFY(r.models().empty());
+    r.activate("sim", "map-a", root / "mappings" / "map-a", metrics(0.05));
+    QCOMPARE(r.active("sim")->uid, std::string("map-a"));
+    r.activate("sim", "map-b", root / "mappings" / "map-b", metrics(0.04));
+    QCOMPARE(r.active("sim")->uid, std::string("map-b"));
+    QCOMPARE(r.find("map-a")->state, MappingState::Retired);
+    MappingEntry c = entry(root, "map-c", realtime_now_ns() + 10);
+    r.add(c);
+    r.reject("map-c");
+    QCOMPARE(r.find("map-c")->state, MappingState::Rejected);
+    r.activate("other-rig", "map-d", root / "mappings" / "map-d", "{}");
+    QCOMPARE(r.active("sim")->uid, std::string("map-b"));  // rigs are independent
+  }
+  FileMappingRegistry again(file);
+  QCOMPARE(again.models("sim").size(), std::size_t(3));
+  QCOMPARE(again.models().size(), std::size_t(4));
+  QCOMPARE(again.models("sim").front().uid, std::string("map-c"));  // newest first
+  QCOMPARE(again.active("sim")->uid, std::string("map-b"));
+  QCOMPARE(again.active("sim")->folder.lexically_normal(), (root / "mappings" / "map-b").lexically_normal());
+  QVERIFY(again.active("sim")->activated_ns.has_value());
+  const auto m = nlohmann::json::parse(again.active("sim")->metrics_json);
+  QCOMPARE(m["mappings"]["p_plus"]["contact_rmse_rad"].get<double>(), 0.04);
+  // The file itself: per-rig active map, folders relative to the mappings folder.
+  std::ifstream in(file);
+  const auto j = nlohmann::json::parse(in);
+  QCOMPARE(j["active"]["sim"].get<std::string>(), std::string("map-b"));
+  QCOMPARE(j["models"][0]["folder"].get<std::string>(), std::string("map-a"));
+}
+
+void TstMappingPanel::registryRefusesBadRequests() {
+  const fs::path root = test::fresh_root("registry_refusals");
+  FileMappingRegistry r(FileMappingRegistry::default_file(root));
+  r.add(entry(root, "map-x", 1));
+  QVERIFY_THROWS_EXCEPTION(ConfigError, r.add(entry(root, "map-x", 2)));  // duplicate
+  MappingEntry no_rig = entry(root, "map-y", 3);
+  no_rig.rig.clear();
+  QVERIFY_THROWS_EXCEPTION(ConfigError, r.add(no_rig));
+  MappingEntry active = entry(root, "map-z", 4);
+  active.state = MappingState::Active;
+  QVERIFY_THROWS_EXCEPTION(ConfigError, r.add(active));
+  QVERIFY_THROWS_EXCEPTION(ConfigError, r.reject("map-unknown"));
+  QVERIFY_THROWS_EXCEPTION(ConfigError, r.activate("other", "map-x", {}, "{}"));  // wrong rig
+  r.reject("map-x");
+  QVERIFY_THROWS_EXCEPTION(ConfigError, r.activate("sim", "map-x", {}, "{}"));  // rejected
+  QVERIFY(!r.active("sim").has_value());
+  // A file that is not a registry is named.
+  const fs::path bad = root / "bad.json";
+  std::ofstream(bad) << "{\"something\": 1}";
+  try {
+    FileMappingRegistry broken(bad);
+    QFAIL("a file without models was read");
+  } catch (const FormatError& e) {
+    QVERIFY(std::string(e.what()).find("bad.json") != std::string::npos);
+  }
+}
+
+void TstMappingPanel::panelListsModelsAndSwitchesActive() {
+  const fs::path root = test::fresh_root("panel");
+  FileMappingRegistry r(FileMappingRegistry::default_file(root));
+  MappingEntry old_one = entry(root, "map-20261201-100000-0001", 1000);
+  old_one.metrics_json = metrics(0.061);
+  r.add(old_one);
+  r.activate("sim", old_one.uid, old_one.folder, old_one.metrics_json);
+  MappingEntry new_one = entry(root, "map-20261212-100000-0002", 2000);
+  new_one.metrics_json = metrics(0.043);
+  r.add(new_one);
+  r.activate("sim", new_one.uid, new_one.folder, new_one.metrics_json);
+
+  MappingPanel panel(r, "sim", root, nullptr);
+  panel.resize(620, 760);
+  panel.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&panel));
+  QTableWidget* history = panel.historyTable();
+  QCOMPARE(history->rowCount(), 2);
+  QCOMPARE(history->item(0, 0)->text(), QString::fromStdString(new_one.uid));  // newest first
+  QCOMPARE(history->item(0, 1)->text(), QStringLiteral("active"));
+  QCOMPARE(history->item(1, 1)->text(), QStringLiteral("retired"));
+  QCOMPARE(history->item(0, 4)->text(), QStringLiteral("0.0430"));
+  QVERIFY(panel.activeLabel()->text().contains(QString::fromStdString(new_one.uid)));
+  // The active model's metrics: P− / P+ / polynomial rows.
+  QCOMPARE(panel.metricsTable()->rowCount(), 3);
+  QCOMPARE(panel.metricsTable()->item(1, 2)->text(), QStringLiteral("0.0430"));
+  QVERIFY(!panel.makeActiveButton()->isEnabled());  // the active one is selected
+
+  // Switch back to the earlier model.
+  QSignalSpy changed(&panel, &MappingPanel::activeMappingChanged);
+  history->selectRow(1);
+  QVERIFY(panel.makeActiveButton()->isEnabled());
+  QCOMPARE(panel.metricsTable()->item(1, 2)->text(), QStringLiteral("0.0610"));
+  QTest::mouseClick(panel.makeActiveButton(), Qt::LeftButton);
+  QCOMPARE(changed.count(), 1);
+  QCOMPARE(r.active("sim")->uid, old_one.uid);
+  QCOMPARE(r.find(new_one.uid)->state, MappingState::Retired);
+  QCOMPARE(history->item(1, 1)->text(), QStringLiteral("active"));
+  QVERIFY(panel.activeLabel()->text().contains(QString::fromStdString(old_one.uid)));
+  QVERIFY(panel.messageLabel()->text().contains(QString::fromStdString(old_one.uid)));
+  if (qEnvironmentVariableIsSet("SEEDUMI_SCREENSHOT_DIR")) {
+    QVERIFY(panel.grab().save(qEnvironmentVariable("SEEDUMI_SCREENSHOT_DIR") + "/studio-mapping.png"));
+  }
+}
+
+QTEST_MAIN(TstMappingPanel)
+#include "tst_mapping_panel.moc"

@@ -1,0 +1,123 @@
+// The calibration wizard end to end at tiny scale on the sim rig: every page
+// runs its stage on the worker, one more fine-tuning round, the report, accept
+// -> the P+ artifact is written under mappings/<uid>/, loads as a mapping
+// model, and the registry has it as the rig's active mapping.
+#include <fstream>
+
+#include <QLabel>
+#include <QRadioButton>
+#include <QTableWidget>
+#include <QtTest>
+
+#include <nlohmann/json.hpp>
+
+#include "core/episode/episode_header.hpp"
+#include "core/learn/mapping_model.hpp"
+#include "tests/widgets/mapping/wizard_test_util.hpp"
+#include "widgets/mapping/calibration_plots.hpp"
+#include "widgets/mapping/file_mapping_registry.hpp"
+#include "widgets/mapping/mapping_artifact.hpp"
+
+using namespace seedumi;
+namespace fs = std::filesystem;
+
+class TstWizardAccept : public QObject {
+  Q_OBJECT
+ private slots:
+  void endToEndAccept();
+};
+
+void TstWizardAccept::endToEndAccept() {
+  const fs::path root = test::fresh_root("accept");
+  FileMappingRegistry registry(FileMappingRegistry::default_file(root));
+  CalibrationWizard wizard(registry, root, "sim");
+  test::choose_tiny(wizard);
+  wizard.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&wizard));
+
+  // Robot check: the guard armed and moved the sim hand within its step bound.
+  auto* check = qobject_cast<RobotCheckPage*>(wizard.currentPage());
+  QVERIFY(check != nullptr);
+  QVERIFY2(check->result().ok, check->result().problem.c_str());
+  QVERIFY(check->result().ticks_sent > 0);
+  QVERIFY(check->result().max_step_rad <= check->result().step_bound_rad + 1e-9);
+
+  test::press_next(wizard);
+  auto* babbling = qobject_cast<BabblingPage*>(wizard.currentPage());
+  QVERIFY(babbling != nullptr);
+  test::wait_done(babbling);
+  QVERIFY(babbling->traces()->points() > 100);  // one per second of babbling
+  QCOMPARE(babbling->progressBar()->value(), babbling->progressBar()->maximum());
+  QVERIFY(wizard.button(QWizard::NextButton)->isEnabled());
+
+  test::press_next(wizard);
+  auto* fit = qobject_cast<FitPage*>(wizard.currentPage());
+  test::wait_done(fit);
+  QVERIFY(!fit->lossPlot()->series().empty());
+  QCOMPARE(fit->lossPlot()->series().back().values.size(),
+           calibration_options(CalibrationScale::Tiny).f_epochs);
+
+  test::press_next(wizard);
+  auto* replay = qobject_cast<ReplayPage*>(wizard.currentPage());
+  test::wait_done(replay);
+  QTableWidget* objects = replay->objectTable();
+  QCOMPARE(objects->rowCount(), int(kCalibrationObjects.size()));
+  for (int row = 0; row < objects->rowCount(); ++row) {
+    QCOMPARE(objects->item(row, 2)->text(), QStringLiteral("2 / 2"));  // 1 training + 1 held-out
+    QCOMPARE(objects->item(row, 3)->text(), QStringLiteral("1 / 1"));
+  }
+
+  test::press_next(wizard);
+  auto* finetune = qobject_cast<FineTunePage*>(wizard.currentPage());
+  QVERIFY(finetune != nullptr);
+  QVERIFY(finetune->isComplete());  // round 1 ran with the replay page
+  QCOMPARE(finetune->finetunePlot()->series().size(), std::size_t(1));
+  QTest::mouseClick(finetune->moreButton(), Qt::LeftButton);
+  QCOMPARE(finetune->state(), StagePage::State::Running);
+  test::wait_done(finetune);
+  QCOMPARE(wizard.runner().session().rounds_done(), std::size_t(2));
+  QCOMPARE(finetune->finetunePlot()->series().size(), std::size_t(2));
+  QCOMPARE(finetune->forwardPlot()->series().size(), std::size_t(2));
+
+  test::press_next(wizard);
+  auto* report = qobject_cast<ReportPage*>(wizard.currentPage());
+  QVERIFY(report != nullptr);
+  test::wait_done(report);
+  QVERIFY(!report->isComplete());  // accept or reject first
+  QVERIFY(report->heatmap()->maxValue() > 0.0);
+  QCOMPARE(report->objectTable()->rowCount(), int(kCalibrationObjects.size()));
+  if (qEnvironmentVariableIsSet("SEEDUMI_SCREENSHOT_DIR")) {
+    const QString dir = qEnvironmentVariable("SEEDUMI_SCREENSHOT_DIR");
+    QVERIFY(wizard.grab().save(dir + "/studio-wizard-report.png"));
+  }
+  QTest::mouseClick(report->acceptButton(), Qt::LeftButton);
+  QVERIFY(report->isComplete());
+  QTest::mouseClick(wizard.button(QWizard::FinishButton), Qt::LeftButton);
+
+  QCOMPARE(wizard.decision(), CalibrationDecision::Accepted);
+  const std::string uid = wizard.acceptedUid();
+  QVERIFY(uid.rfind("map-", 0) == 0);
+  const fs::path folder = root / "mappings" / uid;
+  QCOMPARE(wizard.acceptedFolder(), folder);
+  QVERIFY(fs::exists(folder / learn::kModelFileName));
+  QVERIFY(fs::exists(folder / learn::kMetadataFileName));
+  QVERIFY(fs::exists(folder / kCalibrationFileName));
+  const learn::MappingModel model = learn::MappingModel::load(
+      folder, {wuji_joint_names(), calibration_options(CalibrationScale::Tiny).history_length});
+  QCOMPARE(model.output_size(), kJointCount);
+
+  const auto active = registry.active("sim");
+  QVERIFY(active.has_value());
+  QCOMPARE(active->uid, uid);
+  // The registry's file says so too (a fresh reader sees it) and keeps the report's metrics.
+  FileMappingRegistry reread(FileMappingRegistry::default_file(root));
+  QCOMPARE(reread.active("sim")->uid, uid);
+  QCOMPARE(reread.active("sim")->folder.lexically_normal(), folder.lexically_normal());
+  const auto metrics = nlohmann::json::parse(reread.active("sim")->metrics_json);
+  QVERIFY(metrics["mappings"]["p_plus"]["contact_rmse_rad"].get<double>() > 0.0);
+  QCOMPARE(metrics["scale"].get<std::string>(), std::string("tiny"));
+  QCOMPARE(metrics["rounds"].size(), std::size_t(2));
+}
+
+QTEST_MAIN(TstWizardAccept)
+#include "tst_wizard_accept.moc"

@@ -1,0 +1,124 @@
+#include "widgets/mapping/mapping_artifact.hpp"
+
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <system_error>
+
+#include "core/episode/episode_header.hpp"
+#include "core/errors.hpp"
+#include "core/learn/mapping_model.hpp"
+
+namespace seedumi {
+namespace {
+
+const MappingEvaluation* find_mapping(const CalibrationReport& report, const std::string& name) {
+  for (const auto& m : report.mappings)
+    if (m.name == name) return &m;
+  return nullptr;
+}
+
+std::string layout_name(learn::MlpLayout layout) {
+  return layout == learn::MlpLayout::JointLocal ? "joint_local" : "dense";
+}
+
+}  // namespace
+
+std::string new_mapping_uid(TimeNs realtime_ns, std::uint64_t salt) {
+  const std::time_t t = static_cast<std::time_t>(realtime_ns / kNsPerSecond);
+  std::tm utc{};
+  gmtime_r(&t, &utc);
+  char text[64];
+  std::snprintf(text, sizeof text, "map-%04d%02d%02d-%02d%02d%02d-%04x", utc.tm_year + 1900,
+                utc.tm_mon + 1, utc.tm_mday, utc.tm_hour, utc.tm_min, utc.tm_sec,
+                static_cast<unsigned>(salt & 0xffffu));
+  return text;
+}
+
+std::string scale_name(CalibrationScale scale) {
+  switch (scale) {
+    case CalibrationScale::Tiny:
+      return "tiny";
+    case CalibrationScale::Quick:
+      return "quick";
+    case CalibrationScale::Paper:
+      return "paper";
+  }
+  return "unknown";
+}
+
+nlohmann::json to_json(const CalibrationOptions& o) {
+  nlohmann::json unseen = nlohmann::json::array();
+  for (const SimObject object : o.unseen_objects) unseen.push_back(object_name(object));
+  return {{"babbling_s", o.babbling_s},
+          {"train_grasps_per_object", o.train_grasps_per_object},
+          {"heldout_grasps_per_object", o.heldout_grasps_per_object},
+          {"history_length_k", o.history_length},
+          {"f_layout", layout_name(o.f_layout)},
+          {"g_layout", layout_name(o.g_layout)},
+          {"f_hidden", o.f_hidden},
+          {"g_hidden", o.g_hidden},
+          {"f_epochs", o.f_epochs},
+          {"g_epochs", o.g_epochs},
+          {"finetune_epochs", o.finetune_epochs},
+          {"finetune_beta", o.finetune_beta},
+          {"finetune_lambda", o.finetune_lambda},
+          {"finetune_learning_rate", o.finetune_learning_rate},
+          {"babbling_stride", o.babbling_stride},
+          {"polynomial_degree", o.polynomial_degree},
+          {"seed", o.seed},
+          {"heldout_seed_offset", o.heldout_seed_offset},
+          {"refine_rounds", o.refine_rounds},
+          {"unseen_objects", unseen}};
+}
+
+nlohmann::json mapping_metrics_json(const CalibrationReport& report, CalibrationScale scale) {
+  nlohmann::json j = to_json(report);
+  j["scale"] = scale_name(scale);
+  j["options"] = to_json(report.options);
+  return j;
+}
+
+WrittenArtifact write_mapping_artifact(const CalibrationReport& report, CalibrationScale scale,
+                                       const std::string& rig, const std::string& uid,
+                                       const std::filesystem::path& folder) {
+  if (!report.f_plus_model)
+    throw ConfigError("mapping artifact: the calibration has no fine-tuned (P+) model yet");
+  const MappingEvaluation* p_plus = find_mapping(report, "p_plus");
+  if (p_plus == nullptr)
+    throw ConfigError("mapping artifact: the calibration has not been evaluated yet");
+  std::error_code ec;
+  if (std::filesystem::exists(folder, ec))
+    throw ConfigError("mapping artifact: " + folder.string() + " exists already");
+
+  learn::ArtifactMetadata meta;
+  meta.joint_order = wuji_joint_names();
+  meta.history_length_k = report.options.history_length;
+  meta.input_layout = learn::standard_input_layout(kJointCount, report.options.history_length);
+  // The sim rig's human grasps are named by their seeds (no catalog episodes behind them).
+  for (const std::uint64_t seed : report.train_seeds)
+    meta.training_episodes.push_back("sim-grasp-seed-" + std::to_string(seed));
+  for (const auto& m : report.mappings) {
+    meta.metrics.emplace_back(m.name + "_rmse_rad", m.overall.all.overall_rmse_rad);
+    meta.metrics.emplace_back(m.name + "_free_rmse_rad", m.overall.free_space.overall_rmse_rad);
+    meta.metrics.emplace_back(m.name + "_contact_rmse_rad", m.overall.contact.overall_rmse_rad);
+  }
+  meta.metrics.emplace_back("f0_val_loss", report.f0_val_loss);
+  meta.metrics.emplace_back("g_val_loss", report.g_val_loss);
+  learn::save_artifact(*report.f_plus_model, meta, folder);
+
+  const nlohmann::json metrics = mapping_metrics_json(report, scale);
+  const nlohmann::json calibration{{"uid", uid},
+                                   {"rig", rig},
+                                   {"kind", "p_plus"},
+                                   {"created_utc", format_utc(realtime_now_ns())},
+                                   {"report", metrics}};
+  const auto file = folder / kCalibrationFileName;
+  std::ofstream out(file, std::ios::trunc);
+  out << calibration.dump(2) << "\n";
+  out.flush();
+  if (!out) throw IoError("mapping artifact: cannot write " + file.string());
+  return {folder, uid, metrics.dump()};
+}
+
+}  // namespace seedumi
