@@ -9,15 +9,10 @@ seedumi_warnings(seedumi_cli_lib)
 # `seedumi calibrate` links the calibration pipeline (libtorch). Ctrl-C stays a
 # clean stop with libtorch's threads because stop_signals.cpp uses a handler,
 # not thread masks. seedumi-calibrate is the same command on its own.
-add_executable(seedumi main.cpp cmd_calibrate.cpp)
+add_executable(seedumi main.cpp cmd_calibrate.cpp cmd_calibrate_replay.cpp)
 target_link_libraries(seedumi PRIVATE seedumi_cli_lib seedumi_calibration)
 seedumi_warnings(seedumi)
 
-add_executable(seedumi-calibrate calibrate_main.cpp cmd_calibrate.cpp)
+add_executable(seedumi-calibrate calibrate_main.cpp cmd_calibrate.cpp cmd_calibrate_replay.cpp)
 target_link_libraries(seedumi-calibrate PRIVATE seedumi_calibration seedumi_cli_lib)
 seedumi_warnings(seedumi-calibrate)
-
-# calibrate replay (app/cli/cmd_calibrate_replay.cpp): paired replay of catalog episodes.
-if(TARGET seedumi-calibrate)
-  target_sources(seedumi-calibrate PRIVATE cmd_calibrate_replay.cpp)
-endif()

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "app/cli/cli_context.hpp"
+#include "app/cli/cmd_calibrate_replay.hpp"
 #include "app/cli/stop_signals.hpp"
 #include "core/errors.hpp"
 #include "core/learn/mapping_model.hpp"
@@ -217,6 +218,7 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
   auto opts = std::make_shared<CalibrateOptions>();
   auto* cmd = app.add_subcommand("calibrate", "encoder-to-command mapping calibration");
   cmd->require_subcommand(1);
+  add_calibrate_replay_command(*cmd, run);
   auto* all = cmd->add_subcommand(
       "all",
       "babbling, f0, paired replay, forward model, Eq. 1; P-/P+/polynomial on held-out grasps");
