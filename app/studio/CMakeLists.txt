@@ -29,3 +29,11 @@ endif()
 add_executable(seedumi-studio main.cpp)
 target_link_libraries(seedumi-studio PRIVATE seedumi_studio_app)
 seedumi_warnings(seedumi-studio)
+
+# Paired replay from the episode browser (replay_launcher.cpp). It links libtorch through
+# seedumi_calibration, so only where that library is built.
+if(TARGET seedumi_calibration)
+  target_sources(seedumi_studio_app PRIVATE replay_launcher.cpp)
+  target_link_libraries(seedumi_studio_app PUBLIC seedumi_calibration)
+  target_compile_definitions(seedumi_studio_app PUBLIC SEEDUMI_HAVE_PAIRED_REPLAY)
+endif()

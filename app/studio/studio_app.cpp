@@ -15,6 +15,10 @@
 #include "app/studio/recorder_session.hpp"
 #include "app/studio/studio_options.hpp"
 #include "app/studio/studio_rig.hpp"
+#ifdef SEEDUMI_HAVE_PAIRED_REPLAY
+#include "app/studio/replay_launcher.hpp"
+#include "widgets/browser/episode_browser.hpp"
+#endif
 #include "core/review/review_catalog.hpp"
 #include "core/review/review_catalog.hpp"
 #include "core/errors.hpp"
@@ -146,7 +150,16 @@ int run_studio(int argc, char** argv) {
   CatalogEpisodeBackend episodes(session->catalog());
   CatalogReview review_catalog(session->catalog(), session->root().path());  // outlives the window
   CatalogReview review_catalog(session->catalog(), session->root().path());  // outlives the window
+#ifdef SEEDUMI_HAVE_PAIRED_REPLAY
+  // Paired replay on the offline sim robot (the only robot it drives for now). Built before the
+  // window so it outlives it: its destructor cancels a batch in progress and waits for the tick.
+  StudioReplayLauncher replay_launcher(session->root(), session->catalog(), "sim", std::nullopt);
+#endif
   MainWindow window(rig.hub(), *session, layout, &episodes);
+#ifdef SEEDUMI_HAVE_PAIRED_REPLAY
+  if (window.episodeBrowser() != nullptr)
+    window.episodeBrowser()->setReplayLauncher(&replay_launcher);
+#endif
   window.setReviewCatalog(&review_catalog);
   window.setReviewCatalog(&review_catalog);
   window.sessionPanel()->setCountdownSeconds(options.countdown_s);
