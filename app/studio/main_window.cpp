@@ -21,6 +21,7 @@
 #include "widgets/exo/exo_panel.hpp"
 #include "widgets/fisheye_view.hpp"
 #include "widgets/health_panel.hpp"
+#include "widgets/mapping/mapping_panel.hpp"
 #include "widgets/review/review_panel.hpp"
 #include "widgets/session_panel.hpp"
 #include "widgets/trace_view.hpp"
@@ -32,7 +33,7 @@ namespace {
 constexpr const char* kSettingsOrganisation = "seedumi";
 constexpr const char* kSettingsApplication = "studio";
 // Bump when docks are added or renamed, so an old saved layout is not forced on a new window.
-constexpr int kLayoutVersion = 4;
+constexpr int kLayoutVersion = 5;
 
 }  // namespace
 
@@ -176,6 +177,33 @@ void MainWindow::showShortcuts() {
          "\t[ ] previous / next marker, Left / Right one frame, Ctrl+Z / Ctrl+Shift+Z undo / redo\n"
          "Ctrl+O\topen an episode for review\n"
          "Ctrl+Q\tquit"));
+}
+
+void MainWindow::addMappingDock(MappingRegistry& registry, const std::string& rig,
+                                const std::filesystem::path& data_root) {
+  if (mapping_ != nullptr) return;
+  // The default layout gets the dock first; a saved layout is applied over it again.
+  restoreState(default_state_, kLayoutVersion);
+  mapping_ = new MappingPanel(registry, rig, data_root, review_catalog_, this);
+  QDockWidget* dock = addDock(tr("Mapping"), "dock_mapping", mapping_, Qt::RightDockWidgetArea);
+  if (auto* session_dock = findChild<QDockWidget*>("dock_session")) {
+    tabifyDockWidget(session_dock, dock);
+    QMainWindow::layout()->activate();
+    session_dock->raise();  // the operator's panel stays in front
+  }
+  default_state_ = saveState(kLayoutVersion);
+  if (layout_ == LayoutPersistence::Restore) {
+    QSettings settings(kSettingsOrganisation, kSettingsApplication);
+    restoreState(settings.value("main_window/state").toByteArray(), kLayoutVersion);
+  }
+  QAction* help = menuBar()->actions().isEmpty() ? nullptr : menuBar()->actions().last();
+  auto* tools = new QMenu(tr("&Tools"), menuBar());
+  tools->addAction(tr("&Calibrate\u2026"), mapping_, [this] { mapping_->openWizard(); });
+  menuBar()->insertMenu(help, tools);
+  for (QAction* a : menuBar()->actions())
+    if (a->menu() != nullptr && a->text() == tr("&View"))
+      a->menu()->insertAction(a->menu()->actions().value(a->menu()->actions().size() - 2),
+                              dock->toggleViewAction());
 }
 
 void MainWindow::setReviewCatalog(ReviewCatalog* catalog) {

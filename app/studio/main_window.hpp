@@ -4,6 +4,7 @@
 // Features live in widgets/ and in their own files here.
 #include <cstdint>
 #include <filesystem>
+#include <string>
 
 #include <QByteArray>
 #include <QMainWindow>
@@ -23,6 +24,8 @@ class ExoPanel;
 class FisheyeView;
 class HealthPanel;
 class ReviewCatalog;
+class MappingPanel;
+class MappingRegistry;
 class ReviewPanel;
 class SessionBackend;
 class SessionPanel;
@@ -56,6 +59,11 @@ class MainWindow : public QMainWindow {
   // The catalog the Review dock opens episodes from (not owned; nullptr: none).
   void setReviewCatalog(ReviewCatalog* catalog);
   ReviewPanel* reviewPanel() const { return review_; }
+  // The Mapping dock (a tab beside Session) and Tools > Calibrate…, after setReviewCatalog so
+  // the panel compares human episodes with their replays. The registry must outlive the window.
+  void addMappingDock(MappingRegistry& registry, const std::string& rig,
+                      const std::filesystem::path& data_root);
+  MappingPanel* mappingPanel() const { return mapping_; }  // nullptr before addMappingDock
   // Raises the Review dock and opens the episode (the browser's openRequested lands here).
   void openEpisodeForReview(const QString& uid);
   // File > Open episode…: pick one from the catalog.
@@ -91,6 +99,7 @@ class MainWindow : public QMainWindow {
   EpisodeBrowser* browser_ = nullptr;
   ReviewPanel* review_ = nullptr;
   ReviewCatalog* review_catalog_ = nullptr;
+  MappingPanel* mapping_ = nullptr;
   QLabel* status_ = nullptr;
   QTimer* display_timer_ = nullptr;
   QByteArray default_state_;

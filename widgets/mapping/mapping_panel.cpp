@@ -330,6 +330,10 @@ CalibrationWizard* MappingPanel::openWizard() {
   return wizard_;
 }
 
+CalibrationWizard* MappingPanel::wizard() const {
+  return wizard_.data();
+}
+
 void MappingPanel::showMessage(const QString& text, bool problem) {
   message_->setText(text);
   message_->setStyleSheet(problem ? QStringLiteral("color: #b00000") : QString());

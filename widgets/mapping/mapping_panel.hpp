@@ -35,7 +35,7 @@ class MappingPanel : public QWidget {
   void refresh();
   // Opens the calibration wizard (one at a time); it refreshes this panel on accept.
   CalibrationWizard* openWizard();
-  CalibrationWizard* wizard() const { return wizard_; }
+  CalibrationWizard* wizard() const;  // nullptr when none is open
   // Makes the history's selected model the rig's active one; false (with the reason shown)
   // when the registry refuses.
   bool makeSelectedActive();
