@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
 #include "core/episode/episode_reader.hpp"
@@ -52,10 +54,16 @@ TEST_F(PairedReplay, RecordsALinkedRobotReplayWithTheSourcesTiming) {
   std::vector<PairedReplayProgress> updates;
   PairedReplayOptions o;
   o.progress = [&](const PairedReplayProgress& p) { updates.push_back(p); };
+  const auto t0 = std::chrono::steady_clock::now();
   const PairedReplayBatch batch = replay_human_episodes(root_, catalog_, {h}, mapping, o);
+  const double wall_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_TRUE(batch.error.empty()) << batch.error;
   ASSERT_EQ(batch.replays.size(), 1U);
   const ReplayedEpisode& r = batch.replays[0];
+  std::printf(
+      "replay: %zu ticks (%.1f s of episode) in %.0f ms wall, robot and recorder included\n",
+      r.ticks, r.duration_s, wall_ms);
   EXPECT_EQ(r.end, ReplayEnd::Complete);
   EXPECT_EQ(r.human_samples, 2000U);
   EXPECT_EQ(r.ticks, 2000U);  // samples at 0..1999 ms: one robot tick each
