@@ -266,6 +266,23 @@ void MainWindow::refreshViews() {
   }
 }
 
+bool MainWindow::raiseDock(const QString& name) {
+  for (QDockWidget* dock : findChildren<QDockWidget*>()) {
+    if (dock->windowTitle() != name && dock->objectName() != name) continue;
+    dock->show();
+    dock->raise();
+    return true;
+  }
+  return false;
+}
+
+QStringList MainWindow::dockNames() const {
+  QStringList names;
+  for (const QDockWidget* dock : findChildren<QDockWidget*>())
+    names << QStringLiteral("%1 (%2)").arg(dock->windowTitle(), dock->objectName());
+  return names;
+}
+
 void MainWindow::writeScreenshot(const std::filesystem::path& file) {
   if (file.has_parent_path()) {
     std::error_code ec;

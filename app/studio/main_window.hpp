@@ -7,6 +7,7 @@
 #include <string>
 
 #include <QByteArray>
+#include <QStringList>
 #include <QMainWindow>
 
 #include "app/studio/exo_adapter.hpp"
@@ -72,6 +73,11 @@ class MainWindow : public QMainWindow {
   // One display tick: poll health, pull new samples, show the latest frame.
   void refreshViews();
   void resetLayout();
+  // Shows and raises the dock whose title or object name is `name` (its tab
+  // comes to the front); false when no dock is called that.
+  bool raiseDock(const QString& name);
+  // Every dock as "Title (object_name)", for the error about an unknown name.
+  QStringList dockNames() const;
   // Grabs the window as it is now; IoError naming the file when it cannot be written.
   void writeScreenshot(const std::filesystem::path& file);
 

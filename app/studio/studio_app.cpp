@@ -180,6 +180,13 @@ int run_studio(int argc, char** argv) {
                                 QString::fromStdString(session->root().path().string()),
                                 QString::fromStdString(session->session_uid())));
   window.fisheyeView()->setLens(rig.fisheye_lens());
+  for (const std::string& dock : options.show_docks) {
+    if (!window.raiseDock(QString::fromStdString(dock))) {
+      report_error(mode, "--show-dock: no dock called '" + dock + "'; the docks are: " +
+                             window.dockNames().join(QStringLiteral(", ")).toStdString());
+      return 2;
+    }
+  }
   probe.mark("window_built");
   rig.start();
   probe.mark("rig_started");

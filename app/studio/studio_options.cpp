@@ -42,6 +42,8 @@ std::string studio_usage() {
          "  --screenshot-delay S   default: 0.5 s before --quit-after, else 5 s\n"
          "  --screenshot-dir DIR   with --demo-session: one PNG per step of the script\n"
          "  --quit-after SECONDS   quit after this long (the demo session quits when done)\n"
+         "  --show-dock NAME       raise this dock (title or object name, e.g. \"3D hands\");\n"
+         "                         repeatable, for screenshots of docks that start behind a tab\n"
          "  --demo-session         scripted short session: two episodes, one labelled success\n"
          "  --reset-layout         ignore the saved window layout\n"
          "Without a display (no DISPLAY, no WAYLAND_DISPLAY, no QT_QPA_PLATFORM) the studio\n"
@@ -85,6 +87,10 @@ StudioOptions parse_studio_options(const std::vector<std::string>& args) {
       o.screenshot_dir = std::filesystem::path(value());
     } else if (arg == "--quit-after") {
       o.quit_after_s = parse_seconds(arg, value());
+    } else if (arg == "--show-dock") {
+      std::string name = value();
+      if (name.empty()) throw ConfigError("--show-dock wants a dock name, not an empty string");
+      o.show_docks.push_back(std::move(name));
     } else if (arg == "--demo-session" && !inline_value) {
       o.demo_session = true;
     } else if (arg == "--reset-layout" && !inline_value) {

@@ -20,6 +20,8 @@ struct StudioOptions {
   std::optional<double> screenshot_delay_s;  // default: just before --quit-after, else 5 s
   std::optional<std::filesystem::path> screenshot_dir;  // milestone shots of --demo-session
   std::optional<double> quit_after_s;
+  // --show-dock, repeatable: docks (object name or title) raised before screenshots, in order.
+  std::vector<std::string> show_docks;
   bool demo_session = false;
   bool reset_layout = false;
   int countdown_s = 3;

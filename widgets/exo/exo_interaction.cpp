@@ -1,5 +1,7 @@
 #include "widgets/exo/exo_interaction.hpp"
 
+#include <algorithm>
+
 #include <QFontMetrics>
 #include <QKeyEvent>
 #include <QMouseEvent>
@@ -113,8 +115,10 @@ void ExoInteraction::paintOverlay(QPainter& painter, QSize viewport_px) const {
                      QObject::tr("No joint data yet"));
   }
   const QString hover = hoverText();
-  const QString hint =
-      QObject::tr("drag: orbit   wheel: zoom   right drag: pan   Home / double-click: reset");
+  // Elided rather than clipped in a narrow dock.
+  const QString hint = fm.elidedText(
+      QObject::tr("drag: orbit   wheel: zoom   right drag: pan   Home or double-click: reset"),
+      Qt::ElideRight, std::max(0, viewport_px.width() - 16));
   const int bottom = viewport_px.height() - 8;
   if (!hover.isEmpty()) {
     const QRect box(4, bottom - 2 * line - 6, fm.horizontalAdvance(hover) + 12, line + 4);

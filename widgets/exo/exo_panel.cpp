@@ -102,7 +102,11 @@ QImage ExoPanel::grabView() const {
 }
 
 void ExoPanel::paintViewOnto(QPixmap& shot, const QWidget& grabbed) const {
-  if (gl_window_ == nullptr || !gl_container_->isVisible()) return;
+  // A dock behind a tab still says isVisible(); its visible region is empty.
+  if (gl_window_ == nullptr || !gl_container_->isVisible() ||
+      gl_container_->visibleRegion().isEmpty()) {
+    return;
+  }
   if (&grabbed != gl_container_ && !grabbed.isAncestorOf(gl_container_)) return;
   const QImage image = gl_window_->grabImage();
   if (image.isNull()) return;

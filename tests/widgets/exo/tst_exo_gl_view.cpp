@@ -2,7 +2,9 @@
 // takes the OpenGL path, draws both hands in their colours, names exactly the
 // link drawn under the mouse (ID buffer), orbiting changes the picture, Home
 // resets the camera, and a grab of an ancestor gets the GL image painted in.
+#include <QLabel>
 #include <QPixmap>
+#include <QTabWidget>
 #include <QTest>
 #include <QVBoxLayout>
 
@@ -154,6 +156,29 @@ class TstExoGlView : public QObject {
     panel->paintViewOnto(shot, outer);
     QVERIFY(count_pixels(shot.toImage().copy(where), orangeish) > 2000);
     QCOMPARE(differing_pixels(shot.toImage().copy(where), frame(*panel)), 0);
+  }
+
+  // Behind another tab the view is not on screen: a screenshot must not show it.
+  void hiddenViewIsNotPaintedOnto() {
+    FixedPoses poses;
+    poses.value.robot_rad = JointVector{};
+    QTabWidget tabs;
+    tabs.addTab(new QLabel(QStringLiteral("fisheye stand-in")), QStringLiteral("front"));
+    auto* panel = new ExoPanel(source_tree_models(), &poses);
+    tabs.addTab(panel, QStringLiteral("3D"));
+    tabs.resize(640, 480);
+    tabs.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&tabs));
+    panel->refresh();
+    QPixmap shot = tabs.grab();
+    const QImage before = shot.toImage();
+    panel->paintViewOnto(shot, tabs);
+    QCOMPARE(differing_pixels(before, shot.toImage()), 0);
+    tabs.setCurrentIndex(1);
+    QTest::qWait(50);
+    shot = tabs.grab();
+    panel->paintViewOnto(shot, tabs);
+    QVERIFY(count_pixels(shot.toImage(), orangeish) > 2000);
   }
 
   void orbitChangesTheImage() {
