@@ -50,8 +50,9 @@ QString stage_words(CalibrationStage stage) {
 
 RobotCheckPage::RobotCheckPage(CalibrationWizard& wizard) : wizard_(wizard) {
   setTitle(tr("Robot check"));
-  setSubTitle(tr("The rig's robot hand is opened and the command guard must arm from its measured "
-                 "position before anything moves it."));
+  setSubTitle(
+      tr("The rig's robot hand is opened and the command guard must arm from its measured "
+         "position before anything moves it."));
   auto* layout = new QVBoxLayout(this);
   auto* form = new QFormLayout;
   scale_ = new QComboBox(this);
@@ -65,8 +66,9 @@ RobotCheckPage::RobotCheckPage(CalibrationWizard& wizard) : wizard_(wizard) {
   unseen_->setObjectName("unseen_object");
   unseen_->addItem(tr("none (every object is trained on)"), -1);
   for (const SimObject o : kCalibrationObjects) unseen_->addItem(qs(object_name(o)), int(o));
-  unseen_->setToolTip(tr("An object left out of paired training and only evaluated: how the new "
-                         "mapping does on an object it has never seen"));
+  unseen_->setToolTip(
+      tr("An object left out of paired training and only evaluated: how the new "
+         "mapping does on an object it has never seen"));
   form->addRow(tr("Unseen object:"), unseen_);
   layout->addLayout(form);
   estimate_ = new QLabel(this);
@@ -87,7 +89,8 @@ RobotCheckPage::RobotCheckPage(CalibrationWizard& wizard) : wizard_(wizard) {
   auto update_options = [this] {
     wizard_.setScale(CalibrationScale(scale_->currentData().toInt()));
     const int unseen = unseen_->currentData().toInt();
-    wizard_.setUnseenObject(unseen < 0 ? std::nullopt : std::optional<SimObject>(SimObject(unseen)));
+    wizard_.setUnseenObject(unseen < 0 ? std::nullopt
+                                       : std::optional<SimObject>(SimObject(unseen)));
     const CalibrationOptions o = wizard_.options();
     estimate_->setText(
         tr("Babbling %1 s of robot time; %2 training and %3 held-out grasps per object; "
@@ -112,10 +115,11 @@ void RobotCheckPage::runCheck() {
   result_ = check_sim_robot();
   checked_ = true;
   const QString tick = result_.ok ? QStringLiteral("\u2713") : QStringLiteral("\u2717");
-  QString text = tr("<b>%1 %2</b><br>Rig: %3 (MuJoCo scene %4)<br>")
-                     .arg(tick, result_.ok ? tr("The robot is ready") : tr("The robot is not ready"),
-                          QString::fromStdString(wizard_.rig()),
-                          QString::fromStdString(result_.scene).toHtmlEscaped());
+  QString text =
+      tr("<b>%1 %2</b><br>Rig: %3 (MuJoCo scene %4)<br>")
+          .arg(tick, result_.ok ? tr("The robot is ready") : tr("The robot is not ready"),
+               QString::fromStdString(wizard_.rig()),
+               QString::fromStdString(result_.scene).toHtmlEscaped());
   if (!result_.arm_result.empty()) {
     text += tr("Command guard: %1; %2 of %3 ticks sent, largest step %4 rad (bound %5 rad); "
                "index_mcp_flex followed a 0.2 rad request by %6 rad.<br>Guard: %7")
@@ -127,8 +131,9 @@ void RobotCheckPage::runCheck() {
                 .arg(result_.moved_rad, 0, 'f', 3)
                 .arg(QString::fromStdString(result_.guard_status).toHtmlEscaped());
   }
-  if (!result_.ok) text += tr("<br><font color='#b00000'>%1</font>")
-                               .arg(QString::fromStdString(result_.problem).toHtmlEscaped());
+  if (!result_.ok)
+    text += tr("<br><font color='#b00000'>%1</font>")
+                .arg(QString::fromStdString(result_.problem).toHtmlEscaped());
   report_->setText(text);
   emit completeChanged();
 }
@@ -174,10 +179,10 @@ StagePage::StagePage(CalibrationWizard& wizard, int id, QString title, QString s
   connect(&wizard_.runner(), &CalibrationRunner::progressed, this,
           [this](const CalibrationProgress& p) {
             if (!owns_run_) return;
-            status_->setText(stage_words(p.stage) +
-                             (p.round > 0 ? tr(", round %1").arg(p.round) : QString()) +
-                             (p.detail.empty() ? QString()
-                                               : QStringLiteral(": ") + QString::fromStdString(p.detail)));
+            status_->setText(
+                stage_words(p.stage) + (p.round > 0 ? tr(", round %1").arg(p.round) : QString()) +
+                (p.detail.empty() ? QString()
+                                  : QStringLiteral(": ") + QString::fromStdString(p.detail)));
             if (p.total > 0) setProgress(p.done, p.total);
             onProgress(p);
           });
@@ -296,9 +301,10 @@ BabblingPage::BabblingPage(CalibrationWizard& wizard)
                 tr("The robot sweeps every joint through its range under the command guard while "
                    "its exoskeleton unit records the encoders (paper M.1).")) {
   const HandLayout& hand = HandLayout::wuji();
-  traces_ = new CommandTracePlot({*hand.index_of("thumb_cmc_flex"), *hand.index_of("index_mcp_flex"),
-                                  *hand.index_of("middle_pip"), *hand.index_of("little_mcp_abd")},
-                                 this);
+  traces_ =
+      new CommandTracePlot({*hand.index_of("thumb_cmc_flex"), *hand.index_of("index_mcp_flex"),
+                            *hand.index_of("middle_pip"), *hand.index_of("little_mcp_abd")},
+                           this);
   body()->addWidget(traces_, 1);
 }
 
@@ -315,7 +321,8 @@ void BabblingPage::onProgress(const CalibrationProgress& p) {
 }
 
 void BabblingPage::onDone() {
-  setStatus(tr("Babbling done: %1 samples").arg(wizard_.runner().session().report().babbling_samples));
+  setStatus(
+      tr("Babbling done: %1 samples").arg(wizard_.runner().session().report().babbling_samples));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -372,7 +379,8 @@ ReplayPage::ReplayPage(CalibrationWizard& wizard)
                    "fine-tuning round follow (paper M.2).")) {
   table_ = new QTableWidget(0, 4, this);
   table_->setObjectName("object_progress");
-  table_->setHorizontalHeaderLabels({tr("Object"), tr("Role"), tr("Demonstrations"), tr("Replays")});
+  table_->setHorizontalHeaderLabels(
+      {tr("Object"), tr("Role"), tr("Demonstrations"), tr("Replays")});
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
   table_->verticalHeader()->hide();
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
@@ -383,17 +391,19 @@ void ReplayPage::onStarted() {
   const CalibrationOptions& o = wizard_.runner().session().options();
   table_->setRowCount(0);
   for (const SimObject object : kCalibrationObjects) {
-    const bool unseen =
-        std::find(o.unseen_objects.begin(), o.unseen_objects.end(), object) != o.unseen_objects.end();
+    const bool unseen = std::find(o.unseen_objects.begin(), o.unseen_objects.end(), object) !=
+                        o.unseen_objects.end();
     const int row = table_->rowCount();
     table_->insertRow(row);
     table_->setItem(row, kObjectName, new QTableWidgetItem(qs(object_name(object))));
     table_->setItem(row, kObjectRole,
                     new QTableWidgetItem(unseen ? tr("unseen: evaluated only") : tr("trained on")));
-    const std::size_t demos = (unseen ? 0 : o.train_grasps_per_object) + o.heldout_grasps_per_object;
+    const std::size_t demos =
+        (unseen ? 0 : o.train_grasps_per_object) + o.heldout_grasps_per_object;
     table_->setItem(row, kDemos, new QTableWidgetItem(tr("0 / %1").arg(demos)));
-    table_->setItem(row, kReplays,
-                    new QTableWidgetItem(unseen ? tr("\u2013") : tr("0 / %1").arg(o.train_grasps_per_object)));
+    table_->setItem(
+        row, kReplays,
+        new QTableWidgetItem(unseen ? tr("\u2013") : tr("0 / %1").arg(o.train_grasps_per_object)));
   }
 }
 
@@ -418,10 +428,11 @@ void ReplayPage::onProgress(const CalibrationProgress& p) {
 
 void ReplayPage::onDone() {
   const CalibrationReport& r = wizard_.runner().session().report();
-  setStatus(tr("%1 training and %2 held-out grasps; round 1 replayed and fine-tuned (%3 paired rows)")
-                .arg(r.train_seeds.size())
-                .arg(r.heldout_seeds.size())
-                .arg(r.paired_rows));
+  setStatus(
+      tr("%1 training and %2 held-out grasps; round 1 replayed and fine-tuned (%3 paired rows)")
+          .arg(r.train_seeds.size())
+          .arg(r.heldout_seeds.size())
+          .arg(r.paired_rows));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -440,8 +451,8 @@ FineTunePage::FineTunePage(CalibrationWizard& wizard)
   body()->addLayout(plots, 2);
   rounds_ = new QTableWidget(0, 4, this);
   rounds_->setObjectName("rounds");
-  rounds_->setHorizontalHeaderLabels(
-      {tr("Round"), tr("g\u03C6 best val. loss"), tr("Eq. 1 final loss"), tr("P+ held-out RMSE (rad)")});
+  rounds_->setHorizontalHeaderLabels({tr("Round"), tr("g\u03C6 best val. loss"),
+                                      tr("Eq. 1 final loss"), tr("P+ held-out RMSE (rad)")});
   rounds_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
   rounds_->verticalHeader()->hide();
   rounds_->setEditTriggers(QAbstractItemView::NoEditTriggers);
@@ -482,8 +493,8 @@ void FineTunePage::onStarted() {
 void FineTunePage::onProgress(const CalibrationProgress& p) {
   if (p.done == 0) return;
   std::vector<double>* live = p.stage == CalibrationStage::FitForwardModel ? &live_g_
-                              : p.stage == CalibrationStage::FineTune     ? &live_ft_
-                                                                          : nullptr;
+                              : p.stage == CalibrationStage::FineTune      ? &live_ft_
+                                                                           : nullptr;
   if (live == nullptr) return;
   // g: validation loss per epoch; Eq. 1: its total (what the report keeps per epoch).
   const double v = p.stage == CalibrationStage::FineTune ? p.train_loss : p.val_loss;
@@ -503,7 +514,9 @@ void FineTunePage::onDone() {
 void FineTunePage::showRounds() {
   // Read the report only while the worker is idle; during a run only the live curve changes.
   std::vector<PlotSeries> g, ft;
-  auto round_colour = [](std::size_t i) { return mapping_colour("p_plus").darker(100 + int(i) * 30); };
+  auto round_colour = [](std::size_t i) {
+    return mapping_colour("p_plus").darker(100 + int(i) * 30);
+  };
   std::size_t done = 0;
   if (!wizard_.runner().busy()) {
     const CalibrationReport& r = wizard_.runner().session().report();
@@ -517,12 +530,16 @@ void FineTunePage::showRounds() {
       rounds_->insertRow(row);
       rounds_->setItem(row, 0, new QTableWidgetItem(QString::number(rr.round)));
       rounds_->setItem(row, 1, new QTableWidgetItem(QString::number(rr.g_val_loss, 'g', 4)));
-      rounds_->setItem(row, 2, new QTableWidgetItem(rr.finetune_loss.empty()
-                                                        ? QStringLiteral("\u2013")
-                                                        : QString::number(rr.finetune_loss.back(), 'g', 4)));
-      rounds_->setItem(row, 3, new QTableWidgetItem(
-                                   rr.p_plus ? QString::number(rr.p_plus->overall.all.overall_rmse_rad, 'f', 4)
-                                             : tr("scored with the next round or the report")));
+      rounds_->setItem(
+          row, 2,
+          new QTableWidgetItem(rr.finetune_loss.empty()
+                                   ? QStringLiteral("\u2013")
+                                   : QString::number(rr.finetune_loss.back(), 'g', 4)));
+      rounds_->setItem(
+          row, 3,
+          new QTableWidgetItem(
+              rr.p_plus ? QString::number(rr.p_plus->overall.all.overall_rmse_rad, 'f', 4)
+                        : tr("scored with the next round or the report")));
     }
     cached_g_ = g;
     cached_ft_ = ft;
@@ -531,9 +548,12 @@ void FineTunePage::showRounds() {
     ft = cached_ft_;
     done = g.size();
   }
-  if (!live_g_.empty()) g.push_back({tr("round %1 (running)").arg(done + 1), round_colour(done), live_g_, Qt::DashLine});
+  if (!live_g_.empty())
+    g.push_back(
+        {tr("round %1 (running)").arg(done + 1), round_colour(done), live_g_, Qt::DashLine});
   if (!live_ft_.empty())
-    ft.push_back({tr("round %1 (running)").arg(done + 1), round_colour(done), live_ft_, Qt::DashLine});
+    ft.push_back(
+        {tr("round %1 (running)").arg(done + 1), round_colour(done), live_ft_, Qt::DashLine});
   forward_->setSeries(std::move(g));
   finetune_->setSeries(std::move(ft));
 }

@@ -25,8 +25,7 @@ void draw_title(QPainter& p, const QRect& r, const QString& title) {
   f.setBold(true);
   p.setFont(f);
   p.setPen(QColor(40, 40, 40));
-  p.drawText(QRect(r.left(), r.top(), r.width(), kTitleH), Qt::AlignLeft | Qt::AlignVCenter,
-             title);
+  p.drawText(QRect(r.left(), r.top(), r.width(), kTitleH), Qt::AlignLeft | Qt::AlignVCenter, title);
   f.setBold(false);
   p.setFont(f);
 }
@@ -177,7 +176,8 @@ void CommandTracePlot::paintEvent(QPaintEvent*) {
   QPainter p(this);
   p.fillRect(rect(), palette().window());
   draw_title(p, rect(), tr("Babbling: command vs robot encoder"));
-  draw_legend(p, rect(), {{tr("command"), QColor(70, 70, 70)}, {tr("robot encoder"), trace_colors::robot()}});
+  draw_legend(p, rect(),
+              {{tr("command"), QColor(70, 70, 70)}, {tr("robot encoder"), trace_colors::robot()}});
   if (joints_.empty()) return;
   const QRect all = rect().adjusted(84, kTitleH + 4, -8, -18);
   const int row_h = all.height() / int(joints_.size());
@@ -190,18 +190,22 @@ void CommandTracePlot::paintEvent(QPaintEvent*) {
     const JointInfo& info = HandLayout::wuji().joint(j);
     p.setPen(QColor(60, 60, 60));
     p.drawText(QRect(0, plot.top(), all.left() - 6, plot.height()),
-               Qt::AlignRight | Qt::AlignVCenter, QString::fromUtf8(info.name.data(), int(info.name.size())));
+               Qt::AlignRight | Qt::AlignVCenter,
+               QString::fromUtf8(info.name.data(), int(info.name.size())));
     const double lo = info.limits.lower_rad, hi = info.limits.upper_rad;
     auto pt = [&](double t, double v) {
-      return QPointF(plot.left() + (t - t0) / (t1 - t0) * (plot.width() - 1),
-                     plot.bottom() - (std::clamp(v, lo, hi) - lo) / (hi - lo) * (plot.height() - 1));
+      return QPointF(
+          plot.left() + (t - t0) / (t1 - t0) * (plot.width() - 1),
+          plot.bottom() - (std::clamp(v, lo, hi) - lo) / (hi - lo) * (plot.height() - 1));
     };
     for (int side = 0; side < 2; ++side) {
       const auto& v = side == 0 ? command_rad_ : encoder_rad_;
       QPainterPath path;
       for (std::size_t i = 0; i < t_s_.size(); ++i) {
-        if (i == 0) path.moveTo(pt(t_s_[i], v[i][j]));
-        else path.lineTo(pt(t_s_[i], v[i][j]));
+        if (i == 0)
+          path.moveTo(pt(t_s_[i], v[i][j]));
+        else
+          path.lineTo(pt(t_s_[i], v[i][j]));
       }
       p.setPen(QPen(side == 0 ? QColor(70, 70, 70) : trace_colors::robot(), side == 0 ? 1.0 : 1.6));
       p.drawPath(path);
@@ -307,7 +311,8 @@ QColor ErrorHeatmap::colourFor(double fraction) {
   const std::size_t i = std::min(std::size_t(f), stops.size() - 2);
   const double t = f - double(i);
   const QColor a = stops[i], b = stops[i + 1];
-  return QColor(int(a.red() + (b.red() - a.red()) * t), int(a.green() + (b.green() - a.green()) * t),
+  return QColor(int(a.red() + (b.red() - a.red()) * t),
+                int(a.green() + (b.green() - a.green()) * t),
                 int(a.blue() + (b.blue() - a.blue()) * t));
 }
 
@@ -330,8 +335,8 @@ void ErrorHeatmap::paintEvent(QPaintEvent*) {
   }
   for (int r = 0; r < rows_.size(); ++r) {
     p.setPen(QColor(40, 40, 40));
-    p.drawText(QRectF(0, grid.top() + r * rh, grid.left() - 6, rh), Qt::AlignRight | Qt::AlignVCenter,
-               rows_[r]);
+    p.drawText(QRectF(0, grid.top() + r * rh, grid.left() - 6, rh),
+               Qt::AlignRight | Qt::AlignVCenter, rows_[r]);
     for (int c = 0; c < columns_.size(); ++c) {
       const QRectF cell(grid.left() + c * cw, grid.top() + r * rh, cw, rh);
       const double v = r < int(values_.size()) && c < int(values_[r].size())
@@ -351,7 +356,8 @@ void ErrorHeatmap::paintEvent(QPaintEvent*) {
   }
   p.setPen(QColor(255, 255, 255));
   for (int c = 1; c < columns_.size(); ++c)
-    p.drawLine(QPointF(grid.left() + c * cw, grid.top()), QPointF(grid.left() + c * cw, grid.bottom()));
+    p.drawLine(QPointF(grid.left() + c * cw, grid.top()),
+               QPointF(grid.left() + c * cw, grid.bottom()));
   // Legend: the scale from 0 to the largest value, in rad.
   const QRect bar(grid.right() + 14, grid.top(), 14, grid.height());
   for (int y = 0; y < bar.height(); ++y)
@@ -364,7 +370,8 @@ void ErrorHeatmap::paintEvent(QPaintEvent*) {
     p.drawText(QRect(bar.right() + 3, y - 8, legend_w - 30, 16), Qt::AlignLeft | Qt::AlignVCenter,
                QString::number(max_ * k / 4, 'f', 3));
   }
-  p.drawText(QRect(bar.left() - 8, kTitleH, legend_w, header_h - 2), Qt::AlignCenter, tr("RMSE\n(rad)"));
+  p.drawText(QRect(bar.left() - 8, kTitleH, legend_w, header_h - 2), Qt::AlignCenter,
+             tr("RMSE\n(rad)"));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -387,7 +394,8 @@ void ReplayDiscrepancyPlot::paintEvent(QPaintEvent*) {
   QPainter p(this);
   p.fillRect(rect(), palette().window());
   draw_title(p, rect(), caption_);
-  const QRect plot = rect().adjusted(52, kTitleH + 4 + 16 * int(std::min<std::size_t>(lines_.size(), 4)), -8, -20);
+  const QRect plot =
+      rect().adjusted(52, kTitleH + 4 + 16 * int(std::min<std::size_t>(lines_.size(), 4)), -8, -20);
   draw_frame(p, plot);
   double hi = 0.0, t_end = 0.0;
   for (const auto& l : lines_) {
@@ -419,7 +427,8 @@ void ReplayDiscrepancyPlot::paintEvent(QPaintEvent*) {
                QString::number(v, 'f', 3));
   }
   p.drawText(QRect(plot.left(), plot.bottom() + 2, plot.width(), 16), Qt::AlignCenter,
-             tr("t (s), 0 \u2026 %1   \u00B7   |human \u2212 robot| RMS over joints (rad)").arg(t_end, 0, 'f', 1));
+             tr("t (s), 0 \u2026 %1   \u00B7   |human \u2212 robot| RMS over joints (rad)")
+                 .arg(t_end, 0, 'f', 1));
   p.setRenderHint(QPainter::Antialiasing);
   for (std::size_t i = 0; i < lines_.size(); ++i) {
     const auto& l = lines_[i];
@@ -433,8 +442,10 @@ void ReplayDiscrepancyPlot::paintEvent(QPaintEvent*) {
       }
       const QPointF pt(plot.left() + (double(b) + 0.5) * l.bin_s / t_end * (plot.width() - 1),
                        plot.bottom() - v / hi * (plot.height() - 1));
-      if (open) path.lineTo(pt);
-      else path.moveTo(pt), open = true;
+      if (open)
+        path.lineTo(pt);
+      else
+        path.moveTo(pt), open = true;
     }
     p.setPen(QPen(colour_of(i), 1.6));
     p.drawPath(path);

@@ -79,8 +79,8 @@ bool ReportPage::isComplete() const {
 }
 
 bool ReportPage::validatePage() {
-  const auto problem =
-      wizard_.decide(accept_->isChecked() ? CalibrationDecision::Accepted : CalibrationDecision::Rejected);
+  const auto problem = wizard_.decide(accept_->isChecked() ? CalibrationDecision::Accepted
+                                                           : CalibrationDecision::Rejected);
   if (problem) {
     QMessageBox::warning(this, tr("Accept the mapping"), *problem);
     return false;
@@ -96,7 +96,8 @@ void ReportPage::onProgress(const CalibrationProgress&) {}
 
 void ReportPage::onDone() {
   showReport(wizard_.runner().session().report());
-  setStatus(tr("Evaluated on %1 held-out grasps").arg(wizard_.runner().session().report().heldout_seeds.size()));
+  setStatus(tr("Evaluated on %1 held-out grasps")
+                .arg(wizard_.runner().session().report().heldout_seeds.size()));
 }
 
 void ReportPage::showReport(const CalibrationReport& r) {
@@ -115,7 +116,8 @@ void ReportPage::showReport(const CalibrationReport& r) {
     rows << QString::fromUtf8(j.name.data(), int(j.name.size()));
   for (const auto& m : r.mappings) {
     // "poly": the full word does not fit a column header.
-    const QString label = m.name == "polynomial" ? tr("poly") : mapping_label(QString::fromStdString(m.name));
+    const QString label =
+        m.name == "polynomial" ? tr("poly") : mapping_label(QString::fromStdString(m.name));
     columns << tr("%1 free").arg(label) << tr("%1 contact").arg(label);
   }
   std::vector<std::vector<double>> cells(kJointCount);
@@ -132,8 +134,9 @@ void ReportPage::showReport(const CalibrationReport& r) {
     objects_->insertRow(row);
     bool unseen = false;
     for (const SimObject o : r.options.unseen_objects) unseen = unseen || object_name(o) == object;
-    objects_->setItem(row, 0, new QTableWidgetItem(QString::fromStdString(object) +
-                                                   (unseen ? tr(" (unseen)") : QString())));
+    objects_->setItem(row, 0,
+                      new QTableWidgetItem(QString::fromStdString(object) +
+                                           (unseen ? tr(" (unseen)") : QString())));
     const std::array<const char*, 3> order{"p_minus", "p_plus", "polynomial"};
     for (std::size_t c = 0; c < order.size(); ++c) {
       QString text = QStringLiteral("\u2013");
@@ -153,13 +156,15 @@ void ReportPage::showReport(const CalibrationReport& r) {
     if (m.name == "p_plus") plus = &m;
   }
   if (minus != nullptr && plus != nullptr) {
-    const double a = minus->overall.contact.overall_rmse_rad, b = plus->overall.contact.overall_rmse_rad;
+    const double a = minus->overall.contact.overall_rmse_rad,
+                 b = plus->overall.contact.overall_rmse_rad;
     summary_->setText(
         tr("In contact P+ tracks with %1 rad RMSE against P\u2212's %2 rad (%3); in free space "
            "%4 vs %5 rad. %6 round(s), %7 paired rows.")
             .arg(b, 0, 'f', 4)
             .arg(a, 0, 'f', 4)
-            .arg(a > 0 ? tr("%1 % %2").arg(std::abs(100.0 * (a - b) / a), 0, 'f', 0)
+            .arg(a > 0 ? tr("%1 % %2")
+                             .arg(std::abs(100.0 * (a - b) / a), 0, 'f', 0)
                              .arg(b <= a ? tr("better") : tr("worse"))
                        : QString())
             .arg(plus->overall.free_space.overall_rmse_rad, 0, 'f', 4)

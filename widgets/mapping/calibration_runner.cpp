@@ -36,12 +36,13 @@ void CalibrationRunner::cancel() {
 }
 
 void CalibrationRunner::post(const CalibrationProgress& p) {
-  const bool important = p.has_sample || std::isfinite(p.train_loss) ||
-                         std::isfinite(p.val_loss) || p.done == p.total || p.done <= 1;
+  const bool important = p.has_sample || std::isfinite(p.train_loss) || std::isfinite(p.val_loss) ||
+                         p.done == p.total || p.done <= 1;
   const auto now = std::chrono::steady_clock::now();
   if (!important && now - last_post_ < std::chrono::milliseconds(kMinIntervalMs)) return;
   last_post_ = now;
-  QMetaObject::invokeMethod(this, [this, p] { emit progressed(p); }, Qt::QueuedConnection);
+  QMetaObject::invokeMethod(
+      this, [this, p] { emit progressed(p); }, Qt::QueuedConnection);
 }
 
 void CalibrationRunner::work(std::vector<CalibrationStep> steps) {

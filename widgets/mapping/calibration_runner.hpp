@@ -18,7 +18,13 @@
 
 namespace seedumi {
 
-enum class CalibrationStep : std::uint8_t { Babble, FitInitial, Demonstrate, RefineRound, Evaluate };
+enum class CalibrationStep : std::uint8_t {
+  Babble,
+  FitInitial,
+  Demonstrate,
+  RefineRound,
+  Evaluate
+};
 enum class StepOutcome : std::uint8_t { Done, Cancelled, Failed };
 
 class CalibrationRunner : public QObject {

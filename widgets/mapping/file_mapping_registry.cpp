@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <array>
-#include <map>
 #include <fstream>
+#include <map>
 #include <system_error>
 
 #include "core/errors.hpp"
@@ -75,7 +75,8 @@ MappingEntry mapping_entry_from_json(const nlohmann::json& j) {
   const std::string status = text("status", true);
   const auto state = mapping_state_from_name(status);
   if (!state)
-    throw FormatError("mapping registry: model " + e.uid + " has an unknown status '" + status + "'");
+    throw FormatError("mapping registry: model " + e.uid + " has an unknown status '" + status +
+                      "'");
   e.state = *state;
   e.parent_uid = text("parent_uid", false);
   e.notes = text("notes", false);
@@ -84,7 +85,8 @@ MappingEntry mapping_entry_from_json(const nlohmann::json& j) {
   if (j.contains("activated_ns") && j["activated_ns"].is_number_integer())
     e.activated_ns = j["activated_ns"].get<TimeNs>();
   if (j.contains("metrics"))
-    e.metrics_json = j["metrics"].is_string() ? j["metrics"].get<std::string>() : j["metrics"].dump();
+    e.metrics_json =
+        j["metrics"].is_string() ? j["metrics"].get<std::string>() : j["metrics"].dump();
   return e;
 }
 
@@ -95,7 +97,8 @@ FileMappingRegistry::FileMappingRegistry(std::filesystem::path file) : file_(std
   if (!in) throw IoError("mapping registry: cannot read " + file_.string());
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
   if (j.is_discarded() || !j.is_object() || !j.contains("models") || !j["models"].is_array())
-    throw FormatError("mapping registry: " + file_.string() + " is not a registry (no 'models' list)");
+    throw FormatError("mapping registry: " + file_.string() +
+                      " is not a registry (no 'models' list)");
   if (j.value("version", 0) > kFormatVersion)
     throw FormatError("mapping registry: " + file_.string() + " is version " +
                       std::to_string(j.value("version", 0)) + ", newer than this studio reads (" +
@@ -128,8 +131,10 @@ void FileMappingRegistry::add(const MappingEntry& entry) {
   if (lookup(entry.uid) != nullptr)
     throw ConfigError("mapping registry: model " + entry.uid + " is already registered");
   if (entry.state != MappingState::Candidate && entry.state != MappingState::Rejected)
-    throw ConfigError("mapping registry: model " + entry.uid + " must be added as a candidate or "
-                      "rejected, not " + std::string(mapping_state_name(entry.state)));
+    throw ConfigError("mapping registry: model " + entry.uid +
+                      " must be added as a candidate or "
+                      "rejected, not " +
+                      std::string(mapping_state_name(entry.state)));
   entries_.push_back(entry);
   if (entries_.back().created_ns == 0) entries_.back().created_ns = realtime_now_ns();
   save();
@@ -202,8 +207,9 @@ std::vector<MappingEntry> FileMappingRegistry::models(const std::string& rig) co
   for (const auto& e : entries_)
     if (rig.empty() || e.rig == rig) out.push_back(e);
   // Newest first; the order added breaks ties (two models within one clock tick).
-  std::stable_sort(out.begin(), out.end(),
-                   [](const MappingEntry& a, const MappingEntry& b) { return a.created_ns > b.created_ns; });
+  std::stable_sort(out.begin(), out.end(), [](const MappingEntry& a, const MappingEntry& b) {
+    return a.created_ns > b.created_ns;
+  });
   return out;
 }
 
@@ -217,9 +223,8 @@ void FileMappingRegistry::save() const {
     models.push_back(std::move(j));
     if (e.state == MappingState::Active) active_per_rig[e.rig] = e.uid;
   }
-  const nlohmann::json doc{{"version", kFormatVersion},
-                           {"active", active_per_rig},
-                           {"models", std::move(models)}};
+  const nlohmann::json doc{
+      {"version", kFormatVersion}, {"active", active_per_rig}, {"models", std::move(models)}};
   std::error_code ec;
   std::filesystem::create_directories(base, ec);
   if (ec) throw IoError("mapping registry: cannot create " + base.string() + ": " + ec.message());

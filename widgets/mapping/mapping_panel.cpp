@@ -4,7 +4,6 @@
 
 #include <QComboBox>
 #include <QDateTime>
-#include <QTimeZone>
 #include <QGroupBox>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -12,6 +11,7 @@
 #include <QPushButton>
 #include <QSplitter>
 #include <QTableWidget>
+#include <QTimeZone>
 #include <QVBoxLayout>
 
 #include <nlohmann/json.hpp>
@@ -31,7 +31,8 @@ constexpr std::array<const char*, 3> kMappings{"p_minus", "p_plus", "polynomial"
 
 QString created_text(TimeNs ns) {
   if (ns <= 0) return QStringLiteral("\u2013");
-  return QDateTime::fromMSecsSinceEpoch(ns / kNsPerMs, Qt::UTC).toString(QStringLiteral("yyyy-MM-dd HH:mm"));
+  return QDateTime::fromMSecsSinceEpoch(ns / kNsPerMs, Qt::UTC)
+      .toString(QStringLiteral("yyyy-MM-dd HH:mm"));
 }
 
 nlohmann::json parse(const std::string& text) {
@@ -54,7 +55,8 @@ QString format_rad(double v) {
 QString join_json_list(const nlohmann::json& j, const char* key) {
   QStringList out;
   if (j.contains(key) && j[key].is_array())
-    for (const auto& v : j[key]) out << QString::fromStdString(v.is_string() ? v.get<std::string>() : v.dump());
+    for (const auto& v : j[key])
+      out << QString::fromStdString(v.is_string() ? v.get<std::string>() : v.dump());
   return out.isEmpty() ? QStringLiteral("\u2013") : out.join(QStringLiteral(", "));
 }
 
@@ -88,7 +90,8 @@ MappingPanel::MappingPanel(MappingRegistry& registry, std::string rig,
   top->addWidget(calibrate, 0, Qt::AlignTop);
   layout->addLayout(top);
 
-  metrics_ = make_table(4, {tr("Held-out RMSE (rad)"), tr("free space"), tr("contact"), tr("all")}, this);
+  metrics_ =
+      make_table(4, {tr("Held-out RMSE (rad)"), tr("free space"), tr("contact"), tr("all")}, this);
   metrics_->setObjectName("mapping_metrics");
   metrics_->setMaximumHeight(112);
   layout->addWidget(metrics_);
@@ -100,8 +103,9 @@ MappingPanel::MappingPanel(MappingRegistry& registry, std::string rig,
 
   auto* history_box = new QGroupBox(tr("Fitted models"), this);
   auto* history_layout = new QVBoxLayout(history_box);
-  history_ = make_table(5, {tr("Model"), tr("Status"), tr("Created (UTC)"), tr("P+ free"), tr("P+ contact")},
-                        history_box);
+  history_ = make_table(
+      5, {tr("Model"), tr("Status"), tr("Created (UTC)"), tr("P+ free"), tr("P+ contact")},
+      history_box);
   history_->setObjectName("mapping_history");
   history_->setSelectionBehavior(QAbstractItemView::SelectRows);
   history_->setSelectionMode(QAbstractItemView::SingleSelection);
@@ -110,7 +114,8 @@ MappingPanel::MappingPanel(MappingRegistry& registry, std::string rig,
   auto* buttons = new QHBoxLayout;
   make_active_ = new QPushButton(tr("Make active"), history_box);
   make_active_->setObjectName("make_active");
-  make_active_->setToolTip(tr("Switch the rig back to the selected model; the current one is retired"));
+  make_active_->setToolTip(
+      tr("Switch the rig back to the selected model; the current one is retired"));
   buttons->addWidget(make_active_);
   message_ = new QLabel(history_box);
   message_->setObjectName("mapping_message");
@@ -140,9 +145,10 @@ MappingPanel::MappingPanel(MappingRegistry& registry, std::string rig,
 }
 
 void MappingPanel::refresh() {
-  const QString selected = history_->currentRow() >= 0 && history_->currentRow() < int(models_.size())
-                               ? QString::fromStdString(models_[std::size_t(history_->currentRow())].uid)
-                               : QString();
+  const QString selected =
+      history_->currentRow() >= 0 && history_->currentRow() < int(models_.size())
+          ? QString::fromStdString(models_[std::size_t(history_->currentRow())].uid)
+          : QString();
   models_ = registry_.models(rig_);
   const auto active = registry_.active(rig_);
   {
@@ -152,11 +158,10 @@ void MappingPanel::refresh() {
       const int row = history_->rowCount();
       history_->insertRow(row);
       const nlohmann::json j = parse(m.metrics_json);
-      const QStringList cells{QString::fromStdString(m.uid),
-                              QString::fromUtf8(mapping_state_name(m.state).data()),
-                              created_text(m.created_ns),
-                              format_rad(metric_value(j, "p_plus", "free_rmse_rad")),
-                              format_rad(metric_value(j, "p_plus", "contact_rmse_rad"))};
+      const QStringList cells{
+          QString::fromStdString(m.uid), QString::fromUtf8(mapping_state_name(m.state).data()),
+          created_text(m.created_ns), format_rad(metric_value(j, "p_plus", "free_rmse_rad")),
+          format_rad(metric_value(j, "p_plus", "contact_rmse_rad"))};
       for (int c = 0; c < cells.size(); ++c) {
         auto* item = new QTableWidgetItem(cells[c]);
         if (m.state == MappingState::Active) {
@@ -169,11 +174,11 @@ void MappingPanel::refresh() {
     }
   }
   if (active) {
-    active_->setText(tr("<b>Active mapping of rig %1:</b> %2<br>created %3 UTC, active since %4 UTC<br>%5")
-                         .arg(QString::fromStdString(rig_), QString::fromStdString(active->uid),
-                              created_text(active->created_ns),
-                              created_text(active->activated_ns.value_or(0)),
-                              QString::fromStdString(active->folder.string()).toHtmlEscaped()));
+    active_->setText(
+        tr("<b>Active mapping of rig %1:</b> %2<br>created %3 UTC, active since %4 UTC<br>%5")
+            .arg(QString::fromStdString(rig_), QString::fromStdString(active->uid),
+                 created_text(active->created_ns), created_text(active->activated_ns.value_or(0)),
+                 QString::fromStdString(active->folder.string()).toHtmlEscaped()));
   } else {
     active_->setText(tr("<b>Rig %1 has no active mapping.</b> Calibrate\u2026 fits one.")
                          .arg(QString::fromStdString(rig_)));
@@ -235,9 +240,12 @@ void MappingPanel::showDetails(const MappingEntry& entry) {
     auto* label = new QTableWidgetItem(mapping_label(QString::fromLatin1(name)));
     label->setForeground(mapping_colour(QString::fromLatin1(name)).darker(120));
     metrics_->setItem(row, 0, label);
-    metrics_->setItem(row, 1, new QTableWidgetItem(format_rad(metric_value(j, name, "free_rmse_rad"))));
-    metrics_->setItem(row, 2, new QTableWidgetItem(format_rad(metric_value(j, name, "contact_rmse_rad"))));
-    metrics_->setItem(row, 3, new QTableWidgetItem(format_rad(metric_value(j, name, "all_rmse_rad"))));
+    metrics_->setItem(row, 1,
+                      new QTableWidgetItem(format_rad(metric_value(j, name, "free_rmse_rad"))));
+    metrics_->setItem(row, 2,
+                      new QTableWidgetItem(format_rad(metric_value(j, name, "contact_rmse_rad"))));
+    metrics_->setItem(row, 3,
+                      new QTableWidgetItem(format_rad(metric_value(j, name, "all_rmse_rad"))));
   }
   const nlohmann::json o = j.value("options", nlohmann::json::object());
   auto opt = [&](const char* key) {
@@ -252,7 +260,7 @@ void MappingPanel::showDetails(const MappingEntry& entry) {
                QString::fromStdString(j.value("scale", std::string("\u2013"))), opt("babbling_s"),
                opt("history_length_k"), opt("f_hidden"), opt("g_hidden"), opt("finetune_epochs"))
           .arg(j.contains("rounds") && j["rounds"].is_array() ? QString::number(j["rounds"].size())
-                                                               : QStringLiteral("\u2013"))
+                                                              : QStringLiteral("\u2013"))
           .arg(join_json_list(j, "train_seeds"), join_json_list(j, "heldout_seeds"),
                join_json_list(j, "unseen_objects")));
 }
@@ -298,7 +306,8 @@ bool MappingPanel::showDiscrepancy(const QString& human_uid) {
       line.name = tr("replay %1").arg(QString::fromStdString(replay_uid));
       line.bin_s = double(s.bin_ns) * 1e-9;
       line.overall_rms_rad = s.overall_rms_rad;
-      for (const DiscrepancyBin& b : s.bins) line.rms_rad.push_back(b.pairs > 0 ? b.rms_rad : std::nan(""));
+      for (const DiscrepancyBin& b : s.bins)
+        line.rms_rad.push_back(b.pairs > 0 ? b.rms_rad : std::nan(""));
       lines.push_back(std::move(line));
     }
     if (lines.empty()) {

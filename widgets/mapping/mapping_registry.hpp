@@ -21,9 +21,9 @@ std::string_view mapping_state_name(MappingState state);
 std::optional<MappingState> mapping_state_from_name(std::string_view name);
 
 struct MappingEntry {
-  std::string uid;             // the artifact folder's name, e.g. map-20261212-045012-3fa2
-  std::string rig;             // e.g. "sim"
-  std::string kind = "p_plus";  // which of the wizard's mappings the artifact holds
+  std::string uid;               // the artifact folder's name, e.g. map-20261212-045012-3fa2
+  std::string rig;               // e.g. "sim"
+  std::string kind = "p_plus";   // which of the wizard's mappings the artifact holds
   std::filesystem::path folder;  // the artifact folder (model.pt + metadata.json)
   MappingState state = MappingState::Candidate;
   std::string metrics_json = "{}";  // the evaluation that judged it (the wizard's report)

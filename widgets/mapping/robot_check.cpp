@@ -79,7 +79,8 @@ RobotCheckResult check_sim_robot(std::size_t ticks) {
         ++r.ticks_sent;
         if (previous)
           for (std::size_t j = 0; j < kJointCount; ++j)
-            r.max_step_rad = std::max(r.max_step_rad, std::abs(out.command_rad[j] - (*previous)[j]));
+            r.max_step_rad =
+                std::max(r.max_step_rad, std::abs(out.command_rad[j] - (*previous)[j]));
         previous = out.command_rad;
       }
       port.step(now_ns);

@@ -26,10 +26,10 @@ namespace {
 std::string metrics(double p_plus_contact) {
   nlohmann::json j;
   j["scale"] = "tiny";
-  j["mappings"]["p_plus"] = {{"free_rmse_rad", 0.01}, {"contact_rmse_rad", p_plus_contact},
-                             {"all_rmse_rad", 0.02}};
-  j["mappings"]["p_minus"] = {{"free_rmse_rad", 0.012}, {"contact_rmse_rad", 0.09},
-                              {"all_rmse_rad", 0.03}};
+  j["mappings"]["p_plus"] = {
+      {"free_rmse_rad", 0.01}, {"contact_rmse_rad", p_plus_contact}, {"all_rmse_rad", 0.02}};
+  j["mappings"]["p_minus"] = {
+      {"free_rmse_rad", 0.012}, {"contact_rmse_rad", 0.09}, {"all_rmse_rad", 0.03}};
   j["train_seeds"] = {1, 2, 3};
   j["options"] = {{"babbling_s", 200.0}, {"history_length_k", 4}};
   return j.dump();
@@ -87,7 +87,8 @@ void TstMappingPanel::registryActivatesRetiresAndPersists() {
   QCOMPARE(again.models().size(), std::size_t(4));
   QCOMPARE(again.models("sim").front().uid, std::string("map-c"));  // newest first
   QCOMPARE(again.active("sim")->uid, std::string("map-b"));
-  QCOMPARE(again.active("sim")->folder.lexically_normal(), (root / "mappings" / "map-b").lexically_normal());
+  QCOMPARE(again.active("sim")->folder.lexically_normal(),
+           (root / "mappings" / "map-b").lexically_normal());
   QVERIFY(again.active("sim")->activated_ns.has_value());
   const auto m = nlohmann::json::parse(again.active("sim")->metrics_json);
   QCOMPARE(m["mappings"]["p_plus"]["contact_rmse_rad"].get<double>(), 0.04);
@@ -165,9 +166,6 @@ void TstMappingPanel::panelListsModelsAndSwitchesActive() {
   QCOMPARE(history->item(1, 1)->text(), QStringLiteral("active"));
   QVERIFY(panel.activeLabel()->text().contains(QString::fromStdString(old_one.uid)));
   QVERIFY(panel.messageLabel()->text().contains(QString::fromStdString(old_one.uid)));
-  if (qEnvironmentVariableIsSet("SEEDUMI_SCREENSHOT_DIR")) {
-    QVERIFY(panel.grab().save(qEnvironmentVariable("SEEDUMI_SCREENSHOT_DIR") + "/studio-mapping.png"));
-  }
 }
 
 QTEST_MAIN(TstMappingPanel)

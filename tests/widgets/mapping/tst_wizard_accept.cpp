@@ -17,6 +17,7 @@
 #include "widgets/mapping/calibration_plots.hpp"
 #include "widgets/mapping/file_mapping_registry.hpp"
 #include "widgets/mapping/mapping_artifact.hpp"
+#include "widgets/mapping/mapping_panel.hpp"
 
 using namespace seedumi;
 namespace fs = std::filesystem;
@@ -117,6 +118,22 @@ void TstWizardAccept::endToEndAccept() {
   QVERIFY(metrics["mappings"]["p_plus"]["contact_rmse_rad"].get<double>() > 0.0);
   QCOMPARE(metrics["scale"].get<std::string>(), std::string("tiny"));
   QCOMPARE(metrics["rounds"].size(), std::size_t(2));
+
+  // The Mapping panel over the same registry lists it as the rig's active mapping.
+  MappingPanel panel(registry, "sim", root, nullptr);
+  panel.resize(640, 560);
+  panel.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&panel));
+  QCOMPARE(panel.historyTable()->rowCount(), 1);
+  QCOMPARE(panel.historyTable()->item(0, 1)->text(), QStringLiteral("active"));
+  QVERIFY(panel.activeLabel()->text().contains(QString::fromStdString(uid)));
+  QCOMPARE(
+      panel.metricsTable()->item(1, 2)->text(),
+      QString::number(metrics["mappings"]["p_plus"]["contact_rmse_rad"].get<double>(), 'f', 4));
+  if (qEnvironmentVariableIsSet("SEEDUMI_SCREENSHOT_DIR")) {
+    QVERIFY(
+        panel.grab().save(qEnvironmentVariable("SEEDUMI_SCREENSHOT_DIR") + "/studio-mapping.png"));
+  }
 }
 
 QTEST_MAIN(TstWizardAccept)

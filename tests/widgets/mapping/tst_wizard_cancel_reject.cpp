@@ -36,8 +36,9 @@ void TstWizardCancelReject::cancelBabblingThenRerunThenReject() {
   QCOMPARE(babbling->state(), StagePage::State::Running);
   QVERIFY(!wizard.button(QWizard::NextButton)->isEnabled());
   // Cancel once the worker has reported some progress.
-  QTRY_VERIFY_WITH_TIMEOUT(babbling->progressBar()->maximum() > 0 && babbling->progressBar()->value() > 0,
-                           test::kStageTimeoutMs);
+  QTRY_VERIFY_WITH_TIMEOUT(
+      babbling->progressBar()->maximum() > 0 && babbling->progressBar()->value() > 0,
+      test::kStageTimeoutMs);
   QTest::mouseClick(babbling->cancelButton(), Qt::LeftButton);
   QTRY_COMPARE_WITH_TIMEOUT(babbling->state(), StagePage::State::Cancelled, test::kStageTimeoutMs);
   QVERIFY(!wizard.button(QWizard::NextButton)->isEnabled());

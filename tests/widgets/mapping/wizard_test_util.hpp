@@ -41,9 +41,9 @@ inline void press_next(CalibrationWizard& wizard) {
 
 inline void wait_done(StagePage* page) {
   QVERIFY(page != nullptr);
-  QTRY_VERIFY_WITH_TIMEOUT(page->state() == StagePage::State::Done ||
-                               page->state() == StagePage::State::Failed,
-                           kStageTimeoutMs);
+  QTRY_VERIFY_WITH_TIMEOUT(
+      page->state() == StagePage::State::Done || page->state() == StagePage::State::Failed,
+      kStageTimeoutMs);
   QVERIFY2(page->state() == StagePage::State::Done, qPrintable(page->statusText()));
 }
 
