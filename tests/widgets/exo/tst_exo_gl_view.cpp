@@ -134,6 +134,14 @@ class TstExoGlView : public QObject {
     send_mouse(panel.inputTarget(), QEvent::MouseButtonDblClick, QPointF(200, 200), Qt::LeftButton,
                Qt::LeftButton);
     QVERIFY(CameraState(panel.interaction().camera()) == start);
+
+    // Through the window system: a click gives the embedded window the
+    // keyboard, and Home typed then reaches it.
+    move_camera_away(panel);
+    QTest::mouseClick(panel.glWindow(), Qt::LeftButton, Qt::NoModifier, QPoint(200, 200));
+    QTRY_VERIFY(QGuiApplication::focusWindow() == panel.glWindow());
+    QTest::keyClick(QGuiApplication::focusWindow(), Qt::Key_Home);
+    QVERIFY(CameraState(panel.interaction().camera()) == start);
   }
 
   // QWidget::grab() shows a window container blank; paintViewOnto puts the
