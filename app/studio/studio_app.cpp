@@ -20,11 +20,10 @@
 #include "widgets/browser/episode_browser.hpp"
 #endif
 #include "core/review/review_catalog.hpp"
-#include "core/review/review_catalog.hpp"
 #include "core/errors.hpp"
 #include "widgets/browser/catalog_episode_backend.hpp"
 #include "widgets/fisheye_view.hpp"
-#include "widgets/mapping/file_mapping_registry.hpp"
+#include "widgets/mapping/catalog_mapping_registry.hpp"
 #include "widgets/session_panel.hpp"
 
 namespace seedumi::studio {
@@ -150,16 +149,9 @@ int run_studio(int argc, char** argv) {
   // The browser shares the session's catalog: both live on this (GUI) thread.
   CatalogEpisodeBackend episodes(session->catalog());
   CatalogReview review_catalog(session->catalog(), session->root().path());  // outlives the window
-  CatalogReview review_catalog(session->catalog(), session->root().path());  // outlives the window
-  // Fitted mappings of this data root (a file until the catalog's mapping table takes over);
-  // outlives the window. A broken registry file turns the Mapping dock off, not the studio.
-  std::unique_ptr<FileMappingRegistry> mappings;
-  try {
-    mappings = std::make_unique<FileMappingRegistry>(
-        FileMappingRegistry::default_file(session->root().path()));
-  } catch (const Error& e) {
-    std::cerr << "seedumi-studio: error: the Mapping dock is off: " << e.what() << std::endl;
-  }
+  // Fitted mappings of this data root, from the catalog (the same table `seedumi mapping` and
+  // `seedumi calibrate --activate` use); outlives the window.
+  CatalogMappingRegistry mappings(session->catalog(), session->root().path());
 #ifdef SEEDUMI_HAVE_PAIRED_REPLAY
   // Paired replay on the offline sim robot (the only robot it drives for now). Built before the
   // window so it outlives it: its destructor cancels a batch in progress and waits for the tick.
@@ -171,8 +163,7 @@ int run_studio(int argc, char** argv) {
     window.episodeBrowser()->setReplayLauncher(&replay_launcher);
 #endif
   window.setReviewCatalog(&review_catalog);
-  window.setReviewCatalog(&review_catalog);
-  if (mappings) window.addMappingDock(*mappings, rig.name(), session->root().path());
+  window.addMappingDock(mappings, rig.name(), session->root().path());
   window.sessionPanel()->setCountdownSeconds(options.countdown_s);
   window.sessionPanel()->setOperatorName(QString::fromStdString(options.operator_name));
   window.setStatusLine(QObject::tr("Rig: %1   \u00B7   Data: %2   \u00B7   Session: %3")

@@ -52,17 +52,21 @@ CalibrationOptions calibration_options(CalibrationScale scale) {
       o.babbling_stride = 40;
       break;
     case CalibrationScale::Quick:
+      // Measured (docs/RESULTS.md): a second round and 30 fine-tuning epochs per round took
+      // P+ contact RMSE from 0.73x to 0.54x of P−.
+      o.refine_rounds = 2;
+      o.finetune_epochs = 30;
       break;
     case CalibrationScale::Paper:
       o.babbling_s = 600.0;
       o.train_grasps_per_object = 50;  // 5 objects x 50 = 250 paired episodes
       o.heldout_grasps_per_object = 5;
-      o.f_hidden = {256, 256};
-      o.g_hidden = {256, 256};
-      o.f_epochs = 200;
-      o.g_epochs = 200;
-      o.finetune_epochs = 20;
-      o.babbling_stride = 1;
+      // Joint-local nets see 20x the rows of a dense one: 64-64 is as accurate on this rig and
+      // keeps Eq. 1 at paper scale inside the 10-minute goal (bench/learn_bench.cpp).
+      o.f_epochs = 100;
+      o.g_epochs = 60;
+      o.refine_rounds = 2;
+      o.finetune_epochs = 10;
       break;
   }
   return o;

@@ -3,7 +3,7 @@
 if(NOT TARGET seedumi_widgets_mapping)
   return()
 endif()
-foreach(name tst_mapping_panel tst_wizard_accept tst_wizard_cancel_reject)
+foreach(name tst_mapping_panel tst_wizard_accept tst_wizard_cancel_reject tst_catalog_mapping_registry)
   set(target widgets_mapping_${name})
   add_executable(${target} ${name}.cpp wizard_test_util.hpp)
   set_target_properties(${target} PROPERTIES AUTOMOC ON)
