@@ -9,6 +9,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QPixmap>
+#include <QScrollArea>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTimer>
@@ -139,7 +140,18 @@ QDockWidget* MainWindow::addDock(const QString& title, const QString& object_nam
                                  Qt::DockWidgetArea area) {
   auto* dock = new QDockWidget(title, this);
   dock->setObjectName(object_name);  // saveState() keys the layout by object name
-  dock->setWidget(content);
+  // Panels with long rows of controls (review, episodes, mapping) scroll instead of forcing the
+  // window wider than a 1280-pixel screen; views that paint to fit (traces, fisheye, 3D) do not.
+  if (object_name == QLatin1String("dock_review") || object_name == QLatin1String("dock_episodes") ||
+      object_name == QLatin1String("dock_mapping") || object_name == QLatin1String("dock_health")) {
+    auto* scroll = new QScrollArea(dock);
+    scroll->setWidgetResizable(true);
+    scroll->setFrameShape(QFrame::NoFrame);
+    scroll->setWidget(content);
+    dock->setWidget(scroll);
+  } else {
+    dock->setWidget(content);
+  }
   dock->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable |
                     QDockWidget::DockWidgetClosable);
   addDockWidget(area, dock);

@@ -5,6 +5,7 @@
 #include <QImage>
 #include <QProcess>
 #include <QTemporaryDir>
+#include <QScrollArea>
 #include <QtTest>
 
 #include "app/studio/main_window.hpp"
@@ -28,8 +29,12 @@ QDockWidget* dock_named(QMainWindow& window, const QString& object_name) {
 // a tab still says isVisible(); what it shows is nothing.)
 bool shown(QDockWidget* dock) {
   QCoreApplication::processEvents();  // the main window lays its tabs out on events
-  return dock != nullptr && dock->widget() != nullptr && dock->widget()->isVisible() &&
-         !dock->widget()->visibleRegion().isEmpty();
+  if (dock == nullptr || dock->widget() == nullptr) return false;
+  QWidget* content = dock->widget();
+  // Wide panels sit in a scroll area (MainWindow::addDock): look at the panel itself.
+  if (auto* scroll = qobject_cast<QScrollArea*>(content); scroll != nullptr && scroll->widget())
+    content = scroll->widget();
+  return content->isVisible() && !content->visibleRegion().isEmpty();
 }
 
 }  // namespace
