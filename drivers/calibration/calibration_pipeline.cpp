@@ -66,7 +66,7 @@ CalibrationOptions calibration_options(CalibrationScale scale) {
       o.f_epochs = 100;
       o.g_epochs = 60;
       o.refine_rounds = 2;
-      o.finetune_epochs = 10;
+      o.finetune_epochs = 8;  // 65 s per epoch over 875 000 rows measured: 8.7 min per round
       break;
   }
   return o;
