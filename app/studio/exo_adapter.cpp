@@ -21,6 +21,7 @@ std::optional<JointVector> latest_joints(const StreamHub& hub, StreamKind kind) 
 
 HandPoses HubHandPoseSource::poses() const {
   HandPoses p;
+  if (review_ && review_(p)) return p;
   // Joint state holds 20 positions (rad) then 20 efforts; the first 20 are the pose.
   p.robot_rad = latest_joints(hub_, StreamKind::RobotJointState);
   // The human hand has no joint sensor: its pose estimate is the human unit's

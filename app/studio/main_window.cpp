@@ -90,6 +90,17 @@ MainWindow::MainWindow(StreamHub& hub, SessionBackend& session, LayoutPersistenc
   // Review shares the traces' place: live traces first, the review one tab away.
   review_ = new ReviewPanel(nullptr, this);
   QDockWidget* review = addDock(tr("Review"), "dock_review", review_, Qt::LeftDockWidgetArea);
+  // While the Review tab is on screen the 3D hands show the reviewed episode at the playhead
+  // (human encoders and the robot side: its replay's encoders, else its own joint state).
+  hand_poses_.setReviewPoses([this](HandPoses& out) {
+    if (review_ == nullptr || review_->episodeUid().isEmpty() || review_->visibleRegion().isEmpty())
+      return false;
+    const std::int64_t t = review_->playheadNs();
+    out.human_rad = review_->jointsAt(ReviewTrack::HumanEncoders, t);
+    out.robot_rad = review_->replay() != nullptr ? review_->jointsAt(ReviewTrack::RobotEncoders, t)
+                                                 : review_->jointsAt(ReviewTrack::RobotJointState, t);
+    return true;
+  });
   tabifyDockWidget(traces, review);
   traces->raise();
   if (episodes != nullptr) {
@@ -224,11 +235,9 @@ void MainWindow::setReviewCatalog(ReviewCatalog* catalog) {
 }
 
 void MainWindow::openEpisodeForReview(const QString& uid) {
-  for (QDockWidget* dock : findChildren<QDockWidget*>()) {
-    if (dock->widget() == review_) {
-      dock->show();
-      dock->raise();
-    }
+  if (auto* dock = findChild<QDockWidget*>(QStringLiteral("dock_review"))) {
+    dock->show();
+    dock->raise();
   }
   review_->openEpisode(uid);
   review_->setFocus();

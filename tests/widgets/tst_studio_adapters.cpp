@@ -1,6 +1,9 @@
 // The studio's adapters from core types to the widgets, and its options.
+#include <cmath>
+
 #include <QtTest>
 
+#include "app/studio/exo_adapter.hpp"
 #include "app/studio/live_adapters.hpp"
 #include "app/studio/studio_options.hpp"
 #include "core/errors.hpp"
@@ -91,6 +94,27 @@ class TstStudioAdapters : public QObject {
     const TraceSamples robot = source.samples_since(TraceSide::Robot, 0);
     QCOMPARE(robot.t_ns.size(), std::size_t(10));
     QCOMPARE(robot.values[0], 0.25f);
+  }
+
+  void handPosesFollowTheReviewOnlyWhileItAsks() {
+    StreamHub hub(1024);
+    hub.on_encoders(EncoderSide::Human, encoder_at(1000, 0.5));
+    HubHandPoseSource source(hub);
+    QVERIFY(source.poses().human_rad.has_value());
+    QVERIFY(std::abs((*source.poses().human_rad)[3] - 0.53) < 1e-6);  // live: the human unit's reading
+    bool reviewing = true;
+    source.setReviewPoses([&](HandPoses& out) {
+      if (!reviewing) return false;
+      JointVector q{};
+      q.fill(1.25);
+      out.human_rad = q;
+      out.robot_rad = std::nullopt;
+      return true;
+    });
+    QCOMPARE((*source.poses().human_rad)[3], 1.25);
+    QVERIFY(!source.poses().robot_rad.has_value());
+    reviewing = false;  // the Review tab went behind another: live again
+    QVERIFY(std::abs((*source.poses().human_rad)[3] - 0.53) < 1e-6);
   }
 
   void handChannelsFollowTheLayout() {
