@@ -1,5 +1,6 @@
 // The calibration pipeline stage by stage (paper §4, M.1 + M.2) on the offline sim rig.
 #include <algorithm>
+#include <cmath>
 #include <iterator>
 
 #include "core/errors.hpp"
@@ -114,11 +115,24 @@ StageResult CalibrationSession::babble(const CalibrationProgressFn& progress,
   bopt.overrides.duration_s = o.babbling_s;
   bopt.overrides.seed = o.seed;
   bopt.cancel = cancel;
+  std::size_t planned = 0;
   bopt.progress = [&](std::size_t done, std::size_t total) {
+    planned = total;
     CalibrationProgress p;
     p.stage = CalibrationStage::Babbling;
     p.done = done;
     p.total = total;
+    emit(progress, p);
+  };
+  // Every simulated second, the tick itself: the wizard draws command vs encoder live.
+  bopt.latest_sample = [&](const BabblingSample& sample) {
+    CalibrationProgress p;
+    p.stage = CalibrationStage::Babbling;
+    p.done = static_cast<std::size_t>(std::llround(sample.t_s * 1000.0));
+    p.total = planned;
+    p.has_sample = true;
+    p.command_rad = sample.command_rad;
+    p.encoder_rad = sample.encoder_rad;
     emit(progress, p);
   };
   const BabblingRun run =
@@ -131,18 +145,6 @@ StageResult CalibrationSession::babble(const CalibrationProgressFn& progress,
     s.babble_command_rad.push_back(sample.command_rad);
   }
   s.report.babbling_samples = run.samples.size();
-  // The last tick of every second of babbling, for the wizard's traces.
-  for (std::size_t i = 999; i < run.samples.size(); i += 1000) {
-    CalibrationProgress p;
-    p.stage = CalibrationStage::Babbling;
-    p.done = i + 1;
-    p.total = run.samples.size();
-    p.has_sample = true;
-    p.command_rad = run.samples[i].command_rad;
-    p.encoder_rad = run.samples[i].encoder_rad;
-    emit(progress, p);
-  }
-
   const Matrix feat = features_of(s.babble_encoder_rad, o.history_length);
   s.f_x = Matrix();
   s.f_y = Matrix();

@@ -65,9 +65,9 @@ BabblingRun run_babbling(SimRobot& robot, const BabblingProtocol& protocol,
     s.position_rad = step.position_rad;
     s.effort_nm = step.effort_nm;
     run.samples.push_back(s);
-    if (options.progress && options.progress_every_samples > 0 &&
-        (i + 1) % options.progress_every_samples == 0) {
-      options.progress(i + 1, run.planned_samples);
+    if (options.progress_every_samples > 0 && (i + 1) % options.progress_every_samples == 0) {
+      if (options.progress) options.progress(i + 1, run.planned_samples);
+      if (options.latest_sample) options.latest_sample(run.samples.back());
     }
   }
   if (options.progress && !run.cancelled) options.progress(run.samples.size(), run.planned_samples);

@@ -39,6 +39,8 @@ struct BabblingRunOptions {
   CoverageCheck coverage = CoverageCheck::Require;
   // Called every progress_every_samples with (done, total).
   std::function<void(std::size_t, std::size_t)> progress;
+  // Called at the same moments with the latest tick, for live traces.
+  std::function<void(const BabblingSample&)> latest_sample;
   std::size_t progress_every_samples = 1000;
   const std::atomic<bool>* cancel = nullptr;  // set to stop early; checked every tick
 };
