@@ -5,11 +5,11 @@
 
 #include <atomic>
 #include <cmath>
-#include <fstream>
-#include <random>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <thread>
 
 #include "app/cli/cli_context.hpp"
@@ -115,7 +115,8 @@ MappingRecord save_mapping(CliContext& ctx, const std::string& rig, const Calibr
   for (const auto& joint : HandLayout::wuji().joints()) meta.joint_order.emplace_back(joint.name);
   meta.history_length_k = r.options.history_length;
   meta.input_layout = learn::standard_input_layout(kJointCount, r.options.history_length);
-  for (const auto seed : r.train_seeds) meta.training_episodes.push_back("sim-grasp-" + std::to_string(seed));
+  for (const auto seed : r.train_seeds)
+    meta.training_episodes.push_back("sim-grasp-" + std::to_string(seed));
   for (const auto& [name, e] : metrics.items()) {
     meta.metrics.emplace_back(name + "_free_rmse_rad", e["free_rmse_rad"].get<double>());
     meta.metrics.emplace_back(name + "_contact_rmse_rad", e["contact_rmse_rad"].get<double>());
@@ -192,8 +193,8 @@ int run_calibrate(const GlobalOptions& global, const CalibrateOptions& o) {
     j["saved"] = {{"uid", m.uid},
                   {"folder", (ctx.root().path() / m.relative_path).string()},
                   {"validation", m.validation == MappingValidation::Passed ? "passed" : "failed"}};
-    std::cerr << "calibrate: saved " << m.uid << " to " << (ctx.root().path() / m.relative_path).string()
-              << "\n";
+    std::cerr << "calibrate: saved " << m.uid << " to "
+              << (ctx.root().path() / m.relative_path).string() << "\n";
     if (m.validation == MappingValidation::Failed) {
       std::cerr << "calibrate: " << m.uid << " failed validation (" << m.notes
                 << "); it is stored as rejected and was not activated\n";
@@ -201,7 +202,8 @@ int run_calibrate(const GlobalOptions& global, const CalibrateOptions& o) {
     } else if (o.activate) {
       ctx.catalog().activate_mapping(m.uid);
       j["saved"]["active"] = true;
-      std::cerr << "calibrate: " << m.uid << " is now the active mapping of rig '" << o.rig << "'\n";
+      std::cerr << "calibrate: " << m.uid << " is now the active mapping of rig '" << o.rig
+                << "'\n";
     }
   }
   if (global.json || o.json) {

@@ -74,7 +74,8 @@ void add_mapping_command(CLI::App& app, Runner& run) {
     run = [opts](const GlobalOptions& g) {
       CliContext ctx(g);
       const auto m = ctx.catalog().get_mapping(opts->uid);
-      if (!m) throw ConfigError("no mapping '" + opts->uid + "'; `seedumi mapping list` shows them");
+      if (!m)
+        throw ConfigError("no mapping '" + opts->uid + "'; `seedumi mapping list` shows them");
       std::cout << to_json(*m, ctx.root()).dump(2) << std::endl;
       return 0;
     };

@@ -37,7 +37,8 @@ MappingRecord read_mapping(const Statement& row) {
 }
 
 std::optional<MappingRecord> find_mapping(Database& db, std::string_view uid) {
-  Statement query(db, std::string("SELECT ") + kMappingColumns + " FROM mapping_models WHERE uid = ?");
+  Statement query(db,
+                  std::string("SELECT ") + kMappingColumns + " FROM mapping_models WHERE uid = ?");
   query.bind_text(1, uid);
   if (!query.step()) return std::nullopt;
   return read_mapping(query);
@@ -70,9 +71,8 @@ void Catalog::register_mapping(const MappingRecord& mapping) {
   const MappingStatus status = mapping.validation == MappingValidation::Failed
                                    ? MappingStatus::Rejected
                                    : MappingStatus::Candidate;
-  Statement insert(db,
-                   std::string("INSERT INTO mapping_models (") + kMappingColumns +
-                       ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, NULL)");
+  Statement insert(db, std::string("INSERT INTO mapping_models (") + kMappingColumns +
+                           ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, NULL)");
   insert.bind_text(1, mapping.uid)
       .bind_text(2, mapping.rig)
       .bind_text(3, mapping.kind)
@@ -92,12 +92,14 @@ void Catalog::activate_mapping(const std::string& uid) {
   Transaction tx(db);
   const MappingRecord m = require_mapping(db, uid);
   if (m.validation == MappingValidation::Failed)
-    throw ConfigError("mapping '" + uid + "' failed validation and is never activated; fit a new one");
+    throw ConfigError("mapping '" + uid +
+                      "' failed validation and is never activated; fit a new one");
   if (m.status == MappingStatus::Active) return;
-  Statement retire(db,
-                   "UPDATE mapping_models SET status = 'retired' WHERE rig = ? AND status = 'active'");
+  Statement retire(
+      db, "UPDATE mapping_models SET status = 'retired' WHERE rig = ? AND status = 'active'");
   retire.bind_text(1, m.rig).run();
-  Statement update(db, "UPDATE mapping_models SET status = 'active', activated_ns = ? WHERE uid = ?");
+  Statement update(db,
+                   "UPDATE mapping_models SET status = 'active', activated_ns = ? WHERE uid = ?");
   update.bind_int64(1, realtime_now_ns()).bind_text(2, uid).run();
   tx.commit();
 }

@@ -156,10 +156,9 @@ void save_artifact(const MlpRegressor& model, ArtifactMetadata metadata, const f
     module.register_buffer("joint_id", torch::eye(static_cast<long>(m.shape.groups)));
   module.register_attribute("layer_count", c10::IntType::get(),
                             static_cast<int64_t>(m.weights.size()));
-  module.register_attribute("joint_local_groups", c10::IntType::get(),
-                            m.shape.layout == MlpLayout::JointLocal
-                                ? static_cast<int64_t>(m.shape.groups)
-                                : int64_t{0});
+  module.register_attribute(
+      "joint_local_groups", c10::IntType::get(),
+      m.shape.layout == MlpLayout::JointLocal ? static_cast<int64_t>(m.shape.groups) : int64_t{0});
   module.define(torchscript_source(m.weights.size(), m.shape));
 
   // Write to temporaries and rename, so a crash never leaves a half-written artifact.
@@ -255,9 +254,9 @@ MappingModel MappingModel::load(const fs::path& folder, const ArtifactExpectatio
     impl->out_std = detail::to_vector(buffer("out_std"));
     const long n_in = static_cast<long>(impl->in_mean.size());
     if (local && (impl->groups <= 0 || n_in % impl->groups != 0))
-      throw FormatError("mapping model: " + meta_path.string() + " has " +
-                        std::to_string(n_in) + " inputs, not a multiple of its " +
-                        std::to_string(impl->groups) + " joints; re-export the model");
+      throw FormatError("mapping model: " + meta_path.string() + " has " + std::to_string(n_in) +
+                        " inputs, not a multiple of its " + std::to_string(impl->groups) +
+                        " joints; re-export the model");
     long prev = local ? n_in / impl->groups + impl->groups : n_in;
     const long first_in = prev;
     for (int64_t i = 0; i < layer_count; ++i) {
@@ -285,8 +284,7 @@ MappingModel MappingModel::load(const fs::path& folder, const ArtifactExpectatio
   if (impl->weights_t.empty() || impl->out_mean.size() != meta.joint_order.size() ||
       impl->in_std.size() != impl->in_mean.size() ||
       impl->out_std.size() != impl->out_mean.size() ||
-      static_cast<long>(impl->out_mean.size()) !=
-          impl->activations.back().size(1) * impl->groups ||
+      static_cast<long>(impl->out_mean.size()) != impl->activations.back().size(1) * impl->groups ||
       width != impl->in_mean.size())
     throw FormatError("mapping model: " + model_path.string() + " does not match " +
                       meta_path.string() + " (input or output sizes differ); re-export the model");

@@ -94,7 +94,8 @@ MlpRegressor::MlpRegressor(Normalisation normalisation, std::vector<DenseLayer> 
 }
 
 std::size_t MlpRegressor::input_size() const {
-  if (shape_.layout == MlpLayout::JointLocal) return (layers_.front().in - shape_.groups) * shape_.groups;
+  if (shape_.layout == MlpLayout::JointLocal)
+    return (layers_.front().in - shape_.groups) * shape_.groups;
   return layers_.front().in;
 }
 std::size_t MlpRegressor::output_size() const {

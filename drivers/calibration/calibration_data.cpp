@@ -131,7 +131,6 @@ learn::FineTuneData finetune_data(const std::vector<Replay>& paired, std::size_t
   return ft;
 }
 
-
 MappingEvaluation score(const std::string& name, const std::vector<Replay>& replays) {
   MappingEvaluation ev;
   ev.name = name;

@@ -4,18 +4,24 @@
 #include <cmath>
 #include <cstdio>
 
-
 namespace seedumi {
 
 std::string stage_name(CalibrationStage stage) {
   switch (stage) {
-    case CalibrationStage::Babbling: return "babbling";
-    case CalibrationStage::FitMapping: return "fit_f0";
-    case CalibrationStage::Demonstrations: return "demonstrate";
-    case CalibrationStage::PairedReplay: return "paired_replay";
-    case CalibrationStage::FitForwardModel: return "fit_g";
-    case CalibrationStage::FineTune: return "finetune";
-    case CalibrationStage::Evaluate: return "evaluate";
+    case CalibrationStage::Babbling:
+      return "babbling";
+    case CalibrationStage::FitMapping:
+      return "fit_f0";
+    case CalibrationStage::Demonstrations:
+      return "demonstrate";
+    case CalibrationStage::PairedReplay:
+      return "paired_replay";
+    case CalibrationStage::FitForwardModel:
+      return "fit_g";
+    case CalibrationStage::FineTune:
+      return "finetune";
+    case CalibrationStage::Evaluate:
+      return "evaluate";
   }
   return "unknown";
 }
@@ -131,9 +137,8 @@ nlohmann::json to_json(const CalibrationReport& r) {
   j["mappings"] = std::move(maps);
   nlohmann::json rounds = nlohmann::json::array();
   for (const auto& rr : r.rounds) {
-    nlohmann::json e{{"round", rr.round},
-                     {"g_val_loss", rr.g_val_loss},
-                     {"finetune_loss", rr.finetune_loss}};
+    nlohmann::json e{
+        {"round", rr.round}, {"g_val_loss", rr.g_val_loss}, {"finetune_loss", rr.finetune_loss}};
     if (rr.p_plus) e["p_plus"] = summary(rr.p_plus->overall);
     e["g_loss"] = rr.g_loss;
     rounds.push_back(std::move(e));

@@ -8,10 +8,10 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
-#include <memory>
 #include <map>
-#include <optional>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -62,7 +62,7 @@ struct MappingEvaluation {
 struct RoundReport {
   std::size_t round = 0;  // 1-based
   double g_val_loss = 0.0;
-  std::vector<double> finetune_loss;         // Eq. 1 total per epoch
+  std::vector<double> finetune_loss;        // Eq. 1 total per epoch
   std::optional<MappingEvaluation> p_plus;  // the mapping after this round, held-out grasps
   std::vector<double> g_loss;               // g_φ validation loss per epoch
 };
@@ -74,7 +74,7 @@ struct CalibrationReport {
   std::vector<std::uint64_t> train_seeds;    // grasp seeds used for M.2 training
   std::vector<std::uint64_t> heldout_seeds;  // grasp seeds used for evaluation
   std::vector<std::string> objects;
-  double f0_val_loss = 0.0;  // normalised units
+  double f0_val_loss = 0.0;     // normalised units
   std::vector<double> f0_loss;  // f_θ0 validation loss per epoch
   double g_val_loss = 0.0;
   std::vector<MappingEvaluation> mappings;  // p_minus, p_plus, polynomial
@@ -108,7 +108,7 @@ struct CalibrationProgress {
   std::size_t total = 0;
   double train_loss = std::numeric_limits<double>::quiet_NaN();  // fits: per epoch;
   double val_loss = std::numeric_limits<double>::quiet_NaN();    // fine-tuning: Eq. 1 total
-  std::string detail;  // object or mapping name
+  std::string detail;                                            // object or mapping name
   // Babbling: the latest tick, for live traces (valid when has_sample).
   bool has_sample = false;
   JointVector command_rad{};

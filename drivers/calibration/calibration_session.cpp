@@ -58,8 +58,7 @@ struct CalibrationSession::State {
   std::size_t rounds = 0;
 
   void require(bool ok, const char* stage, const char* first) const {
-    if (!ok)
-      throw ConfigError(std::string("calibration: ") + stage + " needs " + first + " first");
+    if (!ok) throw ConfigError(std::string("calibration: ") + stage + " needs " + first + " first");
   }
 
   // Replays every held-out grasp through one mapping and scores the robot against the human.
@@ -88,8 +87,7 @@ struct CalibrationSession::State {
   }
 };
 
-CalibrationSession::CalibrationSession(CalibrationOptions options)
-    : s_(std::make_unique<State>()) {
+CalibrationSession::CalibrationSession(CalibrationOptions options) : s_(std::make_unique<State>()) {
   validate(options);
   s_->options = std::move(options);
   s_->report.options = s_->options;

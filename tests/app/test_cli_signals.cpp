@@ -58,7 +58,8 @@ bool wait_for(const fs::path& log, const std::string& text, std::chrono::seconds
 int exit_status(pid_t pid) {
   int status = 0;
   ::waitpid(pid, &status, 0);
-  EXPECT_TRUE(WIFEXITED(status)) << "killed by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  EXPECT_TRUE(WIFEXITED(status)) << "killed by signal "
+                                 << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
@@ -67,8 +68,8 @@ int exit_status(pid_t pid) {
 TEST(CliSignals, CtrlCDuringRecordClosesTheEpisodeCompletely) {
   seedumi::test::TempDir dir;
   const fs::path log = dir.path() / "record.log";
-  const pid_t pid =
-      spawn(dir.path() / "data", {"record", "--rig", "synthetic", "--seconds", "60", "--no-video"}, log);
+  const pid_t pid = spawn(dir.path() / "data",
+                          {"record", "--rig", "synthetic", "--seconds", "60", "--no-video"}, log);
   ASSERT_TRUE(wait_for(log, "started episode", std::chrono::seconds(60))) << read_all(log);
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   ::kill(pid, SIGINT);

@@ -87,7 +87,7 @@ TEST(CatalogMappings, AModelThatFailedValidationIsNeverActivated) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("failed validation"), std::string::npos) << e.what();
   }
-  EXPECT_EQ(c.active_mapping("sim")->uid, "map-good");  // the good one still drives the rig
+  EXPECT_EQ(c.active_mapping("sim")->uid, "map-good");      // the good one still drives the rig
   EXPECT_THROW(c.reject_mapping("map-good"), ConfigError);  // active: activate another first
   c.retire_mapping("map-good");
   EXPECT_FALSE(c.active_mapping("sim").has_value());

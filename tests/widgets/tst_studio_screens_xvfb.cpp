@@ -31,11 +31,19 @@ class TstStudioScreensXvfb : public QObject {
     const QStringList screens{QString(), QStringLiteral("3D hands"), QStringLiteral("Episodes"),
                               QStringLiteral("Review"), QStringLiteral("Mapping")};
     for (const QString& dock : screens) {
-      const QString file = dir.filePath((dock.isEmpty() ? QStringLiteral("default") : dock) + ".png");
-      QStringList args{QStringLiteral("-a"), QStringLiteral("-s"), QStringLiteral("-screen 0 1280x800x24"),
-                       QStringLiteral(SEEDUMI_STUDIO), QStringLiteral("--rig"), QStringLiteral("sim"),
-                       QStringLiteral("--data"), dir.filePath(QStringLiteral("data")),
-                       QStringLiteral("--screenshot"), file, QStringLiteral("--quit-after"),
+      const QString file =
+          dir.filePath((dock.isEmpty() ? QStringLiteral("default") : dock) + ".png");
+      QStringList args{QStringLiteral("-a"),
+                       QStringLiteral("-s"),
+                       QStringLiteral("-screen 0 1280x800x24"),
+                       QStringLiteral(SEEDUMI_STUDIO),
+                       QStringLiteral("--rig"),
+                       QStringLiteral("sim"),
+                       QStringLiteral("--data"),
+                       dir.filePath(QStringLiteral("data")),
+                       QStringLiteral("--screenshot"),
+                       file,
+                       QStringLiteral("--quit-after"),
                        QStringLiteral("5")};
       if (!dock.isEmpty()) args << QStringLiteral("--show-dock") << dock;
       QProcess studio;
@@ -46,13 +54,17 @@ class TstStudioScreensXvfb : public QObject {
       studio.start(QStringLiteral("xvfb-run"), args);
       QVERIFY(studio.waitForStarted());
       QVERIFY(studio.waitForFinished(180000));
-      const QString log = QString::fromUtf8(studio.readAllStandardOutput() + studio.readAllStandardError());
-      QVERIFY2(studio.exitStatus() == QProcess::NormalExit && studio.exitCode() == 0, qPrintable(log));
+      const QString log =
+          QString::fromUtf8(studio.readAllStandardOutput() + studio.readAllStandardError());
+      QVERIFY2(studio.exitStatus() == QProcess::NormalExit && studio.exitCode() == 0,
+               qPrintable(log));
       const QImage image(file);
       QVERIFY2(!image.isNull(), qPrintable(file + "\n" + log));
       QVERIFY2(image.width() <= 1280 && image.height() <= 800,
                qPrintable(QStringLiteral("%1 is %2x%3, larger than the screen")
-                              .arg(file).arg(image.width()).arg(image.height())));
+                              .arg(file)
+                              .arg(image.width())
+                              .arg(image.height())));
       QVERIFY2(distinct_colours(image) >= 64, qPrintable(file + " looks blank"));
     }
   }

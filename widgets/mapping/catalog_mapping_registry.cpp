@@ -7,10 +7,14 @@ namespace {
 
 MappingState state_of(MappingStatus status) {
   switch (status) {
-    case MappingStatus::Candidate: return MappingState::Candidate;
-    case MappingStatus::Active: return MappingState::Active;
-    case MappingStatus::Retired: return MappingState::Retired;
-    case MappingStatus::Rejected: return MappingState::Rejected;
+    case MappingStatus::Candidate:
+      return MappingState::Candidate;
+    case MappingStatus::Active:
+      return MappingState::Active;
+    case MappingStatus::Retired:
+      return MappingState::Retired;
+    case MappingStatus::Rejected:
+      return MappingState::Rejected;
   }
   return MappingState::Rejected;
 }
@@ -21,9 +25,8 @@ CatalogMappingRegistry::CatalogMappingRegistry(Catalog& catalog, std::filesystem
     : catalog_(catalog), data_root_(std::move(data_root)) {}
 
 std::string CatalogMappingRegistry::relative(const std::filesystem::path& folder) const {
-  const std::filesystem::path rel = folder.is_absolute()
-                                        ? folder.lexically_relative(data_root_)
-                                        : folder.lexically_normal();
+  const std::filesystem::path rel =
+      folder.is_absolute() ? folder.lexically_relative(data_root_) : folder.lexically_normal();
   if (rel.empty() || *rel.begin() == "..")
     throw ConfigError("mapping folder " + folder.string() + " is not inside the data root " +
                       data_root_.string());
@@ -75,7 +78,8 @@ void CatalogMappingRegistry::activate(const std::string& rig, const std::string&
     e.metrics_json = metrics_json;
     add(e);
   } else if (known->rig != rig) {
-    throw ConfigError("mapping '" + uid + "' belongs to rig '" + known->rig + "', not '" + rig + "'");
+    throw ConfigError("mapping '" + uid + "' belongs to rig '" + known->rig + "', not '" + rig +
+                      "'");
   } else if (known->status == MappingStatus::Rejected) {
     throw ConfigError("mapping '" + uid + "' was rejected; fit a new one instead");
   }
@@ -86,7 +90,8 @@ void CatalogMappingRegistry::reject(const std::string& uid) {
   const auto known = catalog_.get_mapping(uid);
   if (!known) throw ConfigError("no mapping '" + uid + "' in the catalog");
   if (known->status != MappingStatus::Candidate)
-    throw ConfigError("mapping '" + uid + "' is " + std::string(mapping_status_name(known->status)) +
+    throw ConfigError("mapping '" + uid + "' is " +
+                      std::string(mapping_status_name(known->status)) +
                       ", only a candidate can be rejected");
   catalog_.reject_mapping(uid);
 }
