@@ -3,22 +3,19 @@
 // the polynomial judged on held-out grasps (encoder-tracking RMSE, free vs contact).
 #include "app/cli/cmd_calibrate.hpp"
 
-#include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <random>
-#include <thread>
 
+#include "app/cli/cancel_watch.hpp"
 #include "app/cli/cli_context.hpp"
 #include "app/cli/cmd_calibrate_replay.hpp"
-#include "app/cli/stop_signals.hpp"
+#include "app/cli/cmd_calibrate_stages.hpp"
 #include "core/errors.hpp"
 #include "core/learn/mapping_model.hpp"
-#include "core/time/clock.hpp"
 #include "drivers/calibration/calibration_pipeline.hpp"
+#include "drivers/calibration/mapping_store.hpp"
 
 namespace seedumi::cli {
 namespace {
@@ -96,36 +93,26 @@ bool passes_validation(const CalibrationReport& r, std::string& why) {
 // registers it in the catalog. Returns the record.
 MappingRecord save_mapping(CliContext& ctx, const std::string& rig, const CalibrationReport& r,
                            const nlohmann::json& report_json) {
-  const TimeNs now = realtime_now_ns();
-  MappingRecord m;
-  m.uid = make_mapping_uid(now, static_cast<std::uint32_t>(std::random_device{}()));
-  m.rig = rig;
-  m.kind = "p_plus";
-  m.relative_path = "mappings/" + m.uid;
-  m.created_ns = now;
-  std::string why;
-  m.validation = passes_validation(r, why) ? MappingValidation::Passed : MappingValidation::Failed;
-  m.notes = why;
   nlohmann::json metrics = report_json["mappings"];
   for (auto& [name, e] : metrics.items()) e.erase("per_object");
-  m.metrics_json = metrics.dump();
-
-  const std::filesystem::path folder = ctx.root().path() / m.relative_path;
-  learn::ArtifactMetadata meta;
-  for (const auto& joint : HandLayout::wuji().joints()) meta.joint_order.emplace_back(joint.name);
-  meta.history_length_k = r.options.history_length;
-  meta.input_layout = learn::standard_input_layout(kJointCount, r.options.history_length);
-  for (const auto seed : r.train_seeds)
-    meta.training_episodes.push_back("sim-grasp-" + std::to_string(seed));
+  std::vector<std::string> episodes;
+  for (const auto seed : r.train_seeds) episodes.push_back("sim-grasp-" + std::to_string(seed));
+  MappingToStore m;
+  m.rig = rig;
+  m.kind = "p_plus";
+  m.validation =
+      passes_validation(r, m.notes) ? MappingValidation::Passed : MappingValidation::Failed;
+  m.metrics = metrics;
+  m.model = &*r.f_plus_model;
+  m.metadata = mapping_metadata(r.options.history_length, std::move(episodes));
   for (const auto& [name, e] : metrics.items()) {
-    meta.metrics.emplace_back(name + "_free_rmse_rad", e["free_rmse_rad"].get<double>());
-    meta.metrics.emplace_back(name + "_contact_rmse_rad", e["contact_rmse_rad"].get<double>());
+    m.metadata.metrics.emplace_back(name + "_free_rmse_rad", e["free_rmse_rad"].get<double>());
+    m.metadata.metrics.emplace_back(name + "_contact_rmse_rad",
+                                    e["contact_rmse_rad"].get<double>());
   }
-  learn::save_artifact(*r.f_plus_model, meta, folder);
-  r.polynomial_model->save(folder / "polynomial.json");
-  std::ofstream(folder / "report.json") << report_json.dump(2) << '\n';
-  ctx.catalog().register_mapping(m);
-  return m;
+  m.polynomial = &*r.polynomial_model;
+  m.report = report_json;
+  return store_mapping(ctx.root(), ctx.catalog(), m);
 }
 
 int run_calibrate(const GlobalOptions& global, const CalibrateOptions& o) {
@@ -154,21 +141,10 @@ int run_calibrate(const GlobalOptions& global, const CalibrateOptions& o) {
     }
     options.unseen_objects.push_back(*object);
   }
-  // Ctrl-C sets a pending stop; the watcher turns it into the cancel flag.
-  install_stop_signals();
-  std::atomic<bool> cancel{false};
-  std::atomic<bool> done{false};
-  std::thread watcher([&] {
-    while (!done.load()) {
-      if (interrupted_within(50)) {
-        cancel.store(true);
-        std::cerr << "calibrate: interrupted, stopping after the current step\n";
-        return;
-      }
-    }
-  });
+  // Ctrl-C sets a pending stop; the watch turns it into the cancel flag.
   CalibrationReport report;
-  try {
+  {
+    CancelWatch watch("calibrate: interrupted, stopping after the current step");
     report = run_calibration(
         options,
         [](const CalibrationProgress& p) {
@@ -177,14 +153,8 @@ int run_calibrate(const GlobalOptions& global, const CalibrateOptions& o) {
             return;
           std::cerr << describe(p) << "\n";
         },
-        &cancel);
-  } catch (...) {
-    done.store(true);
-    watcher.join();
-    throw;
+        watch.flag());
   }
-  done.store(true);
-  watcher.join();
   nlohmann::json j = to_json(report);
   int exit_code = report.cancelled ? 130 : 0;
   if (!report.cancelled && (o.save || o.activate)) {
@@ -221,6 +191,7 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
   auto* cmd = app.add_subcommand("calibrate", "encoder-to-command mapping calibration");
   cmd->require_subcommand(1);
   add_calibrate_replay_command(*cmd, run);
+  add_calibrate_stage_commands(*cmd, run);
   auto* all = cmd->add_subcommand(
       "all",
       "babbling, f0, paired replay, forward model, Eq. 1; P-/P+/polynomial on held-out grasps");

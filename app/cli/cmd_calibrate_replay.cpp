@@ -4,12 +4,10 @@
 // under <data>/mappings/. Prints the new replay uids (one per line), or JSON.
 #include "app/cli/cmd_calibrate_replay.hpp"
 
-#include <atomic>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <thread>
 
-#include "app/cli/stop_signals.hpp"
+#include "app/cli/cancel_watch.hpp"
 #include "core/errors.hpp"
 #include "drivers/calibration/paired_replay_catalog.hpp"
 
@@ -66,7 +64,14 @@ int run_replay(const GlobalOptions& global, const ReplayCliOptions& o) {
     throw ConfigError("give --mapping FOLDER or --polynomial FILE, not both");
   CliContext ctx(global);
   std::optional<ReplayMappingSource> given;
-  if (!o.mapping_folder.empty()) given = {ReplayMappingKind::Learned, o.mapping_folder};
+  if (!o.mapping_folder.empty()) {
+    // A catalog uid works as well as a folder (the stages print uids).
+    std::filesystem::path folder = o.mapping_folder;
+    if (!std::filesystem::exists(folder))
+      if (const auto m = ctx.catalog().get_mapping(o.mapping_folder))
+        folder = ctx.root().path() / m->relative_path;
+    given = {ReplayMappingKind::Learned, folder};
+  }
   if (!o.polynomial_file.empty()) given = {ReplayMappingKind::Polynomial, o.polynomial_file};
   const std::optional<ReplayMappingSource> source =
       find_replay_mapping(ctx.root(), ctx.catalog(), o.rig, given);
@@ -78,22 +83,12 @@ int run_replay(const GlobalOptions& global, const ReplayCliOptions& o) {
   ReplayMapping mapping = ReplayMapping::load(*source, o.history_k);
   check_replay_sources(ctx.catalog(), o.episodes);  // refuse before the robot starts
 
-  install_stop_signals();  // Ctrl-C then only sets a pending stop the watcher picks up
-  std::atomic<bool> cancel{false};
-  std::atomic<bool> done{false};
-  std::thread watcher([&] {
-    while (!done.load()) {
-      if (interrupted_within(50)) {
-        cancel.store(true);
-        std::cerr << "calibrate replay: interrupted, stopping after the current tick\n";
-        return;
-      }
-    }
-  });
+  // Ctrl-C then only sets a pending stop the watch turns into the cancel flag.
+  CancelWatch watch("calibrate replay: interrupted, stopping after the current tick");
   PairedReplayOptions options;
   options.rig = o.rig;
   options.history_length_k = o.history_k;
-  options.cancel = &cancel;
+  options.cancel = watch.flag();
   options.progress_every_ticks = 1000;
   options.progress = [](const PairedReplayProgress& p) {
     if (!p.replay_uid.empty()) {
@@ -104,16 +99,8 @@ int run_replay(const GlobalOptions& global, const ReplayCliOptions& o) {
                 << " % of the batch\n";
     }
   };
-  PairedReplayBatch batch;
-  try {
-    batch = replay_human_episodes(ctx.root(), ctx.catalog(), o.episodes, mapping, options);
-  } catch (...) {
-    done.store(true);
-    watcher.join();
-    throw;
-  }
-  done.store(true);
-  watcher.join();
+  const PairedReplayBatch batch =
+      replay_human_episodes(ctx.root(), ctx.catalog(), o.episodes, mapping, options);
 
   if (global.json || o.json) {
     std::cout << to_json(batch, mapping).dump(2) << std::endl;
@@ -139,8 +126,8 @@ void add_calibrate_replay_command(CLI::App& calibrate, Runner& run) {
       "replay",
       "replay human episodes on the robot through a mapping; record linked robot_replay episodes");
   cmd->add_option("--mapping", opts->mapping_folder,
-                  "mapping artifact folder (model.pt + metadata.json); default: the rig's active "
-                  "mapping, else the newest under <data>/mappings/");
+                  "mapping artifact folder (model.pt + metadata.json) or catalog uid; default: the "
+                  "rig's active mapping, else the newest under <data>/mappings/");
   cmd->add_option("--polynomial", opts->polynomial_file,
                   "replay through the polynomial baseline (its JSON file) instead");
   cmd->add_option("--rig", opts->rig, "which robot (sim)");

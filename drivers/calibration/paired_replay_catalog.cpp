@@ -1,12 +1,11 @@
 #include "drivers/calibration/paired_replay_catalog.hpp"
 
+#include "drivers/calibration/catalog_recording.hpp"
 #include "drivers/calibration/paired_dataset.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <random>
-#include <thread>
 #include <tuple>
 
 #include "core/episode/episode_reader.hpp"
@@ -14,7 +13,6 @@
 #include "core/learn/mapping_model.hpp"
 #include "core/mapping/polynomial_baseline.hpp"
 #include "core/recorder/recorder.hpp"
-#include "core/recorder/recovery.hpp"
 #include "core/storage/episode_store.hpp"
 #include "drivers/sim/sim_objects.hpp"
 #include "drivers/sim/sim_robot.hpp"
@@ -59,7 +57,8 @@ ReplayMapping::ReplayMapping(ReplayMapping&&) noexcept = default;
 ReplayMapping& ReplayMapping::operator=(ReplayMapping&&) noexcept = default;
 ReplayMapping::~ReplayMapping() = default;
 
-ReplayMapping ReplayMapping::load(const ReplayMappingSource& source, std::size_t k) {
+ReplayMapping ReplayMapping::load(const ReplayMappingSource& source, std::size_t k,
+                                  const std::string& uid) {
   HistoryConfig hc;
   hc.history_length = k;
   hc.validate();
@@ -70,7 +69,9 @@ ReplayMapping ReplayMapping::load(const ReplayMappingSource& source, std::size_t
   if (source.kind == ReplayMappingKind::Learned) {
     // A trailing '/' would make the folder name empty.
     const std::filesystem::path folder = source.path.lexically_normal();
-    impl->uid = (folder.has_filename() ? folder : folder.parent_path()).filename().string();
+    impl->uid = !uid.empty()
+                    ? uid
+                    : (folder.has_filename() ? folder : folder.parent_path()).filename().string();
     check_mapping_uid(impl->uid, source.path);
     learn::MappingModel model = learn::MappingModel::load(source.path, {wuji_joint_names(), k});
     const std::size_t want = HistoryFeatures::feature_count(k);
@@ -91,7 +92,7 @@ ReplayMapping ReplayMapping::load(const ReplayMappingSource& source, std::size_t
     impl->y.assign(model.output_size(), 0.0f);
     impl->model.emplace(std::move(model));
   } else {
-    impl->uid = source.path.stem().string();
+    impl->uid = !uid.empty() ? uid : source.path.stem().string();
     check_mapping_uid(impl->uid, source.path);
     impl->polynomial = PolynomialBaseline::load(source.path);
   }
@@ -203,102 +204,6 @@ SimObject sim_object_of(const std::string& catalog_object) {
   return o ? *o : SimObject::FreeSpace;  // an object the sim has no model of: free space
 }
 
-// One robot_replay episode on disk and in the catalog, from stage to link.
-class ReplayRecording {
- public:
-  ReplayRecording(EpisodeStore& store, Catalog& catalog, EpisodeRecord record, EpisodeHeader header,
-                  std::string source_uid)
-      : store_(store),
-        catalog_(catalog),
-        record_(std::move(record)),
-        source_uid_(std::move(source_uid)) {
-    // Files first, then the row (as RecordingController): a row never points at nothing.
-    staged_.emplace(store_.stage(record_));
-    try {
-      RecorderOptions options;
-      options.video = VideoMode::Off;
-      recorder_ = std::make_unique<Recorder>(staged_->dir, std::move(header), options);
-      catalog_.begin_episode(record_);
-    } catch (...) {
-      recorder_.reset();
-      std::error_code ec;
-      std::filesystem::remove_all(staged_->dir, ec);
-      staged_.reset();
-      throw;
-    }
-  }
-  ReplayRecording(const ReplayRecording&) = delete;
-  ReplayRecording& operator=(const ReplayRecording&) = delete;
-  ~ReplayRecording() {
-    // Only reached without finish() after an exception: never leave a 'recording' row, and
-    // file the partial replay like a cancelled one (linked, noted, in the bin).
-    if (recorder_) {
-      try {
-        finish(false, record_.started_ns);
-        catalog_.link_replay(source_uid_, record_.uid, record_.mapping_uid);
-        catalog_.set_notes(record_.uid, record_.notes + "; partial replay (stopped by an error)");
-        catalog_.discard(record_.uid);
-      } catch (...) {
-      }
-    }
-  }
-
-  Recorder& recorder() { return *recorder_; }
-  const std::string& uid() const { return record_.uid; }
-
-  // Waits until the writer has drained half the stream's queue: the recorder never blocks its
-  // producer, and the sim produces far faster than real time.
-  void wait_for_room(StreamKind kind) {
-    while (!recorder_->failed()) {
-      const auto c = recorder_->counters(kind);
-      if (c.queue_depth * 2 < c.queue_capacity) return;
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
-  }
-
-  // Closes the files, moves the folder into place and finishes the row: complete when `whole`
-  // and the recorder never failed, else recovered. Returns the status and the final folder.
-  std::pair<EpisodeStatus, std::filesystem::path> finish(bool whole, TimeNs ended_ns) {
-    std::unique_ptr<Recorder> recorder = std::move(recorder_);
-    StagedEpisode staged = std::move(*staged_);
-    staged_.reset();
-    std::optional<EpisodeFooter> footer;
-    std::string error;
-    try {
-      footer = recorder->stop();
-    } catch (const std::exception& e) {
-      error = e.what();
-    }
-    const bool failed = recorder->failed();
-    recorder.reset();
-    if (footer) {
-      const EpisodeStatus status =
-          whole && !failed ? EpisodeStatus::Complete : EpisodeStatus::Recovered;
-      const std::filesystem::path folder =
-          store_.commit(staged, std::string(episode_status_name(status)));
-      catalog_.finish_episode(record_.uid, status, ended_ns,
-                              store_.relative_to_root(folder).string());
-      EpisodeStore::release(staged);
-      return {status, folder};
-    }
-    // The files could not be closed: crash recovery salvages what was flushed and settles the
-    // row, so it never stays 'recording'.
-    staged.lock.release();
-    for (const RecoveryOutcome& r : recover_abandoned(store_, catalog_))
-      if (r.uid == record_.uid && r.error.empty()) return {EpisodeStatus::Recovered, r.folder};
-    throw IoError("paired replay: episode " + record_.uid + " could not be closed (" + error +
-                  ") nor recovered; `seedumi recover` will retry");
-  }
-
- private:
-  EpisodeStore& store_;
-  Catalog& catalog_;
-  EpisodeRecord record_;
-  std::string source_uid_;
-  std::optional<StagedEpisode> staged_;
-  std::unique_ptr<Recorder> recorder_;
-};
-
 struct EpisodeContext {
   const EpisodeRecord* source = nullptr;
   std::string session_uid;
@@ -373,7 +278,8 @@ ReplayedEpisode replay_one(EpisodeStore& store, Catalog& catalog, const TimedJoi
       {"robot_tick_hz", "1000"},
       {"sim_object", std::string(object_name(object))},
   };
-  ReplayRecording rec(store, catalog, record, std::move(header), src.uid);
+  CatalogRecording rec(store, catalog, record, std::move(header), EpisodeWriter::OwnRecorder,
+                       src.uid);
   out.replay_uid = rec.uid();
 
   const TimeNs last_ns = human.t_rel_ns.back();
@@ -448,6 +354,10 @@ ReplayedEpisode replay_one(EpisodeStore& store, Catalog& catalog, const TimedJoi
   std::tie(out.status, out.folder) = rec.finish(whole, ended_ns);
   // The row is finished: from here on a failure must not lose it, so link before anything else.
   catalog.link_replay(src.uid, out.replay_uid, mapping.uid());
+  // A mapping of the catalog's table: record it through the API that checks it exists (the row
+  // already names it; this keeps the two in step when the table is the source of truth).
+  if (catalog.get_mapping(mapping.uid()))
+    catalog.set_episode_mapping(out.replay_uid, mapping.uid());
   if (!whole) {
     out.note = "partial replay (" + stop_reason + " after " + std::to_string(out.duration_s) +
                " s of " + std::to_string(static_cast<double>(last_ns + kTickNs) * 1e-9) + " s)";

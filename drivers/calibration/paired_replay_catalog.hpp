@@ -41,12 +41,16 @@ class ReplayMapping {
   // IoError (missing), FormatError (corrupt), ConfigError (joint order or K differ from the
   // rig's, an input layout that is not the history layout of core/mapping/history.hpp, a name
   // that cannot be a catalog uid); each names the file.
-  static ReplayMapping load(const ReplayMappingSource& source, std::size_t history_length_k);
+  // `uid`: the name recorded on the replays (episodes.mapping_uid); empty: from the path, as
+  // below (a polynomial.json beside an artifact would otherwise be just "polynomial").
+  static ReplayMapping load(const ReplayMappingSource& source, std::size_t history_length_k,
+                            const std::string& uid = {});
   ReplayMapping(ReplayMapping&&) noexcept;
   ReplayMapping& operator=(ReplayMapping&&) noexcept;
   ~ReplayMapping();
 
-  // The folder name (Learned) or file stem (Polynomial): catalog episodes.mapping_uid.
+  // The uid given to load, else the folder name (Learned) or file stem (Polynomial): catalog
+  // episodes.mapping_uid.
   const std::string& uid() const;
   const ReplayMappingSource& source() const;
   std::size_t history_length_k() const;

@@ -6,7 +6,8 @@ foreach(src ${app_tests})
   add_executable(${target} ${src})
   target_link_libraries(${target} PRIVATE seedumi_core nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_compile_definitions(${target} PRIVATE SEEDUMI_CLI="$<TARGET_FILE:seedumi>")
+  target_compile_definitions(${target} PRIVATE SEEDUMI_CLI="$<TARGET_FILE:seedumi>"
+                                               SEEDUMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(${target} seedumi)
   seedumi_warnings(${target})
   # Serial: the crash test measures loss against wall-clock instants, and a

@@ -1,0 +1,311 @@
+// seedumi calibrate babble   --rig sim [--seconds S] [--seed N] [--json]
+// seedumi calibrate fit      --babbling UID... [--epochs N] [--history-k K] [--activate] [--json]
+// seedumi calibrate finetune --mapping UID [--babbling UID...] [--beta B] [--lambda L]
+//                            [--epochs N] [--lr X] [--activate] [--json]
+// seedumi calibrate evaluate --mapping UID... [--polynomial-of UID] --episodes HUMAN_UID...
+// Each prints what it made (an episode or mapping uid, or the scores), or JSON with --json.
+#include "app/cli/cmd_calibrate_stages.hpp"
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "app/cli/cancel_watch.hpp"
+#include "core/errors.hpp"
+#include "drivers/calibration/catalog_stages.hpp"
+
+namespace seedumi::cli {
+namespace {
+
+constexpr int kExitCancelled = 130;
+
+// One stderr line per event; babbling reports every 1000 ticks, one line per 10 s is plenty.
+void print_progress(const char* command, const StageProgress& p) {
+  if (p.step == "babbling" && p.done % 10000 != 0) return;
+  std::cerr << "[" << command << "] " << p.step << " " << p.done << "/" << p.total << " "
+            << p.detail;
+  if (p.loss >= 0.0) std::cerr << " loss " << p.loss;
+  std::cerr << "\n";
+}
+
+StageControl control_for(const char* command, const CancelWatch& watch) {
+  StageControl c;
+  c.cancel = watch.flag();
+  c.progress = [command](const StageProgress& p) { print_progress(command, p); };
+  return c;
+}
+
+void emit(const GlobalOptions& global, bool json, const nlohmann::json& j,
+          const std::string& text) {
+  if (global.json || json) {
+    std::cout << j.dump(2) << std::endl;
+  } else if (!text.empty()) {
+    std::cout << text << std::endl;
+  }
+}
+
+// --activate: only a mapping that passed validation; exit 4 like `calibrate all` otherwise.
+int maybe_activate(CliContext& ctx, const MappingRecord& m, bool activate, nlohmann::json& j) {
+  j["active"] = false;
+  if (!activate) return 0;
+  if (m.validation == MappingValidation::Failed) {
+    std::cerr << "calibrate: " << m.uid << " failed validation (" << m.notes
+              << "); stored as rejected, not activated\n";
+    return 4;
+  }
+  ctx.catalog().activate_mapping(m.uid);
+  j["active"] = true;
+  std::cerr << "calibrate: " << m.uid << " is now the active mapping of rig '" << m.rig << "'\n";
+  return 0;
+}
+
+nlohmann::json mapping_json(const CliContext& ctx, const MappingRecord& m) {
+  return {{"uid", m.uid},
+          {"kind", m.kind},
+          {"rig", m.rig},
+          {"parent_uid", m.parent_uid},
+          {"folder", (ctx.root().path() / m.relative_path).string()},
+          {"validation", m.validation == MappingValidation::Passed ? "passed" : "failed"},
+          {"notes", m.notes}};
+}
+
+// ---- babble ------------------------------------------------------------------------------
+
+struct BabbleCli {
+  std::string rig = "sim";
+  double seconds = 0.0;  // 0: the protocol's length
+  long long seed = -1;   // < 0: the protocol's
+  bool json = false;
+};
+
+int run_babble(const GlobalOptions& global, const BabbleCli& o) {
+  CliContext ctx(global);
+  BabbleStageOptions options;
+  options.rig = o.rig;
+  if (o.seconds != 0.0) options.duration_s = o.seconds;
+  if (o.seed >= 0) options.seed = static_cast<std::uint64_t>(o.seed);
+  CancelWatch watch("calibrate babble: interrupted, stopping");
+  const BabbleStageResult r =
+      babble_to_catalog(ctx.root(), ctx.catalog(), options, control_for("babble", watch));
+  nlohmann::json j{{"episode_uid", r.episode_uid},
+                   {"session_uid", r.session_uid},
+                   {"status", std::string(episode_status_name(r.status))},
+                   {"folder", r.folder.string()},
+                   {"samples", r.samples},
+                   {"duration_s", r.duration_s},
+                   {"guard", format_guard_status(r.guard)},
+                   {"cancelled", r.cancelled}};
+  if (r.cancelled) {
+    std::cerr << "calibrate babble: cancelled; "
+              << (r.episode_uid.empty()
+                      ? "nothing was recorded"
+                      : "the partial episode " + r.episode_uid + " is in the bin (recovered)")
+              << "\n";
+    if (global.json || o.json) std::cout << j.dump(2) << std::endl;
+    return kExitCancelled;
+  }
+  std::cerr << "calibrate babble: " << r.samples << " ticks (" << r.duration_s
+            << " s simulated) recorded as " << r.folder.string() << "\n";
+  emit(global, o.json, j, r.episode_uid);
+  return 0;
+}
+
+// ---- fit -----------------------------------------------------------------------------------
+
+struct FitCli {
+  std::string rig = "sim";
+  std::vector<std::string> babbling;
+  std::size_t epochs = 30;
+  std::size_t history_k = 4;
+  std::uint64_t seed = 1;
+  bool activate = false;
+  bool json = false;
+};
+
+int run_fit(const GlobalOptions& global, const FitCli& o) {
+  CliContext ctx(global);
+  FitStageOptions options;
+  options.rig = o.rig;
+  options.babbling_uids = o.babbling;
+  options.epochs = o.epochs;
+  options.history_length_k = o.history_k;
+  options.seed = o.seed;
+  CancelWatch watch("calibrate fit: interrupted, stopping after the current batch");
+  const FitStageResult r =
+      fit_from_babbling(ctx.root(), ctx.catalog(), options, control_for("fit", watch));
+  if (r.cancelled) {
+    std::cerr << "calibrate fit: cancelled; no mapping was stored\n";
+    return kExitCancelled;
+  }
+  nlohmann::json j = mapping_json(ctx, r.mapping);
+  j["training_rows"] = r.rows;
+  j["val_loss"] = r.val_loss;
+  j["epochs_run"] = r.epochs_run;
+  j["babbling_episodes"] = o.babbling;
+  std::cerr << "calibrate fit: f_θ0 on " << r.rows << " rows, val loss " << r.val_loss
+            << ", stored in " << r.folder.string() << "\n";
+  const int code = maybe_activate(ctx, r.mapping, o.activate, j);
+  emit(global, o.json, j, r.mapping.uid);
+  return code;
+}
+
+// ---- finetune ----------------------------------------------------------------------------
+
+struct FinetuneCli {
+  std::string mapping;
+  std::vector<std::string> babbling;
+  double beta = 0.1;
+  double lambda = 0.01;
+  double lr = 1e-4;
+  std::size_t epochs = 10;
+  std::size_t g_epochs = 30;
+  std::uint64_t seed = 1;
+  bool activate = false;
+  bool json = false;
+};
+
+int run_finetune(const GlobalOptions& global, const FinetuneCli& o) {
+  CliContext ctx(global);
+  FinetuneStageOptions options;
+  options.mapping_uid = o.mapping;
+  options.babbling_uids = o.babbling;
+  options.beta = o.beta;
+  options.lambda = o.lambda;
+  options.learning_rate = o.lr;
+  options.epochs = o.epochs;
+  options.g_epochs = o.g_epochs;
+  options.seed = o.seed;
+  CancelWatch watch("calibrate finetune: interrupted, stopping after the current batch");
+  const FinetuneStageResult r =
+      finetune_from_replays(ctx.root(), ctx.catalog(), options, control_for("finetune", watch));
+  if (r.cancelled) {
+    std::cerr << "calibrate finetune: cancelled; no mapping was stored\n";
+    return kExitCancelled;
+  }
+  nlohmann::json j = mapping_json(ctx, r.mapping);
+  j["replay_uids"] = r.replay_uids;
+  j["human_uids"] = r.human_uids;
+  j["paired_rows"] = r.paired_rows;
+  j["g_val_loss"] = r.g_val_loss;
+  j["finetune_loss"] = r.finetune_loss;
+  std::cerr << "calibrate finetune: Eq. 1 on " << r.paired_rows << " paired rows from "
+            << r.replay_uids.size() << " replays, stored in " << r.folder.string() << "\n";
+  const int code = maybe_activate(ctx, r.mapping, o.activate, j);
+  emit(global, o.json, j, r.mapping.uid);
+  return code;
+}
+
+// ---- evaluate ----------------------------------------------------------------------------
+
+struct EvaluateCli {
+  std::string rig = "sim";
+  std::vector<std::string> mappings;
+  std::string polynomial_of;
+  std::vector<std::string> episodes;
+  double contact_effort_fraction = kContactEffortFraction;
+  bool json = false;
+};
+
+void print_scores(const EvaluateStageResult& r) {
+  std::printf("contact: %s\n", r.contact_source.c_str());
+  std::printf("%-34s %7s %7s %11s %11s %11s %11s %11s\n", "mapping", "rows", "contact", "rmse_rad",
+              "max_rad", "free_rmse", "contact_rmse", "contact_max");
+  for (const MappingScore& s : r.scores) {
+    const TrackingMetrics& m = s.metrics;
+    std::printf("%-34s %7zu %7zu %11.5f %11.5f %11.5f %11.5f %11.5f\n", s.name.c_str(), s.rows,
+                s.contact_rows, m.all.overall_rmse_rad, m.all.overall_max_abs_rad,
+                m.free_space.overall_rmse_rad, m.contact.overall_rmse_rad,
+                m.contact.overall_max_abs_rad);
+  }
+}
+
+int run_evaluate(const GlobalOptions& global, const EvaluateCli& o) {
+  CliContext ctx(global);
+  EvaluateStageOptions options;
+  options.rig = o.rig;
+  options.mapping_uids = o.mappings;
+  options.polynomial_of = o.polynomial_of;
+  options.human_uids = o.episodes;
+  options.contact_effort_fraction = o.contact_effort_fraction;
+  CancelWatch watch("calibrate evaluate: interrupted, stopping after the current tick");
+  const EvaluateStageResult r =
+      evaluate_mappings(ctx.root(), ctx.catalog(), options, control_for("evaluate", watch));
+  if (global.json || o.json) {
+    std::cout << to_json(r).dump(2) << std::endl;
+  } else {
+    print_scores(r);
+  }
+  if (!r.error.empty()) {
+    std::cerr << "seedumi: error: " << r.error << "\n";
+    return 2;
+  }
+  if (r.cancelled) {
+    std::cerr << "calibrate evaluate: cancelled; the replays recorded so far are kept\n";
+    return kExitCancelled;
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_calibrate_stage_commands(CLI::App& calibrate, Runner& run) {
+  {
+    auto o = std::make_shared<BabbleCli>();
+    auto* c = calibrate.add_subcommand(
+        "babble", "M.1: motor babbling on the robot, recorded as a babbling episode");
+    c->add_option("--rig", o->rig, "which robot (sim)");
+    c->add_option("--seconds", o->seconds,
+                  "simulated seconds (default: the protocol's ~200 s, every joint once)");
+    c->add_option("--seed", o->seed, "seed of the protocol's random draws");
+    c->add_flag("--json", o->json, "machine-readable output");
+    c->callback([o, &run] { run = [o](const GlobalOptions& g) { return run_babble(g, *o); }; });
+  }
+  {
+    auto o = std::make_shared<FitCli>();
+    auto* c = calibrate.add_subcommand(
+        "fit", "M.1: f0 and the polynomial from babbling episodes; stored as a p_minus mapping");
+    c->add_option("--rig", o->rig, "the rig the mapping is for (sim)");
+    c->add_option("--babbling", o->babbling, "babbling episode uids")->required();
+    c->add_option("--epochs", o->epochs, "f0 training epochs (early stopping may end sooner)");
+    c->add_option("--history-k", o->history_k, "K previous encoder readings in f's input");
+    c->add_option("--seed", o->seed, "training seed");
+    c->add_flag("--activate", o->activate, "make it the rig's active mapping");
+    c->add_flag("--json", o->json, "machine-readable output");
+    c->callback([o, &run] { run = [o](const GlobalOptions& g) { return run_fit(g, *o); }; });
+  }
+  {
+    auto o = std::make_shared<FinetuneCli>();
+    auto* c = calibrate.add_subcommand(
+        "finetune",
+        "M.2: g and Eq. 1 from the replays a mapping drove; stored as a p_plus mapping");
+    c->add_option("--mapping", o->mapping, "the mapping to fine-tune (catalog uid)")->required();
+    c->add_option("--babbling", o->babbling, "babbling episodes whose rows g also learns from");
+    c->add_option("--beta", o->beta, "Eq. 1 beta (pull toward the replayed commands)");
+    c->add_option("--lambda", o->lambda, "Eq. 1 lambda (command smoothness)");
+    c->add_option("--epochs", o->epochs, "Eq. 1 epochs");
+    c->add_option("--g-epochs", o->g_epochs, "forward model g training epochs");
+    c->add_option("--lr", o->lr, "Eq. 1 learning rate");
+    c->add_option("--seed", o->seed, "training seed");
+    c->add_flag("--activate", o->activate, "make it the rig's active mapping");
+    c->add_flag("--json", o->json, "machine-readable output");
+    c->callback([o, &run] { run = [o](const GlobalOptions& g) { return run_finetune(g, *o); }; });
+  }
+  {
+    auto o = std::make_shared<EvaluateCli>();
+    auto* c = calibrate.add_subcommand("evaluate",
+                                       "replay held-out human episodes through mappings; "
+                                       "encoder-tracking errors, free vs contact");
+    c->add_option("--rig", o->rig, "which robot (sim)");
+    c->add_option("--mapping", o->mappings, "mapping uids (catalog)");
+    c->add_option("--polynomial-of", o->polynomial_of,
+                  "also evaluate the polynomial baseline stored with this mapping");
+    c->add_option("--episodes", o->episodes, "held-out human_demo episode uids")->required();
+    c->add_option("--contact-effort-fraction", o->contact_effort_fraction,
+                  "contact when some joint's |effort| exceeds this fraction of its limit");
+    c->add_flag("--json", o->json, "machine-readable output");
+    c->callback([o, &run] { run = [o](const GlobalOptions& g) { return run_evaluate(g, *o); }; });
+  }
+}
+
+}  // namespace seedumi::cli

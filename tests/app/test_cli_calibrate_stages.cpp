@@ -1,0 +1,233 @@
+// The staged calibration commands end to end through the real CLI, in one data folder:
+// babble -> fit -> record two human demos (the sim operator grasping an object) -> replay ->
+// finetune -> evaluate, then the catalog rows they left, bad input and Ctrl-C.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include "core/catalog/catalog.hpp"
+
+namespace fs = std::filesystem;
+using seedumi::Catalog;
+using seedumi::EpisodeKind;
+using seedumi::EpisodeStatus;
+
+namespace {
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out;  // stdout only
+  std::string err;
+};
+
+std::string read_all(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path data_dir() {
+  static const fs::path dir =
+      fs::temp_directory_path() / ("seedumi-stages-" + std::to_string(::getpid()));
+  return dir;
+}
+
+RunResult run_cli(const std::string& args) {
+  const fs::path err = data_dir().string() + ".stderr";
+  RunResult r;
+  const std::string command = std::string(SEEDUMI_CLI) + " --data '" + data_dir().string() + "' " +
+                              args + " 2>'" + err.string() + "'";
+  FILE* p = ::popen(command.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = ::pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = read_all(err);
+  return r;
+}
+
+nlohmann::json json_of(const RunResult& r) {
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return nlohmann::json::parse(r.out);
+}
+
+std::string rig_file(const std::string& object) {
+  return (fs::path(SEEDUMI_SOURCE_DIR) / "resources" / "rigs" / ("sim-grasp-" + object + ".json"))
+      .string();
+}
+
+// Recorded once for the whole suite (the stages build on each other).
+struct Pipeline {
+  std::string babbling, p_minus, p_plus;
+  std::vector<std::string> humans, replays;
+  nlohmann::json fit, finetune, evaluate;
+  RunResult finetune_without_replays;  // before any replay exists
+};
+
+class CliCalibrateStages : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    fs::remove_all(data_dir());
+    p_ = new Pipeline;
+    Pipeline& p = *p_;
+    p.babbling = json_of(run_cli("calibrate babble --rig sim --json"))["episode_uid"];
+    p.fit = json_of(run_cli("calibrate fit --babbling " + p.babbling + " --epochs 2 --json"));
+    p.p_minus = p.fit["uid"];
+    p.finetune_without_replays = run_cli("calibrate finetune --mapping " + p.p_minus);
+    for (const std::string object : {"rubber_ball", "rigid_block"}) {
+      const auto rec =
+          json_of(run_cli("--json record --rig '" + rig_file(object) +
+                          "' --kind human_demo --object " + object + " --seconds 4 --no-video"));
+      p.humans.push_back(rec["episodes"][0]["uid"]);
+    }
+    const auto replay = json_of(run_cli("calibrate replay --json --mapping " + p.p_minus + " " +
+                                        p.humans[0] + " " + p.humans[1]));
+    for (const auto& uid : replay["replay_uids"]) p.replays.push_back(uid);
+    p.finetune = json_of(run_cli("calibrate finetune --mapping " + p.p_minus + " --babbling " +
+                                 p.babbling + " --epochs 1 --g-epochs 3 --json"));
+    p.p_plus = p.finetune["uid"];
+    p.evaluate = json_of(run_cli("calibrate evaluate --json --mapping " + p.p_minus + " " +
+                                 p.p_plus + " --polynomial-of " + p.p_minus + " --episodes " +
+                                 p.humans[0] + " " + p.humans[1]));
+  }
+  static void TearDownTestSuite() {
+    delete p_;
+    p_ = nullptr;
+    fs::remove_all(data_dir());
+    fs::remove(data_dir().string() + ".stderr");
+  }
+  static Pipeline* p_;
+  Catalog catalog() { return Catalog(data_dir() / "catalog.sqlite"); }
+};
+Pipeline* CliCalibrateStages::p_ = nullptr;
+
+}  // namespace
+
+TEST_F(CliCalibrateStages, BabbleAndFitLeaveABabblingEpisodeAndAPMinusMapping) {
+  Catalog c = catalog();
+  const auto e = c.get_episode(p_->babbling);
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->kind, EpisodeKind::Babbling);
+  EXPECT_EQ(e->status, EpisodeStatus::Complete);
+  const auto m = c.get_mapping(p_->p_minus);
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->kind, "p_minus");
+  EXPECT_TRUE(fs::is_regular_file(data_dir() / m->relative_path / "model.pt"));
+  EXPECT_TRUE(fs::is_regular_file(data_dir() / m->relative_path / "polynomial.json"));
+  const auto meta =
+      nlohmann::json::parse(read_all(data_dir() / m->relative_path / "metadata.json"));
+  EXPECT_EQ(meta["training_episodes"], nlohmann::json::array({p_->babbling}));
+  EXPECT_GT(p_->fit["training_rows"].get<std::size_t>(), 10000U);
+}
+
+TEST_F(CliCalibrateStages, ReplaysRecordTheCatalogMapping) {
+  ASSERT_EQ(p_->replays.size(), 2U);
+  Catalog c = catalog();
+  for (std::size_t i = 0; i < 2; ++i) {
+    const auto r = c.get_episode(p_->replays[i]);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->kind, EpisodeKind::RobotReplay);
+    EXPECT_EQ(r->mapping_uid, p_->p_minus);
+    const auto link = c.source_of(p_->replays[i]);
+    ASSERT_TRUE(link);
+    EXPECT_EQ(link->human_uid, p_->humans[i]);
+  }
+}
+
+TEST_F(CliCalibrateStages, FinetuneStoresAPPlusChildOfTheMapping) {
+  Catalog c = catalog();
+  const auto m = c.get_mapping(p_->p_plus);
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->kind, "p_plus");
+  EXPECT_EQ(m->parent_uid, p_->p_minus);
+  EXPECT_EQ(p_->finetune["replay_uids"].size(), 2U);
+  const auto metrics = nlohmann::json::parse(m->metrics_json);
+  EXPECT_EQ(metrics["parent_uid"], p_->p_minus);
+  EXPECT_GT(p_->finetune["paired_rows"].get<std::size_t>(), 6000U);
+}
+
+TEST_F(CliCalibrateStages, EvaluateScoresEveryMappingFreeAndContact) {
+  const auto& scores = p_->evaluate["scores"];
+  ASSERT_EQ(scores.size(), 3U) << p_->evaluate.dump(2);
+  EXPECT_EQ(scores[2]["name"], p_->p_minus + ".polynomial");
+  for (const auto& s : scores) {
+    EXPECT_EQ(s["replay_uids"].size(), 2U);
+    // The grasps touch the object: there are contact rows, and free ones.
+    EXPECT_GT(s["contact_rows"].get<std::size_t>(), 100U);
+    EXPECT_LT(s["contact_rows"].get<std::size_t>(), s["rows"].get<std::size_t>());
+    const auto& m = s["metrics"];
+    EXPECT_EQ(m["contact"]["joints"].size(), 20U);
+    EXPECT_GT(m["all"]["overall"]["rmse_rad"].get<double>(), 0.0);
+    EXPECT_LT(m["free_space"]["overall"]["rmse_rad"].get<double>(), 0.1);
+  }
+}
+
+TEST_F(CliCalibrateStages, BadInputIsRefusedClearly) {
+  auto r = run_cli("calibrate fit --babbling ep-nope");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("no episode 'ep-nope'"), std::string::npos) << r.err;
+  r = run_cli("calibrate fit --babbling " + p_->humans[0]);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("is a human_demo episode, not babbling"), std::string::npos) << r.err;
+  r = run_cli("calibrate finetune --mapping map-nope");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("no mapping 'map-nope'"), std::string::npos) << r.err;
+  // Before the replays, P- had driven none.
+  r = p_->finetune_without_replays;
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("drove no complete robot_replay"), std::string::npos) << r.err;
+  r = run_cli("calibrate evaluate --mapping " + p_->p_minus + " --episodes " + p_->babbling);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("only human_demo episodes"), std::string::npos) << r.err;
+  // A mapping built for K=4 through a rig that builds K=2.
+  r = run_cli("calibrate replay --history-k 2 --mapping " + p_->p_minus + " " + p_->humans[0]);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("K"), std::string::npos) << r.err;
+  // A babbling run too short to move every joint: refused, nothing recorded.
+  const std::size_t before = catalog().count_episodes();
+  r = run_cli("calibrate babble --seconds 2");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("degenerate babbling run"), std::string::npos) << r.err;
+  EXPECT_EQ(catalog().count_episodes(), before);
+}
+
+TEST_F(CliCalibrateStages, CtrlCCancelsBabblingAndRegistersNothingComplete) {
+  const fs::path log = data_dir().string() + ".babble.log";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::FILE* out = std::fopen(log.c_str(), "w");
+    ::dup2(::fileno(out), 1);
+    ::dup2(::fileno(out), 2);
+    ::execl(SEEDUMI_CLI, SEEDUMI_CLI, "--data", data_dir().c_str(), "calibrate", "babble",
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (read_all(log).find("babbling 20000/") == std::string::npos &&
+         std::chrono::steady_clock::now() < end)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << read_all(log);
+  EXPECT_EQ(WEXITSTATUS(status), 130) << read_all(log);
+  seedumi::EpisodeFilter f;
+  f.kind = EpisodeKind::Babbling;
+  f.status = EpisodeStatus::Complete;
+  EXPECT_EQ(catalog().count_episodes(f), 1U);  // only the suite's own run
+  fs::remove(log);
+}
