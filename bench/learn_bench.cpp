@@ -3,7 +3,10 @@
 // fine-tuning at paper scale (250 paired episodes of ~3.5 s at 1 kHz = 875 000 rows).
 // Prints JSON. Usage:
 //   learn_bench [max_epochs=100] [artifact_dir=/tmp/seedumi_learn_bench]
-//               [layout=joint-local|dense] [hidden=64,64] [finetune_epochs=0 (skip)]
+//               [layout=joint-local|joint-local-pose|dense] [hidden=64,64]
+//               [finetune_epochs=0 (skip)]
+// joint-local-pose is the calibration default: each joint's net also sees the 20-joint pose,
+// frozen at zero for the f fit (as f_θ0 on babbling), learned by g and by Eq. 1.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -78,9 +81,11 @@ int main(int argc, char** argv) {
   const std::string hidden_arg = argc > 4 ? argv[4] : "64,64";
   const std::size_t finetune_epochs = argc > 5 ? std::strtoul(argv[5], nullptr, 10) : 0;
   const std::size_t samples = 60000;
-  const bool local = layout == "joint-local";
+  const bool pose = layout == "joint-local-pose";
+  const bool local = layout == "joint-local" || pose;
   if (!local && layout != "dense") {
-    std::fprintf(stderr, "learn_bench: layout '%s': expected joint-local or dense\n", layout.c_str());
+    std::fprintf(stderr, "learn_bench: layout '%s': expected joint-local, joint-local-pose or dense\n",
+                 layout.c_str());
     return 2;
   }
   std::vector<std::size_t> hidden;
@@ -94,7 +99,8 @@ int main(int argc, char** argv) {
   make_data(samples, x, y, !local);
 
   MlpConfig config;
-  config.shape = local ? MlpShape{MlpLayout::JointLocal, kJoints} : MlpShape{};
+  config.shape = local ? MlpShape{MlpLayout::JointLocal, kJoints, pose ? kJoints : 0} : MlpShape{};
+  config.context_training = ContextTraining::Frozen;
   config.hidden_sizes = hidden;
   config.batch_size = 256;
   config.max_epochs = max_epochs;
@@ -159,6 +165,7 @@ int main(int argc, char** argv) {
     }
     MlpConfig gc = config;
     gc.max_epochs = 2;
+    gc.context_training = ContextTraining::Learned;
     const MlpRegressor g = MlpRegressor::train(gx, gy, gc);
     FineTuneConfig fc;
     fc.epochs = finetune_epochs;

@@ -37,9 +37,14 @@ std::string torchscript_source(std::size_t layer_count, const MlpShape& shape) {
   if (local) {
     // [B, F*G] -> [B, G, F+G]: each joint's own features, then its one-hot id (joint_id = eye(G)).
     const long g = static_cast<long>(shape.groups);
-    s << "    b = h.size(0)\n"
-      << "    h = h.reshape([b, h.size(1) // " << g << ", " << g << "]).transpose(1, 2)\n"
-      << "    h = torch.cat([h, self.joint_id.expand([b, " << g << ", " << g << "])], 2)\n";
+    const long c = static_cast<long>(shape.context_width);
+    s << "    b = h.size(0)\n";
+    if (c > 0) s << "    c = h[:, 0:" << c << "].unsqueeze(1).expand([b, " << g << ", " << c << "])\n";
+    s << "    h = h.reshape([b, h.size(1) // " << g << ", " << g << "]).transpose(1, 2)\n";
+    if (c > 0)
+      s << "    h = torch.cat([h, self.joint_id.expand([b, " << g << ", " << g << "]), c], 2)\n";
+    else
+      s << "    h = torch.cat([h, self.joint_id.expand([b, " << g << ", " << g << "])], 2)\n";
   }
   for (std::size_t i = 0; i < layer_count; ++i) {
     s << "    h = torch.linear(h, self.w" << i << ", self.b" << i << ")\n";
@@ -72,7 +77,10 @@ json metadata_to_json(const ArtifactMetadata& m) {
             {"input_std", m.normalisation.input_std},
             {"output_mean", m.normalisation.output_mean},
             {"output_std", m.normalisation.output_std}}},
-          {"architecture", {{"layout", layout_name(m.shape.layout)}, {"groups", m.shape.groups}}}};
+          {"architecture",
+           {{"layout", layout_name(m.shape.layout)},
+            {"groups", m.shape.groups},
+            {"context_width", m.shape.context_width}}}};
 }
 
 ArtifactMetadata metadata_from_json(const json& j, const fs::path& file) {
@@ -102,6 +110,7 @@ ArtifactMetadata metadata_from_json(const json& j, const fs::path& file) {
                         layout + "' (this build knows dense and joint_local); re-export the model");
     }
     m.shape.groups = a.at("groups").get<std::size_t>();
+    m.shape.context_width = a.value("context_width", std::size_t{0});  // absent before version 3
   }
   return m;
 }
@@ -189,6 +198,7 @@ struct MappingModel::Impl {
   // Real-time state: everything infer() touches is allocated here, once.
   std::vector<float> in_mean, in_std, out_mean, out_std;
   long groups = 1;                         // joint-local: joints evaluated as one batch
+  long context = 0;                        // joint-local: pose context columns per row
   torch::Tensor input;                     // [groups, first layer inputs], normalised
   std::vector<torch::Tensor> weights_t;    // [in, out], contiguous (for addmm_)
   std::vector<torch::Tensor> biases;       // [1, out]
@@ -219,7 +229,7 @@ MappingModel MappingModel::load(const fs::path& folder, const ArtifactExpectatio
                       e.what() + "); re-export the model");
   }
   const ArtifactMetadata& meta = impl->metadata;
-  if (meta.version != kArtifactVersion && meta.version != 1)
+  if (meta.version < 1 || meta.version > kArtifactVersion)
     throw FormatError("mapping model: " + meta_path.string() + " has version " +
                       std::to_string(meta.version) + ", this build reads version " +
                       std::to_string(kArtifactVersion) + "; re-export the model");
@@ -257,7 +267,13 @@ MappingModel MappingModel::load(const fs::path& folder, const ArtifactExpectatio
       throw FormatError("mapping model: " + meta_path.string() + " has " + std::to_string(n_in) +
                         " inputs, not a multiple of its " + std::to_string(impl->groups) +
                         " joints; re-export the model");
-    long prev = local ? n_in / impl->groups + impl->groups : n_in;
+    const long context = local ? static_cast<long>(meta.shape.context_width) : 0;
+    if (context > n_in)
+      throw FormatError("mapping model: " + meta_path.string() + " has a pose context of " +
+                        std::to_string(context) + " columns but only " + std::to_string(n_in) +
+                        " inputs; re-export the model");
+    impl->context = context;
+    long prev = local ? n_in / impl->groups + impl->groups + context : n_in;
     const long first_in = prev;
     for (int64_t i = 0; i < layer_count; ++i) {
       const torch::Tensor w = buffer("w" + std::to_string(i));
@@ -273,7 +289,8 @@ MappingModel MappingModel::load(const fs::path& folder, const ArtifactExpectatio
     impl->input = torch::zeros({impl->groups, first_in});
     // The one-hot joint ids never change: set once, infer() fills only the features.
     if (local)
-      impl->input.slice(1, first_in - impl->groups, first_in).copy_(torch::eye(impl->groups));
+      impl->input.slice(1, first_in - impl->groups - context, first_in - context)
+          .copy_(torch::eye(impl->groups));
   } catch (const c10::Error& e) {
     throw FormatError("mapping model: " + model_path.string() +
                       " is not a readable SEED-UMI TorchScript model (" +
@@ -307,6 +324,11 @@ InferStatus MappingModel::infer(const float* x, float* y) noexcept {
       const std::size_t row_width = static_cast<std::size_t>(s.input.size(1));
       for (std::size_t i = 0; i < n; ++i)
         in[(i % g) * row_width + i / g] = (x[i] - s.in_mean[i]) / s.in_std[i];
+      // The pose context, the first C normalised inputs, closes every joint's row.
+      const auto c = static_cast<std::size_t>(s.context);
+      for (std::size_t j = 0; j < g; ++j)
+        for (std::size_t i = 0; i < c; ++i)
+          in[j * row_width + row_width - c + i] = (x[i] - s.in_mean[i]) / s.in_std[i];
     }
     const torch::Tensor* prev = &s.input;
     const std::size_t last = s.weights_t.size() - 1;

@@ -11,7 +11,8 @@
 namespace seedumi::learn {
 
 // 2: adds the network layout (dense or joint-local); version 1 artifacts load as dense.
-inline constexpr int kArtifactVersion = 2;
+// 3: adds the joint-local pose context (architecture.context_width); older ones load with none.
+inline constexpr int kArtifactVersion = 3;
 inline constexpr const char* kModelFileName = "model.pt";
 inline constexpr const char* kMetadataFileName = "metadata.json";
 

@@ -77,9 +77,12 @@ MlpRegressor::MlpRegressor(Normalisation normalisation, std::vector<DenseLayer> 
     : normalisation_(std::move(normalisation)), layers_(std::move(layers)), shape_(shape) {
   if (layers_.empty()) throw ConfigError("MlpRegressor: at least one layer is required");
   if (shape_.layout == MlpLayout::JointLocal &&
-      (shape_.groups == 0 || layers_.front().in <= shape_.groups))
+      (shape_.groups == 0 || layers_.front().in <= shape_.groups + shape_.context_width))
     throw ConfigError("MlpRegressor: a joint-local first layer takes its features plus " +
-                      std::to_string(shape_.groups) + " one-hot inputs");
+                      std::to_string(shape_.groups) + " one-hot and " +
+                      std::to_string(shape_.context_width) + " context inputs");
+  if (shape_.layout == MlpLayout::Dense && shape_.context_width != 0)
+    throw ConfigError("MlpRegressor: a dense net sees the whole input; it takes no context");
   for (std::size_t i = 0; i < layers_.size(); ++i) {
     const DenseLayer& l = layers_[i];
     if (l.weight.size() != l.in * l.out || l.bias.size() != l.out ||
@@ -95,7 +98,7 @@ MlpRegressor::MlpRegressor(Normalisation normalisation, std::vector<DenseLayer> 
 
 std::size_t MlpRegressor::input_size() const {
   if (shape_.layout == MlpLayout::JointLocal)
-    return (layers_.front().in - shape_.groups) * shape_.groups;
+    return (layers_.front().in - shape_.groups - shape_.context_width) * shape_.groups;
   return layers_.front().in;
 }
 std::size_t MlpRegressor::output_size() const {
@@ -144,6 +147,12 @@ MlpRegressor MlpRegressor::train(const Matrix& x, const Matrix& y, const MlpConf
     throw ConfigError("MLP training: a joint-local net over " + std::to_string(groups) +
                       " joints needs input (" + std::to_string(x.cols) + ") and target (" +
                       std::to_string(y.cols) + ") widths divisible by the joint count");
+  const std::size_t context = local_groups(config.shape) > 1 ? config.shape.context_width : 0;
+  if (config.shape.context_width > x.cols || (config.shape.layout == MlpLayout::Dense &&
+                                              config.shape.context_width != 0))
+    throw ConfigError("MLP training: a pose context of " +
+                      std::to_string(config.shape.context_width) +
+                      " columns needs a joint-local net over at least that many inputs");
   const auto val_rows = static_cast<std::size_t>(
       std::llround(config.validation_fraction * static_cast<double>(x.rows)));
   if (val_rows == 0 || val_rows >= x.rows)
@@ -172,7 +181,7 @@ MlpRegressor MlpRegressor::train(const Matrix& x, const Matrix& y, const MlpConf
 
   // torch.nn.Linear's default init: U(-1/sqrt(in), 1/sqrt(in)) for weights and biases.
   const bool local = config.shape.layout == MlpLayout::JointLocal;
-  std::vector<std::size_t> sizes{local ? x.cols / groups + groups : x.cols};
+  std::vector<std::size_t> sizes{local ? x.cols / groups + groups + context : x.cols};
   sizes.insert(sizes.end(), config.hidden_sizes.begin(), config.hidden_sizes.end());
   sizes.push_back(y.cols / groups);
   std::vector<torch::Tensor> weights, biases;
@@ -187,6 +196,15 @@ MlpRegressor MlpRegressor::train(const Matrix& x, const Matrix& y, const MlpConf
                          .requires_grad_(true));
     params.push_back(weights.back());
     params.push_back(biases.back());
+  }
+  // The context columns of the first layer: the last `context` inputs of each joint's row.
+  const bool frozen_context = context > 0 && config.context_training == ContextTraining::Frozen;
+  auto context_columns = [&](const torch::Tensor& t) {
+    return t.slice(1, static_cast<long>(sizes[0] - context), static_cast<long>(sizes[0]));
+  };
+  if (frozen_context) {
+    torch::NoGradGuard no_grad;
+    context_columns(weights[0]).zero_();
   }
   torch::optim::Adam optimizer(params, torch::optim::AdamOptions(config.learning_rate));
 
@@ -223,6 +241,8 @@ MlpRegressor MlpRegressor::train(const Matrix& x, const Matrix& y, const MlpConf
       const torch::Tensor loss =
           torch::mse_loss(detail::forward_normalised(config.shape, weights, biases, xb), yb);
       loss.backward();
+      // Zero gradient keeps Adam's moments, and so the weights, at zero.
+      if (frozen_context) context_columns(weights[0].grad()).zero_();
       optimizer.step();
       loss_sum += loss.item<double>() * static_cast<double>(idx.size(0));
       seen += idx.size(0);

@@ -48,10 +48,21 @@ enum class MlpLayout : std::uint8_t { Dense, JointLocal };
 struct MlpShape {
   MlpLayout layout = MlpLayout::Dense;
   std::size_t groups = 1;  // JointLocal: joints sharing the net (input and output divisible by it)
+  // JointLocal: the first context_width input columns (for f the 20 current encoders, for g the
+  // 20 commands: the whole-hand pose) are appended to every joint's row, after the one-hot id.
+  // Under contact the pose says which object the hand closes on, and so how far each joint is
+  // pushed back (contact-physics.md); a purely joint-local net can only learn the average.
+  std::size_t context_width = 0;
 };
+
+// Whether training may use the pose context of a JointLocal net. Frozen keeps its weights at zero
+// (the net is exactly joint-local): M.1 babbling sweeps one joint at a time, so any cross-joint
+// cue learned there is spurious. Fine-tuning on whole-hand paired replays then learns them.
+enum class ContextTraining : std::uint8_t { Frozen, Learned };
 
 struct MlpConfig {
   MlpShape shape;
+  ContextTraining context_training = ContextTraining::Learned;
   std::vector<std::size_t> hidden_sizes{256, 256};
   double learning_rate = 1e-3;
   std::size_t batch_size = 256;
@@ -93,8 +104,8 @@ struct DenseLayer {
 // A trained MLP: ReLU hidden layers, linear output, normalisation folded around it.
 class MlpRegressor {
  public:
-  // For JointLocal the first layer takes F + groups inputs (own features + one-hot id) and the
-  // last one gives outputs/groups values per joint.
+  // For JointLocal the first layer takes F + groups + context_width inputs (own features, one-hot
+  // id, pose context) and the last one gives outputs/groups values per joint.
   MlpRegressor(Normalisation normalisation, std::vector<DenseLayer> layers, MlpShape shape = {});
 
   // Throws ConfigError on shape mismatches, non-finite data or too few rows for the split.

@@ -40,12 +40,15 @@ inline std::vector<float> to_vector(const torch::Tensor& t) {
   return std::vector<float>(p, p + c.numel());
 }
 
-// [B, F*G] feature-major -> [B, G, F+G]: each joint's own features, then its one-hot id.
-inline torch::Tensor joint_local_input(const torch::Tensor& h, long groups) {
+// [B, F*G] feature-major -> [B, G, F+G+C]: each joint's own features, its one-hot id, then the
+// first C input columns (the pose context, the same for every joint).
+inline torch::Tensor joint_local_input(const torch::Tensor& h, long groups, long context) {
   const long batch = h.size(0);
   const torch::Tensor own = h.reshape({batch, h.size(1) / groups, groups}).transpose(1, 2);
   const torch::Tensor id = torch::eye(groups, h.options()).expand({batch, groups, groups});
-  return torch::cat({own, id}, 2);
+  if (context == 0) return torch::cat({own, id}, 2);
+  const torch::Tensor ctx = h.slice(1, 0, context).unsqueeze(1).expand({batch, groups, context});
+  return torch::cat({own, id, ctx}, 2);
 }
 
 // Hidden layers are ReLU, the last one linear; operates in normalised units.
@@ -54,7 +57,9 @@ inline torch::Tensor forward_normalised(const MlpShape& shape,
                                         const std::vector<torch::Tensor>& biases, torch::Tensor h) {
   const long batch = h.size(0);
   const bool local = shape.layout == MlpLayout::JointLocal;
-  if (local) h = joint_local_input(h, static_cast<long>(shape.groups));
+  if (local)
+    h = joint_local_input(h, static_cast<long>(shape.groups),
+                          static_cast<long>(shape.context_width));
   for (std::size_t i = 0; i < weights.size(); ++i) {
     h = torch::linear(h, weights[i], biases[i]);
     if (i + 1 < weights.size()) h = torch::relu(h);

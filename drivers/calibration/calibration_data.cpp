@@ -146,11 +146,15 @@ MappingEvaluation score(const std::string& name, const std::vector<Replay>& repl
   return ev;
 }
 
-learn::MlpConfig mlp_config(learn::MlpLayout layout, const std::vector<std::size_t>& hidden,
+learn::MlpConfig mlp_config(learn::MlpLayout layout, PoseContext context,
+                            learn::ContextTraining training, const std::vector<std::size_t>& hidden,
                             std::size_t epochs, std::uint64_t seed) {
   learn::MlpConfig c;
+  const bool local = layout == learn::MlpLayout::JointLocal;
   c.shape.layout = layout;
-  c.shape.groups = layout == learn::MlpLayout::JointLocal ? kJointCount : 1;
+  c.shape.groups = local ? kJointCount : 1;
+  c.shape.context_width = local && context == PoseContext::Pose ? kJointCount : 0;
+  c.context_training = training;
   c.hidden_sizes = hidden;
   c.max_epochs = epochs;
   c.patience_epochs = 5;

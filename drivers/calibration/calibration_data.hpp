@@ -64,7 +64,10 @@ TrackingMetrics metrics_of(const std::vector<const Replay*>& replays);
 // Overall and per object (objects with no replay are left out).
 MappingEvaluation score(const std::string& name, const std::vector<Replay>& replays);
 
-learn::MlpConfig mlp_config(learn::MlpLayout layout, const std::vector<std::size_t>& hidden,
+// context: PoseContext::Pose gives a joint-local net the first kJointCount inputs as context;
+// training says whether fitting may use it (see learn::ContextTraining).
+learn::MlpConfig mlp_config(learn::MlpLayout layout, PoseContext context,
+                            learn::ContextTraining training, const std::vector<std::size_t>& hidden,
                             std::size_t epochs, std::uint64_t seed);
 
 }  // namespace seedumi::calibration_detail

@@ -150,6 +150,29 @@ nlohmann::json to_json(const CalibrationReport& r) {
   nlohmann::json joints = nlohmann::json::array();
   for (const auto& joint : HandLayout::wuji().joints()) joints.push_back(std::string(joint.name));
   j["joint_names"] = std::move(joints);
+  // What produced the figures, so a report can be reproduced from itself.
+  const CalibrationOptions& o = r.options;
+  auto layout = [](learn::MlpLayout l) {
+    return l == learn::MlpLayout::JointLocal ? "joint-local" : "dense";
+  };
+  auto context = [](PoseContext c) { return c == PoseContext::Pose ? "pose" : "none"; };
+  j["options"] = {{"history_k", o.history_length},
+                  {"f_layout", layout(o.f_layout)},
+                  {"g_layout", layout(o.g_layout)},
+                  {"f_context", context(o.f_context)},
+                  {"g_context", context(o.g_context)},
+                  {"f_hidden", o.f_hidden},
+                  {"g_hidden", o.g_hidden},
+                  {"f_epochs", o.f_epochs},
+                  {"g_epochs", o.g_epochs},
+                  {"finetune_epochs", o.finetune_epochs},
+                  {"finetune_beta", o.finetune_beta},
+                  {"finetune_lambda", o.finetune_lambda},
+                  {"finetune_learning_rate", o.finetune_learning_rate},
+                  {"refine_rounds", o.refine_rounds},
+                  {"train_grasps_per_object", o.train_grasps_per_object},
+                  {"heldout_grasps_per_object", o.heldout_grasps_per_object},
+                  {"seed", o.seed}};
   return j;
 }
 

@@ -25,6 +25,11 @@ namespace seedumi {
 
 enum class CalibrationScale : std::uint8_t { Tiny, Quick, Paper };
 
+// Whether a joint-local net also sees the whole-hand pose (learn::MlpShape::context_width): f the
+// 20 current encoders, g the 20 commands. f_θ0 keeps it frozen at zero (babbling); g and Eq. 1
+// learn it from whole-hand data.
+enum class PoseContext : std::uint8_t { None, Pose };
+
 struct CalibrationOptions {
   double babbling_s = 200.0;                  // default.json sweeps every joint once in ~190 s
   std::size_t train_grasps_per_object = 3;    // paired episodes per object for M.2
@@ -33,6 +38,8 @@ struct CalibrationOptions {
   // f: one net per joint (shared weights) by default; see learn::MlpLayout for why.
   learn::MlpLayout f_layout = learn::MlpLayout::JointLocal;
   learn::MlpLayout g_layout = learn::MlpLayout::JointLocal;
+  PoseContext f_context = PoseContext::Pose;
+  PoseContext g_context = PoseContext::Pose;
   std::vector<std::size_t> f_hidden{64, 64};
   std::vector<std::size_t> g_hidden{64, 64};
   std::size_t f_epochs = 30;

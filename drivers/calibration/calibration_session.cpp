@@ -177,7 +177,8 @@ StageResult CalibrationSession::fit_initial(const CalibrationProgressFn& progres
   s.require(!s.babble_encoder_rad.empty(), "fitting f_θ0", "a babbling run");
   learn::TrainReport f_report;
   MlpRegressor f0 = MlpRegressor::train(
-      s.f_x, s.f_y, mlp_config(o.f_layout, o.f_hidden, o.f_epochs, o.seed),
+      s.f_x, s.f_y, mlp_config(o.f_layout, o.f_context, learn::ContextTraining::Frozen, o.f_hidden,
+                             o.f_epochs, o.seed),
       [&](const learn::TrainProgress& tp) {
         CalibrationProgress p;
         p.stage = CalibrationStage::FitMapping;
@@ -308,7 +309,8 @@ StageResult CalibrationSession::refine_round(const CalibrationProgressFn& progre
   const learn::FineTuneData ft = finetune_data(paired, paired.size() - s.demos.size());
   learn::TrainReport g_report;
   const MlpRegressor g = MlpRegressor::train(
-      gx, gy, mlp_config(o.g_layout, o.g_hidden, o.g_epochs, o.seed + round),
+      gx, gy, mlp_config(o.g_layout, o.g_context, learn::ContextTraining::Learned, o.g_hidden,
+                      o.g_epochs, o.seed + round),
       [&](const learn::TrainProgress& tp) {
         CalibrationProgress p;
         p.stage = CalibrationStage::FitForwardModel;

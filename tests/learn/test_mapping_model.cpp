@@ -260,6 +260,83 @@ TEST(MappingModel, JointLocalRefusesWidthsNotDivisibleByTheJointCount) {
   EXPECT_THROW(MlpRegressor::train(x, y, c), ConfigError);
 }
 
+// Joint j's target: its own terms plus a cross-joint term of the pose (feature 0 of every joint,
+// the first 3 columns), which a purely joint-local net cannot see.
+void make_with_cross_term(std::size_t rows, unsigned seed, Matrix& x, Matrix& y) {
+  make_joint_local(rows, seed, x, y);
+  for (std::size_t r = 0; r < rows; ++r) {
+    const float pose = x.at(r, 0) + x.at(r, 1) - x.at(r, 2);
+    for (std::size_t j = 0; j < 3; ++j) y.at(r, j) += 0.8f * pose * pose;
+  }
+}
+
+MlpConfig context_config(ContextTraining training) {
+  MlpConfig c = testdata::small_config();
+  c.shape = {MlpLayout::JointLocal, 3, 3};
+  c.context_training = training;
+  c.max_epochs = 60;
+  return c;
+}
+
+TEST(MappingModel, PoseContextLearnsCrossJointTermsAndRoundTrips) {
+  Matrix x, y, xt, yt;
+  make_with_cross_term(4000, 31, x, y);
+  make_with_cross_term(400, 32, xt, yt);
+  const MlpRegressor with = MlpRegressor::train(x, y, context_config(ContextTraining::Learned));
+  MlpConfig plain = context_config(ContextTraining::Learned);
+  plain.shape.context_width = 0;
+  const MlpRegressor without = MlpRegressor::train(x, y, plain);
+  EXPECT_EQ(with.input_size(), 6u);
+  EXPECT_EQ(with.layers().front().in, 2u + 3u + 3u);  // own features, one-hot id, pose
+  // Measured in the same run: the pose term is what the plain joint-local net cannot fit.
+  EXPECT_LT(with.mse(xt, yt), 0.5 * without.mse(xt, yt));
+
+  const fs::path dir = fresh_dir("pose_context");
+  ArtifactMetadata meta = metadata();
+  meta.input_layout = {{"encoders", 3}, {"encoder_history", 3}};
+  save_artifact(with, meta, dir);
+  MappingModel loaded = MappingModel::load(dir, expectation());
+  EXPECT_EQ(loaded.metadata().shape.context_width, 3u);
+  const Matrix expected = with.predict(xt);
+  EXPECT_EQ(loaded.predict(xt).data, expected.data);
+  std::vector<float> out(3);
+  for (std::size_t r = 0; r < 50; ++r) {
+    ASSERT_EQ(loaded.infer(xt.row(r), out.data()), InferStatus::Ok);
+    for (std::size_t c = 0; c < 3; ++c) EXPECT_NEAR(out[c], expected.at(r, c), 1e-5);
+  }
+}
+
+TEST(MappingModel, FrozenPoseContextStaysExactlyJointLocal) {
+  Matrix x, y;
+  make_with_cross_term(2000, 33, x, y);
+  const MlpRegressor model = MlpRegressor::train(x, y, context_config(ContextTraining::Frozen));
+  const DenseLayer& first = model.layers().front();
+  for (std::size_t o = 0; o < first.out; ++o)
+    for (std::size_t c = first.in - 3; c < first.in; ++c)
+      ASSERT_EQ(first.weight[o * first.in + c], 0.0f) << "context weight " << o << "," << c;
+  // Moving joint 2's features (its pose column included) leaves joints 0 and 1 alone.
+  const Matrix before = model.predict(x);
+  Matrix moved = x;
+  for (std::size_t r = 0; r < moved.rows; ++r) {
+    moved.at(r, 2) += 0.5f;
+    moved.at(r, 5) -= 0.5f;
+  }
+  const Matrix after = model.predict(moved);
+  for (std::size_t r = 0; r < after.rows; ++r) {
+    EXPECT_EQ(after.at(r, 0), before.at(r, 0));
+    EXPECT_EQ(after.at(r, 1), before.at(r, 1));
+  }
+}
+
+TEST(MappingModel, ContextWiderThanTheInputIsRefused) {
+  Matrix x(100, 6), y(100, 3);
+  MlpConfig c = context_config(ContextTraining::Learned);
+  c.shape.context_width = 7;
+  EXPECT_THROW(MlpRegressor::train(x, y, c), ConfigError);
+  c.shape = {MlpLayout::Dense, 1, 3};
+  EXPECT_THROW(MlpRegressor::train(x, y, c), ConfigError);
+}
+
 TEST(MappingModel, MetadataAndModuleMustAgreeOnTheLayout) {
   const fs::path dir = saved_artifact("layout_mismatch");
   nlohmann::json j;
