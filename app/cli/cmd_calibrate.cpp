@@ -27,6 +27,8 @@ struct CalibrateOptions {
   std::size_t history_k = 0;  // 0: the scale's default
   std::string f_layout = "joint-local";
   std::string g_layout = "joint-local";
+  std::string f_context = "pose";
+  std::string g_context = "pose";
   double beta = -1.0;  // < 0: the scale's default (same below)
   double lambda = -1.0;
   double finetune_lr = -1.0;
@@ -69,6 +71,12 @@ void print_text(const nlohmann::json& j) {
 
 // P+ passes when it is finite and no worse than P− where the method must help (contact) and
 // within 10 % of it in free space; a model that fails is stored as rejected, never activated.
+PoseContext parse_context(const std::string& flag, const std::string& value) {
+  if (value == "pose") return PoseContext::Pose;
+  if (value == "none") return PoseContext::None;
+  throw ConfigError(flag + " '" + value + "': expected pose or none");
+}
+
 bool passes_validation(const CalibrationReport& r, std::string& why) {
   const TrackingMetrics& minus = r.mappings.at(0).overall;
   const TrackingMetrics& plus = r.mappings.at(1).overall;
@@ -124,6 +132,8 @@ int run_calibrate(const GlobalOptions& global, const CalibrateOptions& o) {
   if (o.history_k > 0) options.history_length = o.history_k;
   options.f_layout = parse_layout("--f-layout", o.f_layout);
   options.g_layout = parse_layout("--g-layout", o.g_layout);
+  options.f_context = parse_context("--f-context", o.f_context);
+  options.g_context = parse_context("--g-context", o.g_context);
   if (o.beta >= 0.0) options.finetune_beta = o.beta;
   if (o.lambda >= 0.0) options.finetune_lambda = o.lambda;
   if (o.finetune_lr > 0.0) options.finetune_learning_rate = o.finetune_lr;
@@ -201,6 +211,10 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
   all->add_option("--history-k", opts->history_k, "K previous encoder readings in f's input");
   all->add_option("--f-layout", opts->f_layout, "f's network: joint-local (default) or dense");
   all->add_option("--g-layout", opts->g_layout, "g's network: joint-local (default) or dense");
+  all->add_option("--f-context", opts->f_context,
+                  "f sees the whole-hand pose (pose, default; learned in fine-tuning) or not (none)");
+  all->add_option("--g-context", opts->g_context,
+                  "g sees the whole-hand command pose (pose, default) or not (none)");
   all->add_option("--beta", opts->beta, "Eq. 1 beta (pull toward the replayed commands)");
   all->add_option("--lambda", opts->lambda, "Eq. 1 lambda (command smoothness)");
   all->add_option("--finetune-lr", opts->finetune_lr, "fine-tuning learning rate");
