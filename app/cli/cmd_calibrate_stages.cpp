@@ -209,11 +209,11 @@ struct EvaluateCli {
 
 void print_scores(const EvaluateStageResult& r) {
   std::printf("contact: %s\n", r.contact_source.c_str());
-  std::printf("%-34s %7s %7s %11s %11s %11s %11s %11s\n", "mapping", "rows", "contact", "rmse_rad",
+  std::printf("%-44s %7s %7s %11s %11s %11s %11s %11s\n", "mapping", "rows", "contact", "rmse_rad",
               "max_rad", "free_rmse", "contact_rmse", "contact_max");
   for (const MappingScore& s : r.scores) {
     const TrackingMetrics& m = s.metrics;
-    std::printf("%-34s %7zu %7zu %11.5f %11.5f %11.5f %11.5f %11.5f\n", s.name.c_str(), s.rows,
+    std::printf("%-44s %7zu %7zu %11.5f %11.5f %11.5f %11.5f %11.5f\n", s.name.c_str(), s.rows,
                 s.contact_rows, m.all.overall_rmse_rad, m.all.overall_max_abs_rad,
                 m.free_space.overall_rmse_rad, m.contact.overall_rmse_rad,
                 m.contact.overall_max_abs_rad);
