@@ -78,92 +78,88 @@ struct Pipeline {
   RunResult finetune_without_replays;  // before any replay exists
 };
 
-class CliCalibrateStages : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    fs::remove_all(data_dir());
-    p_ = new Pipeline;
-    Pipeline& p = *p_;
-    p.babbling = json_of(run_cli("calibrate babble --rig sim --json"))["episode_uid"];
-    p.fit = json_of(run_cli("calibrate fit --babbling " + p.babbling + " --epochs 2 --json"));
-    p.p_minus = p.fit["uid"];
-    p.finetune_without_replays = run_cli("calibrate finetune --mapping " + p.p_minus);
-    for (const std::string object : {"rubber_ball", "rigid_block"}) {
-      const auto rec =
-          json_of(run_cli("--json record --rig '" + rig_file(object) +
-                          "' --kind human_demo --object " + object + " --seconds 4 --no-video"));
-      p.humans.push_back(rec["episodes"][0]["uid"]);
-    }
-    const auto replay = json_of(run_cli("calibrate replay --json --mapping " + p.p_minus + " " +
-                                        p.humans[0] + " " + p.humans[1]));
-    for (const auto& uid : replay["replay_uids"]) p.replays.push_back(uid);
-    p.finetune = json_of(run_cli("calibrate finetune --mapping " + p.p_minus + " --babbling " +
-                                 p.babbling + " --epochs 1 --g-epochs 3 --json"));
-    p.p_plus = p.finetune["uid"];
-    p.evaluate = json_of(run_cli("calibrate evaluate --json --mapping " + p.p_minus + " " +
-                                 p.p_plus + " --polynomial-of " + p.p_minus + " --episodes " +
-                                 p.humans[0] + " " + p.humans[1]));
-  }
-  static void TearDownTestSuite() {
-    delete p_;
-    p_ = nullptr;
-    fs::remove_all(data_dir());
-    fs::remove(data_dir().string() + ".stderr");
-  }
-  static Pipeline* p_;
-  Catalog catalog() { return Catalog(data_dir() / "catalog.sqlite"); }
-};
-Pipeline* CliCalibrateStages::p_ = nullptr;
+Catalog catalog() {
+  return Catalog(data_dir() / "catalog.sqlite");
+}
 
-}  // namespace
+// The stages build on each other, so they run once, in order, in one data folder.
+Pipeline run_pipeline() {
+  fs::remove_all(data_dir());
+  Pipeline p;
+  p.babbling = json_of(run_cli("calibrate babble --rig sim --json"))["episode_uid"];
+  p.fit = json_of(run_cli("calibrate fit --babbling " + p.babbling + " --epochs 2 --json"));
+  p.p_minus = p.fit["uid"];
+  p.finetune_without_replays = run_cli("calibrate finetune --mapping " + p.p_minus);
+  for (const std::string object : {"rubber_ball", "rigid_block"}) {
+    const auto rec =
+        json_of(run_cli("--json record --rig '" + rig_file(object) +
+                        "' --kind human_demo --object " + object + " --seconds 4 --no-video"));
+    p.humans.push_back(rec["episodes"][0]["uid"]);
+  }
+  const auto replay = json_of(run_cli("calibrate replay --json --mapping " + p.p_minus + " " +
+                                      p.humans[0] + " " + p.humans[1]));
+  for (const auto& uid : replay["replay_uids"]) p.replays.push_back(uid);
+  p.finetune = json_of(run_cli("calibrate finetune --mapping " + p.p_minus + " --babbling " +
+                               p.babbling + " --epochs 1 --g-epochs 3 --json"));
+  p.p_plus = p.finetune["uid"];
+  p.evaluate = json_of(run_cli("calibrate evaluate --json --mapping " + p.p_minus + " " + p.p_plus +
+                               " --polynomial-of " + p.p_minus + " --episodes " + p.humans[0] +
+                               " " + p.humans[1]));
+  return p;
+}
 
-TEST_F(CliCalibrateStages, BabbleAndFitLeaveABabblingEpisodeAndAPMinusMapping) {
+void remove_data() {
+  fs::remove_all(data_dir());
+  fs::remove(data_dir().string() + ".stderr");
+}
+
+void BabbleAndFitLeaveABabblingEpisodeAndAPMinusMapping(const Pipeline& p) {
   Catalog c = catalog();
-  const auto e = c.get_episode(p_->babbling);
+  const auto e = c.get_episode(p.babbling);
   ASSERT_TRUE(e);
   EXPECT_EQ(e->kind, EpisodeKind::Babbling);
   EXPECT_EQ(e->status, EpisodeStatus::Complete);
-  const auto m = c.get_mapping(p_->p_minus);
+  const auto m = c.get_mapping(p.p_minus);
   ASSERT_TRUE(m);
   EXPECT_EQ(m->kind, "p_minus");
   EXPECT_TRUE(fs::is_regular_file(data_dir() / m->relative_path / "model.pt"));
   EXPECT_TRUE(fs::is_regular_file(data_dir() / m->relative_path / "polynomial.json"));
   const auto meta =
       nlohmann::json::parse(read_all(data_dir() / m->relative_path / "metadata.json"));
-  EXPECT_EQ(meta["training_episodes"], nlohmann::json::array({p_->babbling}));
-  EXPECT_GT(p_->fit["training_rows"].get<std::size_t>(), 10000U);
+  EXPECT_EQ(meta["training_episodes"], nlohmann::json::array({p.babbling}));
+  EXPECT_GT(p.fit["training_rows"].get<std::size_t>(), 10000U);
 }
 
-TEST_F(CliCalibrateStages, ReplaysRecordTheCatalogMapping) {
-  ASSERT_EQ(p_->replays.size(), 2U);
+void ReplaysRecordTheCatalogMapping(const Pipeline& p) {
+  ASSERT_EQ(p.replays.size(), 2U);
   Catalog c = catalog();
   for (std::size_t i = 0; i < 2; ++i) {
-    const auto r = c.get_episode(p_->replays[i]);
+    const auto r = c.get_episode(p.replays[i]);
     ASSERT_TRUE(r);
     EXPECT_EQ(r->kind, EpisodeKind::RobotReplay);
-    EXPECT_EQ(r->mapping_uid, p_->p_minus);
-    const auto link = c.source_of(p_->replays[i]);
+    EXPECT_EQ(r->mapping_uid, p.p_minus);
+    const auto link = c.source_of(p.replays[i]);
     ASSERT_TRUE(link);
-    EXPECT_EQ(link->human_uid, p_->humans[i]);
+    EXPECT_EQ(link->human_uid, p.humans[i]);
   }
 }
 
-TEST_F(CliCalibrateStages, FinetuneStoresAPPlusChildOfTheMapping) {
+void FinetuneStoresAPPlusChildOfTheMapping(const Pipeline& p) {
   Catalog c = catalog();
-  const auto m = c.get_mapping(p_->p_plus);
+  const auto m = c.get_mapping(p.p_plus);
   ASSERT_TRUE(m);
   EXPECT_EQ(m->kind, "p_plus");
-  EXPECT_EQ(m->parent_uid, p_->p_minus);
-  EXPECT_EQ(p_->finetune["replay_uids"].size(), 2U);
+  EXPECT_EQ(m->parent_uid, p.p_minus);
+  EXPECT_EQ(p.finetune["replay_uids"].size(), 2U);
   const auto metrics = nlohmann::json::parse(m->metrics_json);
-  EXPECT_EQ(metrics["parent_uid"], p_->p_minus);
-  EXPECT_GT(p_->finetune["paired_rows"].get<std::size_t>(), 6000U);
+  EXPECT_EQ(metrics["parent_uid"], p.p_minus);
+  EXPECT_GT(p.finetune["paired_rows"].get<std::size_t>(), 6000U);
 }
 
-TEST_F(CliCalibrateStages, EvaluateScoresEveryMappingFreeAndContact) {
-  const auto& scores = p_->evaluate["scores"];
-  ASSERT_EQ(scores.size(), 3U) << p_->evaluate.dump(2);
-  EXPECT_EQ(scores[2]["name"], p_->p_minus + ".polynomial");
+void EvaluateScoresEveryMappingFreeAndContact(const Pipeline& p) {
+  const auto& scores = p.evaluate["scores"];
+  ASSERT_EQ(scores.size(), 3U) << p.evaluate.dump(2);
+  EXPECT_EQ(scores[2]["name"], p.p_minus + ".polynomial");
   for (const auto& s : scores) {
     EXPECT_EQ(s["replay_uids"].size(), 2U);
     // The grasps touch the object: there are contact rows, and free ones.
@@ -176,25 +172,25 @@ TEST_F(CliCalibrateStages, EvaluateScoresEveryMappingFreeAndContact) {
   }
 }
 
-TEST_F(CliCalibrateStages, BadInputIsRefusedClearly) {
+void BadInputIsRefusedClearly(const Pipeline& p) {
   auto r = run_cli("calibrate fit --babbling ep-nope");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("no episode 'ep-nope'"), std::string::npos) << r.err;
-  r = run_cli("calibrate fit --babbling " + p_->humans[0]);
+  r = run_cli("calibrate fit --babbling " + p.humans[0]);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("is a human_demo episode, not babbling"), std::string::npos) << r.err;
   r = run_cli("calibrate finetune --mapping map-nope");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("no mapping 'map-nope'"), std::string::npos) << r.err;
   // Before the replays, P- had driven none.
-  r = p_->finetune_without_replays;
+  r = p.finetune_without_replays;
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("drove no complete robot_replay"), std::string::npos) << r.err;
-  r = run_cli("calibrate evaluate --mapping " + p_->p_minus + " --episodes " + p_->babbling);
+  r = run_cli("calibrate evaluate --mapping " + p.p_minus + " --episodes " + p.babbling);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("only human_demo episodes"), std::string::npos) << r.err;
   // A mapping built for K=4 through a rig that builds K=2.
-  r = run_cli("calibrate replay --history-k 2 --mapping " + p_->p_minus + " " + p_->humans[0]);
+  r = run_cli("calibrate replay --history-k 2 --mapping " + p.p_minus + " " + p.humans[0]);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("K"), std::string::npos) << r.err;
   // A babbling run too short to move every joint: refused, nothing recorded.
@@ -205,7 +201,21 @@ TEST_F(CliCalibrateStages, BadInputIsRefusedClearly) {
   EXPECT_EQ(catalog().count_episodes(), before);
 }
 
-TEST_F(CliCalibrateStages, CtrlCCancelsBabblingAndRegistersNothingComplete) {
+}  // namespace
+
+// One test, so that ctest (a process per test) runs the pipeline once.
+TEST(CliCalibrateStages, BabbleFitReplayFinetuneEvaluateThenBadInput) {
+  const Pipeline p = run_pipeline();
+  BabbleAndFitLeaveABabblingEpisodeAndAPMinusMapping(p);
+  ReplaysRecordTheCatalogMapping(p);
+  FinetuneStoresAPPlusChildOfTheMapping(p);
+  EvaluateScoresEveryMappingFreeAndContact(p);
+  BadInputIsRefusedClearly(p);
+  remove_data();
+}
+
+TEST(CliCalibrateStages, CtrlCCancelsBabblingAndRegistersNothing) {
+  remove_data();
   const fs::path log = data_dir().string() + ".babble.log";
   const pid_t pid = ::fork();
   if (pid == 0) {
@@ -228,6 +238,7 @@ TEST_F(CliCalibrateStages, CtrlCCancelsBabblingAndRegistersNothingComplete) {
   seedumi::EpisodeFilter f;
   f.kind = EpisodeKind::Babbling;
   f.status = EpisodeStatus::Complete;
-  EXPECT_EQ(catalog().count_episodes(f), 1U);  // only the suite's own run
+  EXPECT_EQ(catalog().count_episodes(f), 0U);
   fs::remove(log);
+  remove_data();
 }
