@@ -73,6 +73,20 @@ TEST(ArtifactRegressor, JointLocalRoundTripIsBitIdentical) {
   expect_bit_identical(back.predict(x), model.predict(x));
 }
 
+TEST(ArtifactRegressor, PoseContextRoundTripIsBitIdentical) {
+  Matrix x, y;
+  make_joint_local_data(x, y);
+  MlpConfig c = testdata::small_config();
+  c.shape = {MlpLayout::JointLocal, kJoints, kJoints};  // the current encoders as context
+  c.max_epochs = 3;
+  const MlpRegressor model = MlpRegressor::train(x, y, c);
+  const fs::path dir = fresh_dir("context");
+  save_artifact(model, metadata_for(kJoints, 1), dir);
+  const MlpRegressor back = load_mlp_regressor(dir, {metadata_for(kJoints, 1).joint_order, 1});
+  EXPECT_EQ(back.shape().context_width, kJoints);
+  expect_bit_identical(back.predict(x), model.predict(x));
+}
+
 TEST(ArtifactRegressor, DenseRoundTripIsBitIdentical) {
   Matrix x, y;
   testdata::make_nonlinear(400, 5, x, y);
