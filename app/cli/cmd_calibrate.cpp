@@ -15,6 +15,7 @@
 #include "core/errors.hpp"
 #include "core/learn/mapping_model.hpp"
 #include "drivers/calibration/calibration_pipeline.hpp"
+#include "drivers/calibration/mapping_validation.hpp"
 #include "drivers/calibration/mapping_store.hpp"
 
 namespace seedumi::cli {
@@ -69,32 +70,10 @@ void print_text(const nlohmann::json& j) {
   }
 }
 
-// P+ passes when it is finite and no worse than P− where the method must help (contact) and
-// within 10 % of it in free space; a model that fails is stored as rejected, never activated.
 PoseContext parse_context(const std::string& flag, const std::string& value) {
   if (value == "pose") return PoseContext::Pose;
   if (value == "none") return PoseContext::None;
   throw ConfigError(flag + " '" + value + "': expected pose or none");
-}
-
-bool passes_validation(const CalibrationReport& r, std::string& why) {
-  const TrackingMetrics& minus = r.mappings.at(0).overall;
-  const TrackingMetrics& plus = r.mappings.at(1).overall;
-  const double pc = plus.contact.overall_rmse_rad;
-  const double pf = plus.free_space.overall_rmse_rad;
-  if (!std::isfinite(pc) || !std::isfinite(pf)) {
-    why = "P+ has non-finite held-out errors";
-    return false;
-  }
-  if (pc > minus.contact.overall_rmse_rad) {
-    why = "P+ tracks worse than P- under contact on the held-out grasps";
-    return false;
-  }
-  if (pf > 1.1 * minus.free_space.overall_rmse_rad) {
-    why = "P+ is more than 10 % worse than P- in free space on the held-out grasps";
-    return false;
-  }
-  return true;
 }
 
 // Writes P+ (and the polynomial and the report beside it) to <data>/mappings/<uid>/ and
@@ -108,8 +87,9 @@ MappingRecord save_mapping(CliContext& ctx, const std::string& rig, const Calibr
   MappingToStore m;
   m.rig = rig;
   m.kind = "p_plus";
-  m.validation =
-      passes_validation(r, m.notes) ? MappingValidation::Passed : MappingValidation::Failed;
+  const MappingVerdict verdict = judge_report(r);
+  m.validation = verdict.validation;
+  m.notes = verdict.why;
   m.metrics = metrics;
   m.model = &*r.f_plus_model;
   m.metadata = mapping_metadata(r.options.history_length, std::move(episodes));

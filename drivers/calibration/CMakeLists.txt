@@ -1,6 +1,7 @@
 # seedumi_calibration: the end-to-end calibration pipeline on the sim rig (babbling, f_θ0,
 # paired replay, g_φ, Eq. 1 fine-tuning, held-out evaluation).
-add_library(seedumi_calibration STATIC calibration_pipeline.cpp calibration_session.cpp calibration_data.cpp)
+add_library(seedumi_calibration STATIC calibration_pipeline.cpp calibration_session.cpp calibration_data.cpp
+                                       mapping_validation.cpp)
 target_include_directories(seedumi_calibration PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(seedumi_calibration PUBLIC seedumi_drivers_sim seedumi_learn seedumi_core)
 seedumi_warnings(seedumi_calibration)

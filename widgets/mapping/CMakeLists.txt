@@ -9,7 +9,6 @@ add_library(seedumi_widgets_mapping STATIC
   calibration_runner.cpp
   calibration_wizard.cpp
   catalog_mapping_registry.cpp
-  file_mapping_registry.cpp
   mapping_artifact.cpp
   mapping_panel.cpp
   robot_check.cpp)

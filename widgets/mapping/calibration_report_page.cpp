@@ -13,6 +13,7 @@
 #include <QTableWidget>
 #include <QVBoxLayout>
 
+#include "drivers/calibration/mapping_validation.hpp"
 #include "widgets/mapping/calibration_plots.hpp"
 #include "widgets/mapping/calibration_wizard.hpp"
 
@@ -171,6 +172,17 @@ void ReportPage::showReport(const CalibrationReport& r) {
             .arg(minus->overall.free_space.overall_rmse_rad, 0, 'f', 4)
             .arg(r.rounds.size())
             .arg(r.paired_rows));
+  }
+  if (minus == nullptr || plus == nullptr) return;
+  // The verdict before the choice, so Accept never surprises: a failed P+ is only stored.
+  const MappingVerdict verdict = judge_fine_tuned(minus->overall, plus->overall);
+  if (verdict.passed()) {
+    summary_->setText(summary_->text() + tr("\nValidation: passed."));
+    accept_->setText(tr("Accept: write P+ and make it the rig's active mapping"));
+  } else {
+    summary_->setText(summary_->text() + tr("\nValidation FAILED: %1. It will not be activated.")
+                                             .arg(QString::fromStdString(verdict.why)));
+    accept_->setText(tr("Store P+ as rejected (failed validation; the active mapping stays)"));
   }
 }
 

@@ -19,6 +19,7 @@ class ReportPage : public StagePage {
   bool isComplete() const override;  // evaluated, and accept or reject chosen
   bool validatePage() override;      // Finish: applies the decision
   QRadioButton* acceptButton() const { return accept_; }
+  QLabel* summaryLabel() const { return summary_; }
   QRadioButton* rejectButton() const { return reject_; }
   MetricBarChart* bars() const { return bars_; }
   ErrorHeatmap* heatmap() const { return heatmap_; }

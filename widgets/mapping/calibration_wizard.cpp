@@ -6,6 +6,7 @@
 #include <QAbstractButton>
 
 #include "core/errors.hpp"
+#include "drivers/calibration/mapping_validation.hpp"
 #include "widgets/mapping/calibration_pages.hpp"
 #include "widgets/mapping/calibration_report_page.hpp"
 #include "widgets/mapping/mapping_artifact.hpp"
@@ -77,10 +78,25 @@ std::optional<QString> CalibrationWizard::decide(CalibrationDecision decision) {
   std::random_device rd;
   const std::string uid = new_mapping_uid(realtime_now_ns(), rd());
   const std::filesystem::path folder = data_root_ / "mappings" / uid;
+  MappingVerdict verdict;
   try {
+    verdict = judge_report(report);
     const WrittenArtifact written = write_mapping_artifact(report, scale_, rig_, uid, folder);
     try {
-      registry_.activate(rig_, uid, folder, written.metrics_json);
+      if (verdict.passed()) {
+        registry_.activate(rig_, uid, folder, written.metrics_json);
+      } else {
+        MappingEntry e;
+        e.uid = uid;
+        e.rig = rig_;
+        e.folder = folder;
+        e.state = MappingState::Rejected;
+        e.validation = MappingValidation::Failed;
+        e.metrics_json = written.metrics_json;
+        e.notes = verdict.why;
+        e.created_ns = realtime_now_ns();
+        registry_.add(e);
+      }
     } catch (...) {
       std::error_code ec;
       std::filesystem::remove_all(folder, ec);  // an artifact no registry knows is clutter
@@ -88,6 +104,12 @@ std::optional<QString> CalibrationWizard::decide(CalibrationDecision decision) {
     }
   } catch (const Error& e) {
     return tr("The mapping was not accepted: %1").arg(QString::fromStdString(e.what()));
+  }
+  if (!verdict.passed()) {
+    decision_ = CalibrationDecision::Rejected;
+    stored_rejected_uid_ = uid;
+    emit mappingRejected();
+    return std::nullopt;
   }
   decision_ = decision;
   accepted_uid_ = uid;

@@ -53,8 +53,11 @@ class CalibrationWizard : public QWizard {
   // The accepted mapping (empty before an accept).
   const std::string& acceptedUid() const { return accepted_uid_; }
   const std::filesystem::path& acceptedFolder() const { return accepted_folder_; }
-  // Called by the report page on Finish. Accept: writes the artifact and activates it;
-  // a failure leaves the registry as it was and returns the reason.
+  // A P+ that failed validation and was stored as rejected on Accept (empty otherwise).
+  const std::string& storedRejectedUid() const { return stored_rejected_uid_; }
+  // Called by the report page on Finish. Accept: writes the artifact and activates it when it
+  // passes validation (judge_report); one that fails is stored as rejected, never activated, and
+  // the decision is Rejected. A failure to write leaves the registry as it was and returns why.
   std::optional<QString> decide(CalibrationDecision decision);
 
  signals:
@@ -75,6 +78,7 @@ class CalibrationWizard : public QWizard {
   CalibrationDecision decision_ = CalibrationDecision::Undecided;
   std::string accepted_uid_;
   std::filesystem::path accepted_folder_;
+  std::string stored_rejected_uid_;
 };
 
 }  // namespace seedumi

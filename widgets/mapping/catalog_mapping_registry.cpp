@@ -1,9 +1,19 @@
 #include "widgets/mapping/catalog_mapping_registry.hpp"
 
+#include <array>
+#include <utility>
+
 #include "core/errors.hpp"
 
 namespace seedumi {
 namespace {
+
+constexpr std::array<std::pair<MappingState, std::string_view>, 4> kStateNames{{
+    {MappingState::Candidate, "candidate"},
+    {MappingState::Active, "active"},
+    {MappingState::Retired, "retired"},
+    {MappingState::Rejected, "rejected"},
+}};
 
 MappingState state_of(MappingStatus status) {
   switch (status) {
@@ -20,6 +30,18 @@ MappingState state_of(MappingStatus status) {
 }
 
 }  // namespace
+
+std::string_view mapping_state_name(MappingState state) {
+  for (const auto& [s, name] : kStateNames)
+    if (s == state) return name;
+  return "unknown";
+}
+
+std::optional<MappingState> mapping_state_from_name(std::string_view name) {
+  for (const auto& [s, n] : kStateNames)
+    if (n == name) return s;
+  return std::nullopt;
+}
 
 CatalogMappingRegistry::CatalogMappingRegistry(Catalog& catalog, std::filesystem::path data_root)
     : catalog_(catalog), data_root_(std::move(data_root)) {}
@@ -43,6 +65,7 @@ MappingEntry CatalogMappingRegistry::to_entry(const MappingRecord& r) const {
   e.metrics_json = r.metrics_json;
   e.parent_uid = r.parent_uid;
   e.notes = r.notes;
+  e.validation = r.validation;
   e.created_ns = r.created_ns;
   e.activated_ns = r.activated_ns;
   return e;
@@ -52,12 +75,15 @@ void CatalogMappingRegistry::add(const MappingEntry& entry) {
   if (entry.state == MappingState::Active || entry.state == MappingState::Retired)
     throw ConfigError("mapping '" + entry.uid + "': a new model is a candidate or rejected; " +
                       "activate it to make it active");
+  if (entry.validation == MappingValidation::Failed && entry.state != MappingState::Rejected)
+    throw ConfigError("mapping '" + entry.uid + "' failed validation; it can only be stored as " +
+                      "rejected");
   MappingRecord r;
   r.uid = entry.uid;
   r.rig = entry.rig;
   r.kind = entry.kind;
   r.relative_path = relative(entry.folder);
-  r.validation = MappingValidation::Passed;
+  r.validation = entry.validation;
   r.metrics_json = entry.metrics_json;
   r.parent_uid = entry.parent_uid;
   r.notes = entry.notes;

@@ -1,9 +1,9 @@
 #pragma once
 // Which fitted mappings a data root holds and which one each rig drives its
-// robot with. The wizard and the Mapping panel see only this interface, so the
-// file-backed store here can be swapped for the catalog's mapping_models table
-// (Catalog::register_mapping / activate_mapping) without touching them. The
-// fields mirror the catalog's MappingRecord.
+// robot with. The wizard and the Mapping panel see only this interface; the
+// studio's implementation is the catalog's mapping_models table
+// (catalog_mapping_registry.hpp), shared with `seedumi mapping`. The fields
+// mirror the catalog's MappingRecord.
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/catalog/catalog_types.hpp"
 #include "core/time/clock.hpp"
 
 namespace seedumi {
@@ -26,6 +27,9 @@ struct MappingEntry {
   std::string kind = "p_plus";   // which of the wizard's mappings the artifact holds
   std::filesystem::path folder;  // the artifact folder (model.pt + metadata.json)
   MappingState state = MappingState::Candidate;
+  // The held-out verdict (drivers/calibration/mapping_validation.hpp): a Failed model is only ever
+  // added as Rejected, and never activated.
+  MappingValidation validation = MappingValidation::Passed;
   std::string metrics_json = "{}";  // the evaluation that judged it (the wizard's report)
   std::string parent_uid;           // the mapping it was fine-tuned from (empty: none)
   std::string notes;

@@ -1,5 +1,5 @@
 # The calibration wizard end to end on the sim rig at tiny scale, and the
-# Mapping panel over a file registry in a temporary data root.
+# Mapping panel over the catalog registry in a temporary data root.
 if(NOT TARGET seedumi_widgets_mapping)
   return()
 endif()

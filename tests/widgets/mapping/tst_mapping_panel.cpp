@@ -1,6 +1,6 @@
-// The file-backed mapping registry (add / activate / reject, the file as a
-// fresh reader sees it, refusals) and the Mapping panel over it: it lists the
-// models, shows the active one's metrics and provenance, and "Make active"
+// The catalog-backed mapping registry (add / activate / reject, what a fresh
+// catalog connection sees, refusals) and the Mapping panel over it: it lists
+// the models, shows the active one's metrics and provenance, and "Make active"
 // switches the rig back to an earlier model.
 #include <fstream>
 
@@ -14,7 +14,8 @@
 #include "core/errors.hpp"
 #include "tests/widgets/mapping/wizard_test_util.hpp"
 #include "widgets/mapping/calibration_plots.hpp"
-#include "widgets/mapping/file_mapping_registry.hpp"
+#include "core/catalog/catalog.hpp"
+#include "widgets/mapping/catalog_mapping_registry.hpp"
 #include "widgets/mapping/mapping_artifact.hpp"
 #include "widgets/mapping/mapping_panel.hpp"
 
@@ -66,9 +67,10 @@ void TstMappingPanel::uidsAreValidAndDistinct() {
 
 void TstMappingPanel::registryActivatesRetiresAndPersists() {
   const fs::path root = test::fresh_root("registry");
-  const fs::path file = FileMappingRegistry::default_file(root);
+  const fs::path db = root / "catalog.sqlite";
   {
-    FileMappingRegistry r(file);
+    Catalog catalog(db);
+    CatalogMappingRegistry r(catalog, root);
     QVERIFY(r.models().empty());
     r.activate("sim", "map-a", root / "mappings" / "map-a", metrics(0.05));
     QCOMPARE(r.active("sim")->uid, std::string("map-a"));
@@ -82,7 +84,8 @@ void TstMappingPanel::registryActivatesRetiresAndPersists() {
     r.activate("other-rig", "map-d", root / "mappings" / "map-d", "{}");
     QCOMPARE(r.active("sim")->uid, std::string("map-b"));  // rigs are independent
   }
-  FileMappingRegistry again(file);
+  Catalog catalog(db);
+  CatalogMappingRegistry again(catalog, root);
   QCOMPARE(again.models("sim").size(), std::size_t(3));
   QCOMPARE(again.models().size(), std::size_t(4));
   QCOMPARE(again.models("sim").front().uid, std::string("map-c"));  // newest first
@@ -92,16 +95,14 @@ void TstMappingPanel::registryActivatesRetiresAndPersists() {
   QVERIFY(again.active("sim")->activated_ns.has_value());
   const auto m = nlohmann::json::parse(again.active("sim")->metrics_json);
   QCOMPARE(m["mappings"]["p_plus"]["contact_rmse_rad"].get<double>(), 0.04);
-  // The file itself: per-rig active map, folders relative to the mappings folder.
-  std::ifstream in(file);
-  const auto j = nlohmann::json::parse(in);
-  QCOMPARE(j["active"]["sim"].get<std::string>(), std::string("map-b"));
-  QCOMPARE(j["models"][0]["folder"].get<std::string>(), std::string("map-a"));
+  // The catalog row itself: folders relative to the data root.
+  QCOMPARE(catalog.active_mapping("sim")->relative_path, std::string("mappings/map-b"));
 }
 
 void TstMappingPanel::registryRefusesBadRequests() {
   const fs::path root = test::fresh_root("registry_refusals");
-  FileMappingRegistry r(FileMappingRegistry::default_file(root));
+  Catalog catalog(root / "catalog.sqlite");
+  CatalogMappingRegistry r(catalog, root);
   r.add(entry(root, "map-x", 1));
   QVERIFY_THROWS_EXCEPTION(ConfigError, r.add(entry(root, "map-x", 2)));  // duplicate
   MappingEntry no_rig = entry(root, "map-y", 3);
@@ -115,20 +116,23 @@ void TstMappingPanel::registryRefusesBadRequests() {
   r.reject("map-x");
   QVERIFY_THROWS_EXCEPTION(ConfigError, r.activate("sim", "map-x", {}, "{}"));  // rejected
   QVERIFY(!r.active("sim").has_value());
-  // A file that is not a registry is named.
-  const fs::path bad = root / "bad.json";
-  std::ofstream(bad) << "{\"something\": 1}";
-  try {
-    FileMappingRegistry broken(bad);
-    QFAIL("a file without models was read");
-  } catch (const FormatError& e) {
-    QVERIFY(std::string(e.what()).find("bad.json") != std::string::npos);
-  }
+  // A model that failed validation goes in only as rejected, and stays out of activation.
+  MappingEntry failed = entry(root, "map-failed", 5);
+  failed.validation = MappingValidation::Failed;
+  QVERIFY_THROWS_EXCEPTION(ConfigError, r.add(failed));
+  failed.state = MappingState::Rejected;
+  failed.notes = "P+ tracks worse than P- under contact";
+  r.add(failed);
+  QCOMPARE(r.find("map-failed")->validation, MappingValidation::Failed);
+  QCOMPARE(catalog.get_mapping("map-failed")->validation, MappingValidation::Failed);
+  QVERIFY_THROWS_EXCEPTION(ConfigError, r.activate("sim", "map-failed", {}, "{}"));
+  QVERIFY(!r.active("sim").has_value());
 }
 
 void TstMappingPanel::panelListsModelsAndSwitchesActive() {
   const fs::path root = test::fresh_root("panel");
-  FileMappingRegistry r(FileMappingRegistry::default_file(root));
+  Catalog catalog(root / "catalog.sqlite");
+  CatalogMappingRegistry r(catalog, root);
   MappingEntry old_one = entry(root, "map-20261201-100000-0001", 1000);
   old_one.metrics_json = metrics(0.061);
   r.add(old_one);

@@ -1,7 +1,9 @@
 // The calibration wizard end to end at tiny scale on the sim rig: every page
-// runs its stage on the worker, one more fine-tuning round, the report, accept
-// -> the P+ artifact is written under mappings/<uid>/, loads as a mapping
-// model, and the registry has it as the rig's active mapping.
+// runs its stage on the worker, one more fine-tuning round, the report with its
+// validation verdict, accept -> the P+ artifact is written under
+// mappings/<uid>/, loads as a mapping model, and the catalog has it as the
+// rig's active mapping when it passed validation, or stored as rejected (and
+// nothing active) when it failed.
 #include <fstream>
 
 #include <QLabel>
@@ -15,7 +17,9 @@
 #include "core/learn/mapping_model.hpp"
 #include "tests/widgets/mapping/wizard_test_util.hpp"
 #include "widgets/mapping/calibration_plots.hpp"
-#include "widgets/mapping/file_mapping_registry.hpp"
+#include "core/catalog/catalog.hpp"
+#include "drivers/calibration/mapping_validation.hpp"
+#include "widgets/mapping/catalog_mapping_registry.hpp"
 #include "widgets/mapping/mapping_artifact.hpp"
 #include "widgets/mapping/mapping_panel.hpp"
 
@@ -30,7 +34,8 @@ class TstWizardAccept : public QObject {
 
 void TstWizardAccept::endToEndAccept() {
   const fs::path root = test::fresh_root("accept");
-  FileMappingRegistry registry(FileMappingRegistry::default_file(root));
+  Catalog catalog(root / "catalog.sqlite");
+  CatalogMappingRegistry registry(catalog, root);
   CalibrationWizard wizard(registry, root, "sim");
   test::choose_tiny(wizard);
   wizard.show();
@@ -91,45 +96,62 @@ void TstWizardAccept::endToEndAccept() {
     const QString dir = qEnvironmentVariable("SEEDUMI_SCREENSHOT_DIR");
     QVERIFY(wizard.grab().save(dir + "/studio-wizard-report.png"));
   }
+  // The page shows the verdict the CLI would record, before the choice.
+  const MappingVerdict verdict = judge_report(wizard.runner().session().report());
+  QVERIFY2(report->summaryLabel()->text().contains(verdict.passed() ? "Validation: passed"
+                                                                    : "Validation FAILED"),
+           qPrintable(report->summaryLabel()->text()));
   QTest::mouseClick(report->acceptButton(), Qt::LeftButton);
   QVERIFY(report->isComplete());
   QTest::mouseClick(wizard.button(QWizard::FinishButton), Qt::LeftButton);
 
-  QCOMPARE(wizard.decision(), CalibrationDecision::Accepted);
-  const std::string uid = wizard.acceptedUid();
+  const std::string uid = verdict.passed() ? wizard.acceptedUid() : wizard.storedRejectedUid();
   QVERIFY(uid.rfind("map-", 0) == 0);
   const fs::path folder = root / "mappings" / uid;
-  QCOMPARE(wizard.acceptedFolder(), folder);
   QVERIFY(fs::exists(folder / learn::kModelFileName));
   QVERIFY(fs::exists(folder / learn::kMetadataFileName));
   QVERIFY(fs::exists(folder / kCalibrationFileName));
   const learn::MappingModel model = learn::MappingModel::load(
       folder, {wuji_joint_names(), calibration_options(CalibrationScale::Tiny).history_length});
   QCOMPARE(model.output_size(), kJointCount);
-
-  const auto active = registry.active("sim");
-  QVERIFY(active.has_value());
-  QCOMPARE(active->uid, uid);
-  // The registry's file says so too (a fresh reader sees it) and keeps the report's metrics.
-  FileMappingRegistry reread(FileMappingRegistry::default_file(root));
-  QCOMPARE(reread.active("sim")->uid, uid);
-  QCOMPARE(reread.active("sim")->folder.lexically_normal(), folder.lexically_normal());
-  const auto metrics = nlohmann::json::parse(reread.active("sim")->metrics_json);
+  // A fresh catalog connection sees what the wizard recorded, with the report's metrics.
+  Catalog reread(root / "catalog.sqlite");
+  const auto row = reread.get_mapping(uid);
+  QVERIFY(row.has_value());
+  QCOMPARE(row->validation, verdict.validation);
+  QCOMPARE(row->relative_path, "mappings/" + uid);
+  const auto metrics = nlohmann::json::parse(row->metrics_json);
   QVERIFY(metrics["mappings"]["p_plus"]["contact_rmse_rad"].get<double>() > 0.0);
   QCOMPARE(metrics["scale"].get<std::string>(), std::string("tiny"));
   QCOMPARE(metrics["rounds"].size(), std::size_t(2));
+  if (verdict.passed()) {
+    QCOMPARE(wizard.decision(), CalibrationDecision::Accepted);
+    QCOMPARE(wizard.acceptedFolder(), folder);
+    QCOMPARE(registry.active("sim")->uid, uid);
+    QCOMPARE(reread.active_mapping("sim")->uid, uid);
+  } else {
+    qInfo("tiny-scale P+ failed validation (%s): stored as rejected", verdict.why.c_str());
+    QCOMPARE(wizard.decision(), CalibrationDecision::Rejected);
+    QVERIFY(wizard.acceptedUid().empty());
+    QCOMPARE(row->status, MappingStatus::Rejected);
+    QCOMPARE(row->notes, verdict.why);
+    QVERIFY(!reread.active_mapping("sim").has_value());
+  }
 
-  // The Mapping panel over the same registry lists it as the rig's active mapping.
+  // The Mapping panel over the same registry lists it, active or rejected.
   MappingPanel panel(registry, "sim", root, nullptr);
   panel.resize(640, 560);
   panel.show();
   QVERIFY(QTest::qWaitForWindowExposed(&panel));
   QCOMPARE(panel.historyTable()->rowCount(), 1);
-  QCOMPARE(panel.historyTable()->item(0, 1)->text(), QStringLiteral("active"));
-  QVERIFY(panel.activeLabel()->text().contains(QString::fromStdString(uid)));
-  QCOMPARE(
-      panel.metricsTable()->item(1, 2)->text(),
-      QString::number(metrics["mappings"]["p_plus"]["contact_rmse_rad"].get<double>(), 'f', 4));
+  QCOMPARE(panel.historyTable()->item(0, 1)->text(),
+           verdict.passed() ? QStringLiteral("active") : QStringLiteral("rejected"));
+  if (verdict.passed()) {
+    QVERIFY(panel.activeLabel()->text().contains(QString::fromStdString(uid)));
+    QCOMPARE(
+        panel.metricsTable()->item(1, 2)->text(),
+        QString::number(metrics["mappings"]["p_plus"]["contact_rmse_rad"].get<double>(), 'f', 4));
+  }
   if (qEnvironmentVariableIsSet("SEEDUMI_SCREENSHOT_DIR")) {
     QVERIFY(
         panel.grab().save(qEnvironmentVariable("SEEDUMI_SCREENSHOT_DIR") + "/studio-mapping.png"));

@@ -8,7 +8,8 @@
 #include <QtTest>
 
 #include "tests/widgets/mapping/wizard_test_util.hpp"
-#include "widgets/mapping/file_mapping_registry.hpp"
+#include "core/catalog/catalog.hpp"
+#include "widgets/mapping/catalog_mapping_registry.hpp"
 
 using namespace seedumi;
 namespace fs = std::filesystem;
@@ -21,7 +22,8 @@ class TstWizardCancelReject : public QObject {
 
 void TstWizardCancelReject::cancelBabblingThenRerunThenReject() {
   const fs::path root = test::fresh_root("cancel_reject");
-  FileMappingRegistry registry(FileMappingRegistry::default_file(root));
+  Catalog catalog(root / "catalog.sqlite");
+  CatalogMappingRegistry registry(catalog, root);
   CalibrationWizard wizard(registry, root, "sim");
   test::choose_tiny(wizard);
   auto* check = qobject_cast<RobotCheckPage*>(wizard.page(CalibrationWizard::RobotCheck));
