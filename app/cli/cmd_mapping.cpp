@@ -1,6 +1,7 @@
 // seedumi mapping list [--rig R] | show UID | activate UID | retire UID
 // The fitted mappings of each rig as the catalog records them (docs/CATALOG.md).
 #include <cstdio>
+#include <utility>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -28,10 +29,20 @@ nlohmann::json to_json(const MappingRecord& m, const DataRoot& root) {
   return j;
 }
 
-double metric(const MappingRecord& m, const char* field) {
+// P+'s held-out free / contact RMSE as "%.5f" text, "-" where the row has none (a p_minus from
+// `calibrate fit`, a p_plus from `calibrate finetune` before any `calibrate all` scored it).
+std::pair<std::string, std::string> p_plus_columns(const MappingRecord& m) {
   const auto j = nlohmann::json::parse(m.metrics_json, nullptr, false);
-  if (j.is_discarded() || !j.contains("p_plus") || !j["p_plus"].contains(field)) return NAN;
-  return j["p_plus"][field].get<double>();
+  auto text = [&](const char* field) -> std::string {
+    if (j.is_discarded() || !j.is_object() || !j.contains("p_plus") ||
+        !j["p_plus"].is_object() || !j["p_plus"].contains(field) ||
+        !j["p_plus"][field].is_number())
+      return "-";
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.5f", j["p_plus"][field].get<double>());
+    return buf;
+  };
+  return {text("free_rmse_rad"), text("contact_rmse_rad")};
 }
 
 struct MappingOptions {
@@ -57,14 +68,16 @@ void add_mapping_command(CLI::App& app, Runner& run) {
         std::cout << out.dump(2) << std::endl;
         return 0;
       }
-      std::printf("  %-38s %-10s %-9s %-10s %12s %12s\n", "uid", "rig", "status", "validation",
-                  "P+ free rad", "P+ contact");
-      for (const auto& m : all)
-        std::printf("%s %-38s %-10s %-9s %-10s %12.5f %12.5f\n",
+      std::printf("  %-38s %-10s %-8s %-9s %-10s %12s %12s\n", "uid", "rig", "kind", "status",
+                  "validation", "P+ free rad", "P+ contact");
+      for (const auto& m : all) {
+        const auto [free_rad, contact_rad] = p_plus_columns(m);
+        std::printf("%s %-38s %-10s %-8s %-9s %-10s %12s %12s\n",
                     m.status == MappingStatus::Active ? "*" : " ", m.uid.c_str(), m.rig.c_str(),
-                    std::string(mapping_status_name(m.status)).c_str(),
+                    m.kind.c_str(), std::string(mapping_status_name(m.status)).c_str(),
                     m.validation == MappingValidation::Passed ? "passed" : "failed",
-                    metric(m, "free_rmse_rad"), metric(m, "contact_rmse_rad"));
+                    free_rad.c_str(), contact_rad.c_str());
+      }
       return 0;
     };
   });

@@ -1,6 +1,7 @@
 # seedumi_learn: the encoder-to-command mapping (libtorch, CPU). Not part of seedumi_core:
 # a TU with torch headers costs ~20 s and 1.4 GB, so only the .cpp files here include torch,
-# and the public headers (mlp_regressor.hpp, mapping_model.hpp, mapping_finetune.hpp) are torch-free.
+# and the public headers (mlp_regressor.hpp, mapping_model.hpp, mapping_finetune.hpp,
+# artifact_regressor.hpp) are torch-free.
 set(Torch_DIR /usr/lib/x86_64-linux-gnu/cmake/Torch CACHE PATH "libtorch CMake config")
 # Debian's libtorch 1.13 is CPU-only; keep its config from probing for CUDA.
 set(USE_CUDA OFF CACHE BOOL "" FORCE)
@@ -9,7 +10,8 @@ find_package(Torch REQUIRED)
 add_library(seedumi_learn STATIC
   mlp_regressor.cpp
   mapping_model.cpp
-  mapping_finetune.cpp)
+  mapping_finetune.cpp
+  artifact_regressor.cpp)
 target_include_directories(seedumi_learn PUBLIC ${PROJECT_SOURCE_DIR})
 # Torch is PRIVATE so users compile without its headers; its libs still propagate for linking
 # because the library is static.

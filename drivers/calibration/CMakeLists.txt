@@ -27,9 +27,6 @@ target_sources(seedumi_calibration PRIVATE paired_replay_catalog.cpp paired_data
 target_sources(seedumi_calibration PRIVATE catalog_recording.cpp mapping_store.cpp
                                            catalog_babbling.cpp catalog_fit.cpp
                                            catalog_evaluate.cpp)
-# load_mlp_regressor belongs to seedumi_learn (it includes torch, whose headers only that target
-# sees); it is added from here while core/learn/CMakeLists.txt is being changed by others.
-target_sources(seedumi_learn PRIVATE ${PROJECT_SOURCE_DIR}/core/learn/artifact_regressor.cpp)
 
 # The CLI's `calibrate replay` is tested here with the pipeline it drives (app/ is always built).
 if(TARGET drivers_calibration_test_calibrate_replay_cli)

@@ -101,10 +101,10 @@ TrackingMetrics metrics_of(const std::vector<const Replay*>& replays) {
 }
 
 // g_φ rows of one paired replay: [q_r | h_h] -> e_r.
-void append_forward_rows(const Replay& r, Matrix& gx, Matrix& gy) {
+void append_forward_rows(const Replay& r, Matrix& gx, Matrix& gy, std::size_t stride) {
   const Matrix ctx = context_of(r.features);
   std::vector<float> g_in;
-  for (std::size_t i = 0; i < r.human_rad.size(); ++i) {
+  for (std::size_t i = 0; i < r.human_rad.size(); i += stride) {
     g_in.clear();
     for (std::size_t j = 0; j < kJointCount; ++j)
       g_in.push_back(static_cast<float>(r.command_rad[i][j]));

@@ -55,8 +55,8 @@ std::vector<JointVector> predict_mlp(const MlpRegressor& f, const Matrix& x);
 std::vector<JointVector> predict_poly(const PolynomialBaseline& p,
                                       const std::vector<JointVector>& e);
 
-// g_φ rows of one paired replay: [q_r | h_h] -> e_r.
-void append_forward_rows(const Replay& r, Matrix& gx, Matrix& gy);
+// g_φ rows of one paired replay: [q_r | h_h] -> e_r, one row in `stride`.
+void append_forward_rows(const Replay& r, Matrix& gx, Matrix& gy, std::size_t stride = 1);
 // D_map for Eq. 1 from paired[first..]: (e_h ⊕ h_h, h_h, e_h, q_r) per row.
 learn::FineTuneData finetune_data(const std::vector<Replay>& paired, std::size_t first);
 

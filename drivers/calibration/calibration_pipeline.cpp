@@ -73,6 +73,7 @@ CalibrationOptions calibration_options(CalibrationScale scale) {
       o.g_epochs = 60;
       o.refine_rounds = 2;
       o.finetune_epochs = 8;  // 65 s per epoch over 875 000 rows measured: 8.7 min per round
+      o.forward_model_stride = 10;  // g on ~90 000 paired rows per round, like babbling's stride
       break;
   }
   return o;
@@ -170,6 +171,7 @@ nlohmann::json to_json(const CalibrationReport& r) {
                   {"finetune_lambda", o.finetune_lambda},
                   {"finetune_learning_rate", o.finetune_learning_rate},
                   {"refine_rounds", o.refine_rounds},
+                  {"forward_model_stride", o.forward_model_stride},
                   {"train_grasps_per_object", o.train_grasps_per_object},
                   {"heldout_grasps_per_object", o.heldout_grasps_per_object},
                   {"seed", o.seed}};

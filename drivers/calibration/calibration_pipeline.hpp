@@ -38,8 +38,10 @@ struct CalibrationOptions {
   // f: one net per joint (shared weights) by default; see learn::MlpLayout for why.
   learn::MlpLayout f_layout = learn::MlpLayout::JointLocal;
   learn::MlpLayout g_layout = learn::MlpLayout::JointLocal;
+  // Measured (docs/RESULTS.md): the pose in f takes P+ contact from 0.54x to 0.42x of P−; in g
+  // it buys nothing under contact and doubles P+'s free-space error.
   PoseContext f_context = PoseContext::Pose;
-  PoseContext g_context = PoseContext::Pose;
+  PoseContext g_context = PoseContext::None;
   std::vector<std::size_t> f_hidden{64, 64};
   std::vector<std::size_t> g_hidden{64, 64};
   std::size_t f_epochs = 30;
@@ -49,6 +51,9 @@ struct CalibrationOptions {
   double finetune_lambda = 0.01;  // Eq. 1 λ: temporal smoothness of the command
   double finetune_learning_rate = 1e-4;
   std::size_t babbling_stride = 10;  // keep one babbling row in N for training (1 kHz is redundant)
+  // Keep one paired-replay row in N for g_φ: at paper scale g would otherwise refit on ~1M rows
+  // per round. Eq. 1 always uses every row.
+  std::size_t forward_model_stride = 1;
   int polynomial_degree = 3;
   std::uint64_t seed = 1;
   std::uint64_t heldout_seed_offset = 100000;  // held-out grasp seeds start here

@@ -28,7 +28,8 @@ void validate(const CalibrationOptions& o) {
     throw ConfigError("calibration: babbling_s must be > 0.5 s");
   if (o.train_grasps_per_object == 0 || o.heldout_grasps_per_object == 0)
     throw ConfigError("calibration: at least one training and one held-out grasp per object");
-  if (o.babbling_stride == 0) throw ConfigError("calibration: babbling_stride must be >= 1");
+  if (o.babbling_stride == 0 || o.forward_model_stride == 0)
+    throw ConfigError("calibration: babbling_stride and forward_model_stride must be >= 1");
   if (o.refine_rounds == 0) throw ConfigError("calibration: refine_rounds must be >= 1");
   if (o.unseen_objects.size() >= kCalibrationObjects.size())
     throw ConfigError("calibration: at least one object must be left for paired training");
@@ -305,7 +306,7 @@ StageResult CalibrationSession::refine_round(const CalibrationProgressFn& progre
   // g_φ on every replay so far plus babbling; Eq. 1's replay term uses this round's commands.
   Matrix gx = s.g_x_babble;
   Matrix gy = s.g_y_babble;
-  for (const Replay& r : paired) append_forward_rows(r, gx, gy);
+  for (const Replay& r : paired) append_forward_rows(r, gx, gy, o.forward_model_stride);
   const learn::FineTuneData ft = finetune_data(paired, paired.size() - s.demos.size());
   learn::TrainReport g_report;
   const MlpRegressor g = MlpRegressor::train(
