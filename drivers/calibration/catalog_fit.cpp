@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include "core/episode/episode_header.hpp"
-#include "core/episode/episode_reader.hpp"
 #include "core/errors.hpp"
 #include "core/learn/artifact_regressor.hpp"
 #include "core/learn/mapping_finetune.hpp"
@@ -72,26 +71,6 @@ EpisodeRecord require_episode(const Catalog& catalog, const std::string& uid, Ep
   if (e->relative_path.empty())
     throw ConfigError(stage + ": episode '" + uid + "' has no files on disk");
   return *e;
-}
-
-// robot_commands on the clock of `origin_host_ns` (times strictly increase, as pair_streams needs).
-TimedJointStream read_command_stream(const std::filesystem::path& file, TimeNs origin_host_ns) {
-  const EpisodeReader reader = EpisodeReader::open(file);
-  if (!reader.has_stream("robot_commands"))
-    throw FormatError(file.string() + ": no robot_commands stream");
-  TimedJointStream s;
-  s.origin_host_ns = origin_host_ns;
-  for (const JointCommandSample& c :
-       reader.read_commands("robot_commands", 0, reader.stream("robot_commands").rows)) {
-    const TimeNs t = c.t.host_ns - origin_host_ns;
-    if (!s.t_rel_ns.empty() && t <= s.t_rel_ns.back()) {
-      ++s.dropped_out_of_order;
-      continue;
-    }
-    s.t_rel_ns.push_back(t);
-    s.value_rad.push_back(c.position_rad);
-  }
-  return s;
 }
 
 // The babbling episodes' rows on their recorded clock: e ⊕ h (the history of the robot-side

@@ -94,6 +94,11 @@ void append(learn::Matrix& m, const double* values, std::size_t count) {
 
 }  // namespace
 
+TimedJointStream read_command_stream(const std::filesystem::path& episode_file,
+                                     TimeNs origin_host_ns) {
+  return commands_of(EpisodeReader::open(episode_file), origin_host_ns);
+}
+
 TimedJointStream read_encoder_stream(const std::filesystem::path& episode_file,
                                      const std::string& stream,
                                      std::optional<TimeNs> origin_host_ns, std::size_t min_rows) {

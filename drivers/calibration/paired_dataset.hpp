@@ -34,6 +34,11 @@ TimedJointStream read_encoder_stream(const std::filesystem::path& episode_file,
                                      std::optional<TimeNs> origin_host_ns = std::nullopt,
                                      std::size_t min_rows = 2);
 
+// The robot_commands stream of an episode file on the clock of `origin_host_ns`. FormatError
+// naming the file when it has no robot_commands rows.
+TimedJointStream read_command_stream(const std::filesystem::path& episode_file,
+                                     TimeNs origin_host_ns);
+
 enum class AlignmentRule : std::uint8_t {
   Previous,  // the last robot row at or before the human sample (causal, the default)
   Nearest,   // the robot row closest in time (ties: the earlier)
