@@ -29,7 +29,7 @@ struct CalibrateOptions {
   std::string f_layout = "joint-local";
   std::string g_layout = "joint-local";
   std::string f_context = "pose";
-  std::string g_context = "none";
+  std::string g_context = "pose";
   double beta = -1.0;  // < 0: the scale's default (same below)
   double lambda = -1.0;
   double finetune_lr = -1.0;
@@ -194,7 +194,7 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
   all->add_option("--f-context", opts->f_context,
                   "f sees the whole-hand pose (pose, default; learned in fine-tuning) or not (none)");
   all->add_option("--g-context", opts->g_context,
-                  "g sees the whole-hand command pose (pose) or not (none, default)");
+                  "g sees the whole-hand command pose (pose, default) or not (none)");
   all->add_option("--beta", opts->beta, "Eq. 1 beta (pull toward the replayed commands)");
   all->add_option("--lambda", opts->lambda, "Eq. 1 lambda (command smoothness)");
   all->add_option("--finetune-lr", opts->finetune_lr, "fine-tuning learning rate");

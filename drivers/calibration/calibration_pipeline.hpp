@@ -38,10 +38,10 @@ struct CalibrationOptions {
   // f: one net per joint (shared weights) by default; see learn::MlpLayout for why.
   learn::MlpLayout f_layout = learn::MlpLayout::JointLocal;
   learn::MlpLayout g_layout = learn::MlpLayout::JointLocal;
-  // Measured (docs/RESULTS.md): the pose in f takes P+ contact from 0.54x to 0.42x of P−; in g
-  // it buys nothing under contact and doubles P+'s free-space error.
+  // Measured (docs/RESULTS.md, quick scale, seeds 1 and 2): the pose in f and g takes P+ contact
+  // from 0.54x to 0.44x / 0.42x of P−; in f alone 0.42x / 0.52x (better in free space).
   PoseContext f_context = PoseContext::Pose;
-  PoseContext g_context = PoseContext::None;
+  PoseContext g_context = PoseContext::Pose;
   std::vector<std::size_t> f_hidden{64, 64};
   std::vector<std::size_t> g_hidden{64, 64};
   std::size_t f_epochs = 30;

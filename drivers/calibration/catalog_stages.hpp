@@ -115,7 +115,7 @@ struct FinetuneStageOptions {
   std::size_t epochs = 10;
   std::size_t g_epochs = 30;
   std::vector<std::size_t> g_hidden{64, 64};
-  PoseContext g_context = PoseContext::None;  // as `calibrate all` (docs/RESULTS.md)
+  PoseContext g_context = PoseContext::Pose;  // as `calibrate all` (docs/RESULTS.md)
   std::size_t babbling_stride = 10;
   std::uint64_t seed = 1;
 };
