@@ -41,6 +41,28 @@ void emit(const CalibrationProgressFn& progress, CalibrationProgress p) {
   if (progress) progress(p);
 }
 
+CalibrationProgress event(CalibrationStage stage, std::size_t round, std::size_t done,
+                          std::size_t total, std::string detail = {}) {
+  CalibrationProgress p;
+  p.stage = stage;
+  p.round = round;
+  p.done = done;
+  p.total = total;
+  p.detail = std::move(detail);
+  return p;
+}
+
+// A fit's per-epoch losses as progress events (f_θ0 and g_φ report alike).
+learn::ProgressCallback fit_progress(const CalibrationProgressFn& progress, CalibrationStage stage,
+                                     std::size_t round, std::size_t epochs, const char* detail) {
+  return [&progress, stage, round, epochs, detail](const learn::TrainProgress& tp) {
+    CalibrationProgress p = event(stage, round, tp.epoch, epochs, detail);
+    p.train_loss = tp.train_loss;
+    p.val_loss = tp.val_loss;
+    emit(progress, p);
+  };
+}
+
 }  // namespace
 
 struct CalibrationSession::State {
@@ -77,12 +99,8 @@ struct CalibrationSession::State {
       const Matrix feat = features_of(d.human_rad, options.history_length);
       replay_commands(robot, r, commands_of(d, feat), d.human_contact);
       replays.push_back(std::move(r));
-      CalibrationProgress p;
-      p.stage = CalibrationStage::Evaluate;
-      p.done = i + 1;
-      p.total = heldout.size();
-      p.detail = name + " " + std::string(object_name(d.object));
-      emit(progress, p);
+      emit(progress, event(CalibrationStage::Evaluate, 0, i + 1, heldout.size(),
+                           name + " " + std::string(object_name(d.object))));
     }
     return score(name, replays);
   }
@@ -117,18 +135,13 @@ StageResult CalibrationSession::babble(const CalibrationProgressFn& progress,
   std::size_t planned = 0;
   bopt.progress = [&](std::size_t done, std::size_t total) {
     planned = total;
-    CalibrationProgress p;
-    p.stage = CalibrationStage::Babbling;
-    p.done = done;
-    p.total = total;
-    emit(progress, p);
+    emit(progress, event(CalibrationStage::Babbling, 0, done, total));
   };
   // Every simulated second, the tick itself: the wizard draws command vs encoder live.
   bopt.latest_sample = [&](const BabblingSample& sample) {
-    CalibrationProgress p;
-    p.stage = CalibrationStage::Babbling;
-    p.done = static_cast<std::size_t>(std::llround(sample.t_s * 1000.0));
-    p.total = planned;
+    CalibrationProgress p =
+        event(CalibrationStage::Babbling, 0,
+              static_cast<std::size_t>(std::llround(sample.t_s * 1000.0)), planned);
     p.has_sample = true;
     p.command_rad = sample.command_rad;
     p.encoder_rad = sample.encoder_rad;
@@ -178,19 +191,10 @@ StageResult CalibrationSession::fit_initial(const CalibrationProgressFn& progres
   s.require(!s.babble_encoder_rad.empty(), "fitting f_θ0", "a babbling run");
   learn::TrainReport f_report;
   MlpRegressor f0 = MlpRegressor::train(
-      s.f_x, s.f_y, mlp_config(o.f_layout, o.f_context, learn::ContextTraining::Frozen, o.f_hidden,
-                             o.f_epochs, o.seed),
-      [&](const learn::TrainProgress& tp) {
-        CalibrationProgress p;
-        p.stage = CalibrationStage::FitMapping;
-        p.done = tp.epoch;
-        p.total = o.f_epochs;
-        p.train_loss = tp.train_loss;
-        p.val_loss = tp.val_loss;
-        p.detail = "f0";
-        emit(progress, p);
-      },
-      cancel, &f_report);
+      s.f_x, s.f_y,
+      mlp_config(o.f_layout, o.f_context, learn::ContextTraining::Frozen, o.f_hidden, o.f_epochs,
+                 o.seed),
+      fit_progress(progress, CalibrationStage::FitMapping, 0, o.f_epochs, "f0"), cancel, &f_report);
   if (f_report.stop == learn::TrainStop::Cancelled || cancelled(cancel))
     return StageResult::Cancelled;
   s.report.f0_val_loss = f_report.best_val_loss;
@@ -225,12 +229,8 @@ StageResult CalibrationSession::demonstrate(const CalibrationProgressFn& progres
   const std::size_t total = training_objects * o.train_grasps_per_object +
                             kCalibrationObjects.size() * o.heldout_grasps_per_object;
   auto step = [&](const Demo& d) {
-    CalibrationProgress p;
-    p.stage = CalibrationStage::Demonstrations;
-    p.done = demos.size() + heldout.size();
-    p.total = total;
-    p.detail = std::string(object_name(d.object));
-    emit(progress, p);
+    emit(progress, event(CalibrationStage::Demonstrations, 0, demos.size() + heldout.size(), total,
+                         std::string(object_name(d.object))));
   };
   // Unseen objects are left out of M.2 and only evaluated.
   std::uint64_t next_seed = o.seed;
@@ -291,13 +291,8 @@ StageResult CalibrationSession::refine_round(const CalibrationProgressFn& progre
     r.features = features_of(r.human_rad, o.history_length);
     replay_commands(s.robot, r, predict_mlp(*s.f_current, r.features), s.demos[d].human_contact);
     latest.push_back(std::move(r));
-    CalibrationProgress p;
-    p.stage = CalibrationStage::PairedReplay;
-    p.round = round;
-    p.done = d + 1;
-    p.total = s.demos.size();
-    p.detail = std::string(object_name(s.demos[d].object));
-    emit(progress, p);
+    emit(progress, event(CalibrationStage::PairedReplay, round, d + 1, s.demos.size(),
+                         std::string(object_name(s.demos[d].object))));
   }
   std::vector<Replay> paired = s.paired;
   paired.insert(paired.end(), std::make_move_iterator(latest.begin()),
@@ -310,20 +305,11 @@ StageResult CalibrationSession::refine_round(const CalibrationProgressFn& progre
   const learn::FineTuneData ft = finetune_data(paired, paired.size() - s.demos.size());
   learn::TrainReport g_report;
   const MlpRegressor g = MlpRegressor::train(
-      gx, gy, mlp_config(o.g_layout, o.g_context, learn::ContextTraining::Learned, o.g_hidden,
-                      o.g_epochs, o.seed + round),
-      [&](const learn::TrainProgress& tp) {
-        CalibrationProgress p;
-        p.stage = CalibrationStage::FitForwardModel;
-        p.round = round;
-        p.done = tp.epoch;
-        p.total = o.g_epochs;
-        p.train_loss = tp.train_loss;
-        p.val_loss = tp.val_loss;
-        p.detail = "g";
-        emit(progress, p);
-      },
-      cancel, &g_report);
+      gx, gy,
+      mlp_config(o.g_layout, o.g_context, learn::ContextTraining::Learned, o.g_hidden, o.g_epochs,
+                 o.seed + round),
+      fit_progress(progress, CalibrationStage::FitForwardModel, round, o.g_epochs, "g"), cancel,
+      &g_report);
   if (g_report.stop == learn::TrainStop::Cancelled || cancelled(cancel))
     return StageResult::Cancelled;
 
@@ -337,14 +323,10 @@ StageResult CalibrationSession::refine_round(const CalibrationProgressFn& progre
   MlpRegressor f_next = learn::fine_tune_mapping(
       *s.f_current, g, ft, fcfg,
       [&](const learn::FineTuneProgress& fp) {
-        CalibrationProgress p;
-        p.stage = CalibrationStage::FineTune;
-        p.round = round;
-        p.done = fp.epoch;
-        p.total = o.finetune_epochs;
+        CalibrationProgress p =
+            event(CalibrationStage::FineTune, round, fp.epoch, o.finetune_epochs, "f");
         p.train_loss = fp.total;
         p.val_loss = fp.forward_term;
-        p.detail = "f";
         emit(progress, p);
       },
       cancel, &ft_report);
