@@ -35,11 +35,13 @@ std::string torchscript_source(std::size_t layer_count, const MlpShape& shape) {
   s << "def forward(self, x):\n"
     << "    h = (x - self.in_mean) / self.in_std\n";
   if (local) {
-    // [B, F*G] -> [B, G, F+G]: each joint's own features, then its one-hot id (joint_id = eye(G)).
+    // [B, F*G] -> [B, G, F+G+C]: each joint's own features, its one-hot id (joint_id = eye(G)),
+    // then the first C inputs, the pose context (absent when C = 0).
     const long g = static_cast<long>(shape.groups);
     const long c = static_cast<long>(shape.context_width);
     s << "    b = h.size(0)\n";
-    if (c > 0) s << "    c = h[:, 0:" << c << "].unsqueeze(1).expand([b, " << g << ", " << c << "])\n";
+    if (c > 0)
+      s << "    c = h[:, 0:" << c << "].unsqueeze(1).expand([b, " << g << ", " << c << "])\n";
     s << "    h = h.reshape([b, h.size(1) // " << g << ", " << g << "]).transpose(1, 2)\n";
     if (c > 0)
       s << "    h = torch.cat([h, self.joint_id.expand([b, " << g << ", " << g << "]), c], 2)\n";

@@ -147,9 +147,10 @@ MlpRegressor MlpRegressor::train(const Matrix& x, const Matrix& y, const MlpConf
     throw ConfigError("MLP training: a joint-local net over " + std::to_string(groups) +
                       " joints needs input (" + std::to_string(x.cols) + ") and target (" +
                       std::to_string(y.cols) + ") widths divisible by the joint count");
-  const std::size_t context = local_groups(config.shape) > 1 ? config.shape.context_width : 0;
-  if (config.shape.context_width > x.cols || (config.shape.layout == MlpLayout::Dense &&
-                                              config.shape.context_width != 0))
+  const std::size_t context =
+      config.shape.layout == MlpLayout::JointLocal ? config.shape.context_width : 0;
+  if (config.shape.context_width > x.cols ||
+      (config.shape.layout == MlpLayout::Dense && config.shape.context_width != 0))
     throw ConfigError("MLP training: a pose context of " +
                       std::to_string(config.shape.context_width) +
                       " columns needs a joint-local net over at least that many inputs");
