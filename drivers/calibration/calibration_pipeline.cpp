@@ -71,8 +71,10 @@ CalibrationOptions calibration_options(CalibrationScale scale) {
       // keeps Eq. 1 at paper scale inside the 10-minute goal (bench/learn_bench.cpp).
       o.f_epochs = 100;
       o.g_epochs = 60;
-      o.refine_rounds = 2;
-      o.finetune_epochs = 8;  // 65 s per epoch over 875 000 rows measured: 8.7 min per round
+      // Measured (docs/RESULTS.md): 2 rounds x 8 epochs reached 0.61x of P− under contact,
+      // 3 rounds x 5 epochs 0.29x; 15 epochs of ~35 s over 875 000 rows is ~9 min of Eq. 1.
+      o.refine_rounds = 3;
+      o.finetune_epochs = 5;
       o.forward_model_stride = 10;  // g on ~90 000 paired rows per round, like babbling's stride
       break;
   }
