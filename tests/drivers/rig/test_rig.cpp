@@ -112,6 +112,12 @@ RigFactory test_factory() {
   DriverDescriptor sim;
   sim.name = "sim";
   sim.roles = {kRigRoles.begin(), kRigRoles.end()};
+  // The real sim driver's parameters (drivers/sim/sim_rig_factory.cpp), so example rigs that
+  // set them (resources/rigs/sim-grasp-*.json) validate here as they do in the program.
+  sim.params = {{"config", ParamType::String, Requirement::Optional, "", {}, {}, {}},
+                {"seed", ParamType::Integer, Requirement::Optional, "", {}, {}, {}},
+                {"robot_drive", ParamType::String, Requirement::Optional, "",
+                 {"mirror_human", "external"}, {}, {}}};
   sim.build = build_stand_in;
   f.add(sim);
   DriverDescriptor serial;
