@@ -15,8 +15,8 @@
 #include "core/errors.hpp"
 #include "core/learn/mapping_model.hpp"
 #include "drivers/calibration/calibration_pipeline.hpp"
-#include "drivers/calibration/mapping_validation.hpp"
 #include "drivers/calibration/mapping_store.hpp"
+#include "drivers/calibration/mapping_validation.hpp"
 
 namespace seedumi::cli {
 namespace {
@@ -37,6 +37,7 @@ struct CalibrateOptions {
   std::size_t refine_rounds = 0;  // 0: the scale's default
   std::size_t train_grasps = 0;
   std::size_t heldout_grasps = 0;
+  int polynomial_degree = 0;  // 0: the scale's default
   std::vector<std::string> unseen_objects;
   bool save = false;
   bool activate = false;
@@ -121,6 +122,7 @@ int run_calibrate(const GlobalOptions& global, const CalibrateOptions& o) {
   if (o.refine_rounds > 0) options.refine_rounds = o.refine_rounds;
   if (o.train_grasps > 0) options.train_grasps_per_object = o.train_grasps;
   if (o.heldout_grasps > 0) options.heldout_grasps_per_object = o.heldout_grasps;
+  if (o.polynomial_degree != 0) options.polynomial_degree = o.polynomial_degree;
   for (const std::string& name : o.unseen_objects) {
     const std::optional<SimObject> object = object_from_name(name);
     if (!object || *object == SimObject::FreeSpace) {
@@ -191,8 +193,9 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
   all->add_option("--history-k", opts->history_k, "K previous encoder readings in f's input");
   all->add_option("--f-layout", opts->f_layout, "f's network: joint-local (default) or dense");
   all->add_option("--g-layout", opts->g_layout, "g's network: joint-local (default) or dense");
-  all->add_option("--f-context", opts->f_context,
-                  "f sees the whole-hand pose (pose, default; learned in fine-tuning) or not (none)");
+  all->add_option(
+      "--f-context", opts->f_context,
+      "f sees the whole-hand pose (pose, default; learned in fine-tuning) or not (none)");
   all->add_option("--g-context", opts->g_context,
                   "g sees the whole-hand command pose (pose, default) or not (none)");
   all->add_option("--beta", opts->beta, "Eq. 1 beta (pull toward the replayed commands)");
@@ -203,6 +206,8 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
                   "replay-and-refine rounds of M.2 (2 = one more round)");
   all->add_option("--train-grasps", opts->train_grasps, "paired training grasps per object");
   all->add_option("--heldout-grasps", opts->heldout_grasps, "held-out grasps per object");
+  all->add_option("--polynomial-degree", opts->polynomial_degree,
+                  "degree of the per-joint polynomial baseline (1..12; default 3)");
   all->add_option("--unseen-object", opts->unseen_objects,
                   "leave this object out of paired training and only evaluate on it (repeatable)");
   all->add_flag("--save", opts->save,

@@ -118,6 +118,7 @@ struct FitCli {
   std::vector<std::string> babbling;
   std::size_t epochs = 30;
   std::size_t history_k = 4;
+  int polynomial_degree = 3;
   std::uint64_t seed = 1;
   bool activate = false;
   bool json = false;
@@ -130,6 +131,7 @@ int run_fit(const GlobalOptions& global, const FitCli& o) {
   options.babbling_uids = o.babbling;
   options.epochs = o.epochs;
   options.history_length_k = o.history_k;
+  options.polynomial_degree = o.polynomial_degree;
   options.seed = o.seed;
   CancelWatch watch("calibrate fit: interrupted, stopping after the current batch");
   const FitStageResult r =
@@ -269,6 +271,8 @@ void add_calibrate_stage_commands(CLI::App& calibrate, Runner& run) {
     c->add_option("--babbling", o->babbling, "babbling episode uids")->required();
     c->add_option("--epochs", o->epochs, "f0 training epochs (early stopping may end sooner)");
     c->add_option("--history-k", o->history_k, "K previous encoder readings in f's input");
+    c->add_option("--polynomial-degree", o->polynomial_degree,
+                  "degree of the per-joint polynomial baseline (1..12)");
     c->add_option("--seed", o->seed, "training seed");
     c->add_flag("--activate", o->activate, "make it the rig's active mapping");
     c->add_flag("--json", o->json, "machine-readable output");

@@ -174,6 +174,7 @@ nlohmann::json to_json(const CalibrationReport& r) {
                   {"finetune_learning_rate", o.finetune_learning_rate},
                   {"refine_rounds", o.refine_rounds},
                   {"forward_model_stride", o.forward_model_stride},
+                  {"polynomial_degree", o.polynomial_degree},
                   {"train_grasps_per_object", o.train_grasps_per_object},
                   {"heldout_grasps_per_object", o.heldout_grasps_per_object},
                   {"seed", o.seed}};

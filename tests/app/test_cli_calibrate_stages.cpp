@@ -193,6 +193,13 @@ void BadInputIsRefusedClearly(const Pipeline& p) {
   r = run_cli("calibrate replay --history-k 2 --mapping " + p.p_minus + " " + p.humans[0]);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("K"), std::string::npos) << r.err;
+  // A polynomial degree the baseline cannot take: refused before any training.
+  r = run_cli("calibrate fit --babbling " + p.babbling + " --polynomial-degree 13");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--polynomial-degree 13 is out of range"), std::string::npos) << r.err;
+  r = run_cli("calibrate all --rig sim --scale tiny --polynomial-degree 13");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("polynomial_degree 13 is out of range"), std::string::npos) << r.err;
   // A babbling run too short to move every joint: refused, nothing recorded.
   const std::size_t before = catalog().count_episodes();
   r = run_cli("calibrate babble --seconds 2");
