@@ -111,6 +111,38 @@ nlohmann::json summary(const TrackingMetrics& m) {
 }
 }  // namespace
 
+nlohmann::json to_json(const CalibrationOptions& o) {
+  auto layout = [](learn::MlpLayout l) {
+    return l == learn::MlpLayout::JointLocal ? "joint_local" : "dense";
+  };
+  auto context = [](PoseContext c) { return c == PoseContext::Pose ? "pose" : "none"; };
+  nlohmann::json unseen = nlohmann::json::array();
+  for (const SimObject object : o.unseen_objects) unseen.push_back(object_name(object));
+  return {{"babbling_s", o.babbling_s},
+          {"train_grasps_per_object", o.train_grasps_per_object},
+          {"heldout_grasps_per_object", o.heldout_grasps_per_object},
+          {"history_length_k", o.history_length},
+          {"f_layout", layout(o.f_layout)},
+          {"g_layout", layout(o.g_layout)},
+          {"f_context", context(o.f_context)},
+          {"g_context", context(o.g_context)},
+          {"f_hidden", o.f_hidden},
+          {"g_hidden", o.g_hidden},
+          {"f_epochs", o.f_epochs},
+          {"g_epochs", o.g_epochs},
+          {"finetune_epochs", o.finetune_epochs},
+          {"finetune_beta", o.finetune_beta},
+          {"finetune_lambda", o.finetune_lambda},
+          {"finetune_learning_rate", o.finetune_learning_rate},
+          {"babbling_stride", o.babbling_stride},
+          {"forward_model_stride", o.forward_model_stride},
+          {"polynomial_degree", o.polynomial_degree},
+          {"seed", o.seed},
+          {"heldout_seed_offset", o.heldout_seed_offset},
+          {"refine_rounds", o.refine_rounds},
+          {"unseen_objects", unseen}};
+}
+
 nlohmann::json to_json(const CalibrationReport& r) {
   nlohmann::json j{{"cancelled", r.cancelled},
                    {"wall_s", r.wall_s},
@@ -154,30 +186,7 @@ nlohmann::json to_json(const CalibrationReport& r) {
   for (const auto& joint : HandLayout::wuji().joints()) joints.push_back(std::string(joint.name));
   j["joint_names"] = std::move(joints);
   // What produced the figures, so a report can be reproduced from itself.
-  const CalibrationOptions& o = r.options;
-  auto layout = [](learn::MlpLayout l) {
-    return l == learn::MlpLayout::JointLocal ? "joint-local" : "dense";
-  };
-  auto context = [](PoseContext c) { return c == PoseContext::Pose ? "pose" : "none"; };
-  j["options"] = {{"history_k", o.history_length},
-                  {"f_layout", layout(o.f_layout)},
-                  {"g_layout", layout(o.g_layout)},
-                  {"f_context", context(o.f_context)},
-                  {"g_context", context(o.g_context)},
-                  {"f_hidden", o.f_hidden},
-                  {"g_hidden", o.g_hidden},
-                  {"f_epochs", o.f_epochs},
-                  {"g_epochs", o.g_epochs},
-                  {"finetune_epochs", o.finetune_epochs},
-                  {"finetune_beta", o.finetune_beta},
-                  {"finetune_lambda", o.finetune_lambda},
-                  {"finetune_learning_rate", o.finetune_learning_rate},
-                  {"refine_rounds", o.refine_rounds},
-                  {"forward_model_stride", o.forward_model_stride},
-                  {"polynomial_degree", o.polynomial_degree},
-                  {"train_grasps_per_object", o.train_grasps_per_object},
-                  {"heldout_grasps_per_object", o.heldout_grasps_per_object},
-                  {"seed", o.seed}};
+  j["options"] = to_json(r.options);
   return j;
 }
 

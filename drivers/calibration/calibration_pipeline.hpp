@@ -173,6 +173,9 @@ CalibrationReport run_calibration(const CalibrationOptions& options,
                                   const CalibrationProgressFn& progress = {},
                                   const std::atomic<bool>* cancel = nullptr);
 
+// The options that shaped a run (the report's "options"; calibration.json and the catalog's
+// metrics keep them too).
+nlohmann::json to_json(const CalibrationOptions& options);
 nlohmann::json to_json(const CalibrationReport& report);
 
 }  // namespace seedumi

@@ -18,10 +18,6 @@ const MappingEvaluation* find_mapping(const CalibrationReport& report, const std
   return nullptr;
 }
 
-std::string layout_name(learn::MlpLayout layout) {
-  return layout == learn::MlpLayout::JointLocal ? "joint_local" : "dense";
-}
-
 }  // namespace
 
 std::string new_mapping_uid(TimeNs realtime_ns, std::uint64_t salt) {
@@ -47,35 +43,9 @@ std::string scale_name(CalibrationScale scale) {
   return "unknown";
 }
 
-nlohmann::json to_json(const CalibrationOptions& o) {
-  nlohmann::json unseen = nlohmann::json::array();
-  for (const SimObject object : o.unseen_objects) unseen.push_back(object_name(object));
-  return {{"babbling_s", o.babbling_s},
-          {"train_grasps_per_object", o.train_grasps_per_object},
-          {"heldout_grasps_per_object", o.heldout_grasps_per_object},
-          {"history_length_k", o.history_length},
-          {"f_layout", layout_name(o.f_layout)},
-          {"g_layout", layout_name(o.g_layout)},
-          {"f_hidden", o.f_hidden},
-          {"g_hidden", o.g_hidden},
-          {"f_epochs", o.f_epochs},
-          {"g_epochs", o.g_epochs},
-          {"finetune_epochs", o.finetune_epochs},
-          {"finetune_beta", o.finetune_beta},
-          {"finetune_lambda", o.finetune_lambda},
-          {"finetune_learning_rate", o.finetune_learning_rate},
-          {"babbling_stride", o.babbling_stride},
-          {"polynomial_degree", o.polynomial_degree},
-          {"seed", o.seed},
-          {"heldout_seed_offset", o.heldout_seed_offset},
-          {"refine_rounds", o.refine_rounds},
-          {"unseen_objects", unseen}};
-}
-
 nlohmann::json mapping_metrics_json(const CalibrationReport& report, CalibrationScale scale) {
   nlohmann::json j = to_json(report);
-  j["scale"] = scale_name(scale);
-  j["options"] = to_json(report.options);
+  j["scale"] = scale_name(scale);  // the options are in to_json(report) already
   return j;
 }
 

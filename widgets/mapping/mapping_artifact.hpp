@@ -22,9 +22,6 @@ std::string new_mapping_uid(TimeNs realtime_ns, std::uint64_t salt);
 // "tiny", "quick", "paper".
 std::string scale_name(CalibrationScale scale);
 
-// The options that shaped a run, as calibration.json and the registry keep them.
-nlohmann::json to_json(const CalibrationOptions& options);
-
 // What the registry stores as the model's metrics: the report's JSON summary (P−, P+ and the
 // polynomial overall / free / contact and per object, the rounds) with the options.
 nlohmann::json mapping_metrics_json(const CalibrationReport& report, CalibrationScale scale);
