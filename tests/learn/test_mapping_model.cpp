@@ -205,6 +205,43 @@ void make_joint_local(std::size_t rows, unsigned seed, Matrix& x, Matrix& y) {
   }
 }
 
+// Saves a 3-joint model (2 features each) as an artifact and loads it back.
+MappingModel save_and_load_joint_local(const MlpRegressor& model, const std::string& name) {
+  const fs::path dir = fresh_dir(name);
+  ArtifactMetadata meta = metadata();
+  meta.input_layout = {{"encoders", 3}, {"encoder_history", 3}};
+  save_artifact(model, meta, dir);
+  return MappingModel::load(dir, expectation());
+}
+
+// The loaded artifact gives the model's outputs: the TorchScript batch path bit-identical, the
+// real-time path (1-row GEMMs) equal up to rounding on the first 50 rows.
+void expect_artifact_reproduces(const MlpRegressor& model, MappingModel& loaded, const Matrix& x) {
+  const Matrix expected = model.predict(x);
+  EXPECT_EQ(loaded.predict(x).data, expected.data);
+  std::vector<float> out(3);
+  for (std::size_t r = 0; r < 50; ++r) {
+    ASSERT_EQ(loaded.infer(x.row(r), out.data()), InferStatus::Ok);
+    for (std::size_t c = 0; c < 3; ++c) EXPECT_NEAR(out[c], expected.at(r, c), 1e-5);
+  }
+}
+
+// Joint-local means joint-local: moving joint 2's features (columns 2 and 5) leaves the outputs
+// of joints 0 and 1 bit-identical.
+void expect_joint_two_moves_alone(const MlpRegressor& model, const Matrix& x) {
+  const Matrix before = model.predict(x);
+  Matrix moved = x;
+  for (std::size_t r = 0; r < moved.rows; ++r) {
+    moved.at(r, 2) += 0.5f;
+    moved.at(r, 5) -= 0.5f;
+  }
+  const Matrix after = model.predict(moved);
+  for (std::size_t r = 0; r < after.rows; ++r) {
+    EXPECT_EQ(after.at(r, 0), before.at(r, 0));
+    EXPECT_EQ(after.at(r, 1), before.at(r, 1));
+  }
+}
+
 MlpRegressor joint_local_model() {
   Matrix x, y;
   make_joint_local(3000, 21, x, y);
@@ -225,32 +262,11 @@ TEST(MappingModel, JointLocalNetLearnsPerJointFunctionsAndRoundTrips) {
   make_joint_local(400, 22, x, y);
   EXPECT_LT(model.mse(x, y), 0.02 * testdata::mean_column_variance(y));
 
-  const fs::path dir = fresh_dir("joint_local");
-  ArtifactMetadata meta = metadata();
-  meta.input_layout = {{"encoders", 3}, {"encoder_history", 3}};
-  save_artifact(model, meta, dir);
-  MappingModel loaded = MappingModel::load(dir, expectation());
+  MappingModel loaded = save_and_load_joint_local(model, "joint_local");
   EXPECT_EQ(loaded.metadata().shape.layout, MlpLayout::JointLocal);
   EXPECT_EQ(loaded.metadata().shape.groups, 3u);
-  const Matrix expected = model.predict(x);
-  EXPECT_EQ(loaded.predict(x).data, expected.data);
-  std::vector<float> out(3);
-  for (std::size_t r = 0; r < 50; ++r) {
-    ASSERT_EQ(loaded.infer(x.row(r), out.data()), InferStatus::Ok);
-    for (std::size_t c = 0; c < 3; ++c) EXPECT_NEAR(out[c], expected.at(r, c), 1e-5);
-  }
-
-  // Joint-local means joint-local: moving joint 2's features leaves joints 0 and 1 alone.
-  Matrix moved = x;
-  for (std::size_t r = 0; r < moved.rows; ++r) {
-    moved.at(r, 2) += 0.5f;
-    moved.at(r, 5) -= 0.5f;
-  }
-  const Matrix p = model.predict(moved);
-  for (std::size_t r = 0; r < p.rows; ++r) {
-    EXPECT_EQ(p.at(r, 0), expected.at(r, 0));
-    EXPECT_EQ(p.at(r, 1), expected.at(r, 1));
-  }
+  expect_artifact_reproduces(model, loaded, x);
+  expect_joint_two_moves_alone(model, x);
 }
 
 TEST(MappingModel, JointLocalRefusesWidthsNotDivisibleByTheJointCount) {
@@ -259,6 +275,8 @@ TEST(MappingModel, JointLocalRefusesWidthsNotDivisibleByTheJointCount) {
   c.shape = {MlpLayout::JointLocal, 3};
   EXPECT_THROW(MlpRegressor::train(x, y, c), ConfigError);
 }
+
+namespace {
 
 // Joint j's target: its own terms plus a cross-joint term of the pose (feature 0 of every joint,
 // the first 3 columns), which a purely joint-local net cannot see.
@@ -278,6 +296,8 @@ MlpConfig context_config(ContextTraining training) {
   return c;
 }
 
+}  // namespace
+
 TEST(MappingModel, PoseContextLearnsCrossJointTermsAndRoundTrips) {
   Matrix x, y, xt, yt;
   make_with_cross_term(4000, 31, x, y);
@@ -291,19 +311,9 @@ TEST(MappingModel, PoseContextLearnsCrossJointTermsAndRoundTrips) {
   // Measured in the same run: the pose term is what the plain joint-local net cannot fit.
   EXPECT_LT(with.mse(xt, yt), 0.5 * without.mse(xt, yt));
 
-  const fs::path dir = fresh_dir("pose_context");
-  ArtifactMetadata meta = metadata();
-  meta.input_layout = {{"encoders", 3}, {"encoder_history", 3}};
-  save_artifact(with, meta, dir);
-  MappingModel loaded = MappingModel::load(dir, expectation());
+  MappingModel loaded = save_and_load_joint_local(with, "pose_context");
   EXPECT_EQ(loaded.metadata().shape.context_width, 3u);
-  const Matrix expected = with.predict(xt);
-  EXPECT_EQ(loaded.predict(xt).data, expected.data);
-  std::vector<float> out(3);
-  for (std::size_t r = 0; r < 50; ++r) {
-    ASSERT_EQ(loaded.infer(xt.row(r), out.data()), InferStatus::Ok);
-    for (std::size_t c = 0; c < 3; ++c) EXPECT_NEAR(out[c], expected.at(r, c), 1e-5);
-  }
+  expect_artifact_reproduces(with, loaded, xt);
 }
 
 TEST(MappingModel, FrozenPoseContextStaysExactlyJointLocal) {
@@ -314,18 +324,8 @@ TEST(MappingModel, FrozenPoseContextStaysExactlyJointLocal) {
   for (std::size_t o = 0; o < first.out; ++o)
     for (std::size_t c = first.in - 3; c < first.in; ++c)
       ASSERT_EQ(first.weight[o * first.in + c], 0.0f) << "context weight " << o << "," << c;
-  // Moving joint 2's features (its pose column included) leaves joints 0 and 1 alone.
-  const Matrix before = model.predict(x);
-  Matrix moved = x;
-  for (std::size_t r = 0; r < moved.rows; ++r) {
-    moved.at(r, 2) += 0.5f;
-    moved.at(r, 5) -= 0.5f;
-  }
-  const Matrix after = model.predict(moved);
-  for (std::size_t r = 0; r < after.rows; ++r) {
-    EXPECT_EQ(after.at(r, 0), before.at(r, 0));
-    EXPECT_EQ(after.at(r, 1), before.at(r, 1));
-  }
+  // Column 2 is also joint 2's pose column here: frozen, it reaches no other joint.
+  expect_joint_two_moves_alone(model, x);
 }
 
 TEST(MappingModel, ContextWiderThanTheInputIsRefused) {
