@@ -113,29 +113,18 @@ int run_babble(const GlobalOptions& global, const BabbleCli& o) {
 
 // ---- fit -----------------------------------------------------------------------------------
 
+// The flags bind straight to the stage's options, so the stage's defaults are the CLI's.
 struct FitCli {
-  std::string rig = "sim";
-  std::vector<std::string> babbling;
-  std::size_t epochs = 30;
-  std::size_t history_k = 4;
-  int polynomial_degree = 3;
-  std::uint64_t seed = 1;
+  FitStageOptions stage;
   bool activate = false;
   bool json = false;
 };
 
 int run_fit(const GlobalOptions& global, const FitCli& o) {
   CliContext ctx(global);
-  FitStageOptions options;
-  options.rig = o.rig;
-  options.babbling_uids = o.babbling;
-  options.epochs = o.epochs;
-  options.history_length_k = o.history_k;
-  options.polynomial_degree = o.polynomial_degree;
-  options.seed = o.seed;
   CancelWatch watch("calibrate fit: interrupted, stopping after the current batch");
   const FitStageResult r =
-      fit_from_babbling(ctx.root(), ctx.catalog(), options, control_for("fit", watch));
+      fit_from_babbling(ctx.root(), ctx.catalog(), o.stage, control_for("fit", watch));
   if (r.cancelled) {
     std::cerr << "calibrate fit: cancelled; no mapping was stored\n";
     return kExitCancelled;
@@ -144,7 +133,7 @@ int run_fit(const GlobalOptions& global, const FitCli& o) {
   j["training_rows"] = r.rows;
   j["val_loss"] = r.val_loss;
   j["epochs_run"] = r.epochs_run;
-  j["babbling_episodes"] = o.babbling;
+  j["babbling_episodes"] = o.stage.babbling_uids;
   std::cerr << "calibrate fit: f_θ0 on " << r.rows << " rows, val loss " << r.val_loss
             << ", stored in " << r.folder.string() << "\n";
   const int code = maybe_activate(ctx, r.mapping, o.activate, j);
@@ -155,32 +144,16 @@ int run_fit(const GlobalOptions& global, const FitCli& o) {
 // ---- finetune ----------------------------------------------------------------------------
 
 struct FinetuneCli {
-  std::string mapping;
-  std::vector<std::string> babbling;
-  double beta = 0.1;
-  double lambda = 0.01;
-  double lr = 1e-4;
-  std::size_t epochs = 10;
-  std::size_t g_epochs = 30;
-  std::uint64_t seed = 1;
+  FinetuneStageOptions stage;
   bool activate = false;
   bool json = false;
 };
 
 int run_finetune(const GlobalOptions& global, const FinetuneCli& o) {
   CliContext ctx(global);
-  FinetuneStageOptions options;
-  options.mapping_uid = o.mapping;
-  options.babbling_uids = o.babbling;
-  options.beta = o.beta;
-  options.lambda = o.lambda;
-  options.learning_rate = o.lr;
-  options.epochs = o.epochs;
-  options.g_epochs = o.g_epochs;
-  options.seed = o.seed;
   CancelWatch watch("calibrate finetune: interrupted, stopping after the current batch");
   const FinetuneStageResult r =
-      finetune_from_replays(ctx.root(), ctx.catalog(), options, control_for("finetune", watch));
+      finetune_from_replays(ctx.root(), ctx.catalog(), o.stage, control_for("finetune", watch));
   if (r.cancelled) {
     std::cerr << "calibrate finetune: cancelled; no mapping was stored\n";
     return kExitCancelled;
@@ -201,11 +174,7 @@ int run_finetune(const GlobalOptions& global, const FinetuneCli& o) {
 // ---- evaluate ----------------------------------------------------------------------------
 
 struct EvaluateCli {
-  std::string rig = "sim";
-  std::vector<std::string> mappings;
-  std::string polynomial_of;
-  std::vector<std::string> episodes;
-  double contact_effort_fraction = kContactEffortFraction;
+  EvaluateStageOptions stage;
   bool json = false;
 };
 
@@ -224,15 +193,9 @@ void print_scores(const EvaluateStageResult& r) {
 
 int run_evaluate(const GlobalOptions& global, const EvaluateCli& o) {
   CliContext ctx(global);
-  EvaluateStageOptions options;
-  options.rig = o.rig;
-  options.mapping_uids = o.mappings;
-  options.polynomial_of = o.polynomial_of;
-  options.human_uids = o.episodes;
-  options.contact_effort_fraction = o.contact_effort_fraction;
   CancelWatch watch("calibrate evaluate: interrupted, stopping after the current tick");
   const EvaluateStageResult r =
-      evaluate_mappings(ctx.root(), ctx.catalog(), options, control_for("evaluate", watch));
+      evaluate_mappings(ctx.root(), ctx.catalog(), o.stage, control_for("evaluate", watch));
   if (global.json || o.json) {
     std::cout << to_json(r).dump(2) << std::endl;
   } else {
@@ -267,13 +230,15 @@ void add_calibrate_stage_commands(CLI::App& calibrate, Runner& run) {
     auto o = std::make_shared<FitCli>();
     auto* c = calibrate.add_subcommand(
         "fit", "M.1: f0 and the polynomial from babbling episodes; stored as a p_minus mapping");
-    c->add_option("--rig", o->rig, "the rig the mapping is for (sim)");
-    c->add_option("--babbling", o->babbling, "babbling episode uids")->required();
-    c->add_option("--epochs", o->epochs, "f0 training epochs (early stopping may end sooner)");
-    c->add_option("--history-k", o->history_k, "K previous encoder readings in f's input");
-    c->add_option("--polynomial-degree", o->polynomial_degree,
+    c->add_option("--rig", o->stage.rig, "the rig the mapping is for (sim)");
+    c->add_option("--babbling", o->stage.babbling_uids, "babbling episode uids")->required();
+    c->add_option("--epochs", o->stage.epochs,
+                  "f0 training epochs (early stopping may end sooner)");
+    c->add_option("--history-k", o->stage.history_length_k,
+                  "K previous encoder readings in f's input");
+    c->add_option("--polynomial-degree", o->stage.polynomial_degree,
                   "degree of the per-joint polynomial baseline (1..12)");
-    c->add_option("--seed", o->seed, "training seed");
+    c->add_option("--seed", o->stage.seed, "training seed");
     c->add_flag("--activate", o->activate, "make it the rig's active mapping");
     c->add_flag("--json", o->json, "machine-readable output");
     c->callback([o, &run] { run = [o](const GlobalOptions& g) { return run_fit(g, *o); }; });
@@ -283,14 +248,16 @@ void add_calibrate_stage_commands(CLI::App& calibrate, Runner& run) {
     auto* c = calibrate.add_subcommand(
         "finetune",
         "M.2: g and Eq. 1 from the replays a mapping drove; stored as a p_plus mapping");
-    c->add_option("--mapping", o->mapping, "the mapping to fine-tune (catalog uid)")->required();
-    c->add_option("--babbling", o->babbling, "babbling episodes whose rows g also learns from");
-    c->add_option("--beta", o->beta, "Eq. 1 beta (pull toward the replayed commands)");
-    c->add_option("--lambda", o->lambda, "Eq. 1 lambda (command smoothness)");
-    c->add_option("--epochs", o->epochs, "Eq. 1 epochs");
-    c->add_option("--g-epochs", o->g_epochs, "forward model g training epochs");
-    c->add_option("--lr", o->lr, "Eq. 1 learning rate");
-    c->add_option("--seed", o->seed, "training seed");
+    c->add_option("--mapping", o->stage.mapping_uid, "the mapping to fine-tune (catalog uid)")
+        ->required();
+    c->add_option("--babbling", o->stage.babbling_uids,
+                  "babbling episodes whose rows g also learns from");
+    c->add_option("--beta", o->stage.beta, "Eq. 1 beta (pull toward the replayed commands)");
+    c->add_option("--lambda", o->stage.lambda, "Eq. 1 lambda (command smoothness)");
+    c->add_option("--epochs", o->stage.epochs, "Eq. 1 epochs");
+    c->add_option("--g-epochs", o->stage.g_epochs, "forward model g training epochs");
+    c->add_option("--lr", o->stage.learning_rate, "Eq. 1 learning rate");
+    c->add_option("--seed", o->stage.seed, "training seed");
     c->add_flag("--activate", o->activate, "make it the rig's active mapping");
     c->add_flag("--json", o->json, "machine-readable output");
     c->callback([o, &run] { run = [o](const GlobalOptions& g) { return run_finetune(g, *o); }; });
@@ -300,12 +267,13 @@ void add_calibrate_stage_commands(CLI::App& calibrate, Runner& run) {
     auto* c = calibrate.add_subcommand("evaluate",
                                        "replay held-out human episodes through mappings; "
                                        "encoder-tracking errors, free vs contact");
-    c->add_option("--rig", o->rig, "which robot (sim)");
-    c->add_option("--mapping", o->mappings, "mapping uids (catalog)");
-    c->add_option("--polynomial-of", o->polynomial_of,
+    c->add_option("--rig", o->stage.rig, "which robot (sim)");
+    c->add_option("--mapping", o->stage.mapping_uids, "mapping uids (catalog)");
+    c->add_option("--polynomial-of", o->stage.polynomial_of,
                   "also evaluate the polynomial baseline stored with this mapping");
-    c->add_option("--episodes", o->episodes, "held-out human_demo episode uids")->required();
-    c->add_option("--contact-effort-fraction", o->contact_effort_fraction,
+    c->add_option("--episodes", o->stage.human_uids, "held-out human_demo episode uids")
+        ->required();
+    c->add_option("--contact-effort-fraction", o->stage.contact_effort_fraction,
                   "contact when some joint's |effort| exceeds this fraction of its limit");
     c->add_flag("--json", o->json, "machine-readable output");
     c->callback([o, &run] { run = [o](const GlobalOptions& g) { return run_evaluate(g, *o); }; });
