@@ -11,7 +11,6 @@ namespace seedumi {
 namespace {
 
 constexpr const char* kFormat = "seedumi.polynomial_baseline";
-constexpr int kMaxDegree = 12;
 
 void chebyshev(double x, std::size_t n, double* out) {
   out[0] = 1.0;
@@ -64,9 +63,10 @@ double JointPolynomial::evaluate(double encoder_rad) const {
 PolynomialBaseline PolynomialBaseline::fit(std::span<const JointVector> encoder_rad,
                                            std::span<const JointVector> target_rad,
                                            const PolynomialFitOptions& options) {
-  if (options.degree < 1 || options.degree > kMaxDegree) {
-    throw ConfigError("polynomial baseline: degree must be in 1.." + std::to_string(kMaxDegree) +
-                      ", got " + std::to_string(options.degree));
+  if (options.degree < 1 || options.degree > kMaxPolynomialDegree) {
+    throw ConfigError("polynomial baseline: degree must be in 1.." +
+                      std::to_string(kMaxPolynomialDegree) + ", got " +
+                      std::to_string(options.degree));
   }
   if (encoder_rad.size() != target_rad.size()) {
     throw ConfigError("polynomial baseline: " + std::to_string(encoder_rad.size()) +
@@ -156,8 +156,8 @@ PolynomialBaseline PolynomialBaseline::from_json(const nlohmann::json& j,
   if (j.value("version", 0) != 1) fail("version", "expected 1");
   if (j.value("basis", "") != "chebyshev") fail("basis", "expected \"chebyshev\"");
   if (!j.contains("degree") || !j["degree"].is_number_integer() || j["degree"].get<int>() < 1 ||
-      j["degree"].get<int>() > kMaxDegree) {
-    fail("degree", "expected an integer in 1.." + std::to_string(kMaxDegree));
+      j["degree"].get<int>() > kMaxPolynomialDegree) {
+    fail("degree", "expected an integer in 1.." + std::to_string(kMaxPolynomialDegree));
   }
   PolynomialBaseline model;
   model.degree_ = j["degree"].get<int>();

@@ -15,8 +15,11 @@
 
 namespace seedumi {
 
+// Callers that fit later (after babbling) check a degree against this up front.
+inline constexpr int kMaxPolynomialDegree = 12;
+
 struct PolynomialFitOptions {
-  int degree = 3;  // 1..12
+  int degree = 3;  // 1..kMaxPolynomialDegree
 };
 
 struct JointPolynomial {

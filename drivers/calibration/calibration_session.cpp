@@ -31,9 +31,10 @@ void validate(const CalibrationOptions& o) {
   if (o.babbling_stride == 0 || o.forward_model_stride == 0)
     throw ConfigError("calibration: babbling_stride and forward_model_stride must be >= 1");
   if (o.refine_rounds == 0) throw ConfigError("calibration: refine_rounds must be >= 1");
-  if (o.polynomial_degree < 1 || o.polynomial_degree > 12)
+  if (o.polynomial_degree < 1 || o.polynomial_degree > kMaxPolynomialDegree)
     throw ConfigError("calibration: polynomial_degree " + std::to_string(o.polynomial_degree) +
-                      " is out of range; the per-joint polynomial takes degree 1..12");
+                      " is out of range; the per-joint polynomial takes degree 1.." +
+                      std::to_string(kMaxPolynomialDegree));
   if (o.unseen_objects.size() >= kCalibrationObjects.size())
     throw ConfigError("calibration: at least one object must be left for paired training");
   if (o.heldout_seed_offset < o.train_grasps_per_object * kCalibrationObjects.size())

@@ -115,9 +115,9 @@ FitStageResult fit_from_babbling(const DataRoot& root, Catalog& catalog, const F
   if (o.history_length_k == 0) throw ConfigError("fit: --history-k must be >= 1");
   if (o.epochs == 0) throw ConfigError("fit: --epochs must be >= 1");
   if (o.stride == 0) throw ConfigError("fit: the row stride must be >= 1");
-  if (o.polynomial_degree < 1 || o.polynomial_degree > 12)
+  if (o.polynomial_degree < 1 || o.polynomial_degree > kMaxPolynomialDegree)
     throw ConfigError("fit: --polynomial-degree " + std::to_string(o.polynomial_degree) +
-                      " is out of range (1..12)");
+                      " is out of range (1.." + std::to_string(kMaxPolynomialDegree) + ")");
   const BabblingRows all =
       read_babbling_rows(root, catalog, o.babbling_uids, o.history_length_k, "fit");
   const Matrix x = every_nth(hcat(all.e, all.h), o.stride);
