@@ -43,6 +43,12 @@ std::string describe(const CalibrationProgress& p) {
   return s;
 }
 
+const MappingEvaluation* find_evaluation(const CalibrationReport& report, std::string_view name) {
+  for (const MappingEvaluation& m : report.mappings)
+    if (m.name == name) return &m;
+  return nullptr;
+}
+
 CalibrationOptions calibration_options(CalibrationScale scale) {
   CalibrationOptions o;
   switch (scale) {

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/hand/hand_layout.hpp"
@@ -98,6 +99,10 @@ struct CalibrationReport {
   bool cancelled = false;
   double wall_s = 0.0;
 };
+
+// The report's evaluation of one mapping ("p_minus", "p_plus", "polynomial"); nullptr when the
+// evaluate stage has not scored it.
+const MappingEvaluation* find_evaluation(const CalibrationReport& report, std::string_view name);
 
 enum class CalibrationStage : std::uint8_t {
   Babbling,         // M.1 motor babbling on the robot

@@ -10,8 +10,7 @@ namespace seedumi {
 namespace {
 MappingVerdict fail(const char* what, double plus_rad, double minus_rad) {
   char buf[192];
-  std::snprintf(buf, sizeof buf, "%s (P+ %.4f rad vs P- %.4f rad RMSE)", what, plus_rad,
-                minus_rad);
+  std::snprintf(buf, sizeof buf, "%s (P+ %.4f rad vs P- %.4f rad RMSE)", what, plus_rad, minus_rad);
   return {MappingValidation::Failed, buf};
 }
 }  // namespace
@@ -31,12 +30,8 @@ MappingVerdict judge_fine_tuned(const TrackingMetrics& p_minus, const TrackingMe
 }
 
 MappingVerdict judge_report(const CalibrationReport& report) {
-  const MappingEvaluation* minus = nullptr;
-  const MappingEvaluation* plus = nullptr;
-  for (const MappingEvaluation& m : report.mappings) {
-    if (m.name == "p_minus") minus = &m;
-    if (m.name == "p_plus") plus = &m;
-  }
+  const MappingEvaluation* minus = find_evaluation(report, "p_minus");
+  const MappingEvaluation* plus = find_evaluation(report, "p_plus");
   if (minus == nullptr || plus == nullptr)
     throw ConfigError("calibration report has no held-out evaluation of P- and P+; run evaluate");
   return judge_fine_tuned(minus->overall, plus->overall);

@@ -150,12 +150,8 @@ void ReportPage::showReport(const CalibrationReport& r) {
       objects_->setItem(row, int(c) + 1, new QTableWidgetItem(text));
     }
   }
-  const MappingEvaluation* minus = nullptr;
-  const MappingEvaluation* plus = nullptr;
-  for (const auto& m : r.mappings) {
-    if (m.name == "p_minus") minus = &m;
-    if (m.name == "p_plus") plus = &m;
-  }
+  const MappingEvaluation* minus = find_evaluation(r, "p_minus");
+  const MappingEvaluation* plus = find_evaluation(r, "p_plus");
   if (minus != nullptr && plus != nullptr) {
     const double a = minus->overall.contact.overall_rmse_rad,
                  b = plus->overall.contact.overall_rmse_rad;

@@ -10,15 +10,6 @@
 #include "core/learn/mapping_model.hpp"
 
 namespace seedumi {
-namespace {
-
-const MappingEvaluation* find_mapping(const CalibrationReport& report, const std::string& name) {
-  for (const auto& m : report.mappings)
-    if (m.name == name) return &m;
-  return nullptr;
-}
-
-}  // namespace
 
 std::string new_mapping_uid(TimeNs realtime_ns, std::uint64_t salt) {
   const std::time_t t = static_cast<std::time_t>(realtime_ns / kNsPerSecond);
@@ -54,7 +45,7 @@ WrittenArtifact write_mapping_artifact(const CalibrationReport& report, Calibrat
                                        const std::filesystem::path& folder) {
   if (!report.f_plus_model)
     throw ConfigError("mapping artifact: the calibration has no fine-tuned (P+) model yet");
-  const MappingEvaluation* p_plus = find_mapping(report, "p_plus");
+  const MappingEvaluation* p_plus = find_evaluation(report, "p_plus");
   if (p_plus == nullptr)
     throw ConfigError("mapping artifact: the calibration has not been evaluated yet");
   std::error_code ec;
