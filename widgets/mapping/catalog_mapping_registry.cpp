@@ -88,8 +88,9 @@ void CatalogMappingRegistry::add(const MappingEntry& entry) {
   r.parent_uid = entry.parent_uid;
   r.notes = entry.notes;
   r.created_ns = entry.created_ns;
-  catalog_.register_mapping(r);
-  if (entry.state == MappingState::Rejected) catalog_.reject_mapping(entry.uid);
+  catalog_.register_mapping(r);  // a failed model is rejected by the catalog itself
+  if (entry.state == MappingState::Rejected && entry.validation == MappingValidation::Passed)
+    catalog_.reject_mapping(entry.uid);
 }
 
 void CatalogMappingRegistry::activate(const std::string& rig, const std::string& uid,
