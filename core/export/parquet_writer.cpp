@@ -404,7 +404,7 @@ struct ParquetWriter::Impl {
     for (auto& column : columns) {
       group.columns.push_back(write_column_chunk(column));
       group.total_bytes += group.columns.back().total_bytes;
-      column.values = empty_leaf(column.spec.type);
+      std::visit([](auto& leaf) { leaf.clear(); }, column.values);  // keeps the capacity
       column.list_sizes.clear();
     }
     row_groups.push_back(std::move(group));

@@ -26,6 +26,7 @@
 
 #include "core/errors.hpp"
 #include "core/export/parquet_writer.hpp"
+#include "core/export/thrift_compact.hpp"
 
 namespace seedumi::parquet {
 namespace {
@@ -482,6 +483,28 @@ TEST(ParquetWriter, EmptyFileHasSchemaAndNoRowGroups) {
   EXPECT_EQ(read["rows"].size(), 0u);
   EXPECT_EQ(read["columns"].size(), 9u);
   EXPECT_EQ(read["file"][0]["num_row_groups"], "0");
+}
+
+TEST(ThriftCompact, EncodesFieldHeadersListsAndStructsAsTheSpecSays) {
+  thrift::CompactWriter out;
+  out.field_i32(1, 1);        // delta 1, type I32 (5); zigzag(1) = 2
+  out.field_i64(3, -1);       // delta 2, type I64 (6); zigzag(-1) = 1
+  out.field_bool(4, true);    // the value lives in the type nibble
+  out.field_binary(5, "ab");  // length varint, then bytes
+  out.field_i32(30, 300);     // delta 25 > 15: type byte, zigzag id varint
+  out.field_list_begin(31, thrift::CompactWriter::Type::I32, 15);  // size >= 15: 0xF5 + varint
+  for (int i = 0; i < 15; ++i) out.element_i32(0);
+  out.field_struct_begin(32);
+  out.field_i32(1, -64);  // ids restart inside a struct; zigzag(-64) = 127
+  out.struct_end();
+  out.field_i16(33, 2);  // the outer id (32) is restored after the struct
+  out.struct_end();
+  const std::vector<unsigned char> expected = {
+      0x15, 0x02, 0x26, 0x01, 0x11, 0x18, 0x02, 'a',  'b',  0x05, 0x3c, 0xd8, 0x04,
+      0x19, 0xf5, 0x0f, 0,    0,    0,    0,    0,    0,    0,    0,    0,    0,
+      0,    0,    0,    0,    0,    0x1c, 0x15, 0x7f, 0x00, 0x14, 0x04, 0x00};
+  const std::string& bytes = out.bytes();
+  EXPECT_EQ(std::vector<unsigned char>(bytes.begin(), bytes.end()), expected);
 }
 
 // --- errors ---------------------------------------------------------------------
