@@ -7,6 +7,10 @@
 // the same Arrow types, so pyarrow / HF datasets read back the types LeRobot
 // expects (int64, float32, string, list<float32>, ...).
 //
+// Every column chunk carries min_value/max_value (NaN left out, strings by
+// unsigned bytes and stored whole) and null_count, which, as in Arrow and
+// DuckDB, counts a list column's empty lists.
+//
 // Memory is bounded by one row group: rows are buffered per column and the row
 // group is written when it reaches options.row_group_rows or row_group_bytes.
 //
