@@ -644,7 +644,9 @@ ZarrReplayBufferWriter::ZarrReplayBufferWriter(fs::path root_path, ZarrStoreKind
   if (impl_->cctx == nullptr)
     throw IoError(impl_->root.string() + ": cannot allocate a zstd context");
   const fs::path& root = impl_->root;
-  const bool exists = fs::exists(root);
+  std::error_code exists_ec;
+  const bool exists = fs::exists(root, exists_ec);
+  if (exists_ec) throw IoError(root.string() + ": cannot inspect: " + exists_ec.message());
   if (kind == ZarrStoreKind::Zip) {
     if (options.mode == ZarrOpenMode::Append) {
       throw ConfigError(root.string() +
@@ -656,7 +658,11 @@ ZarrReplayBufferWriter::ZarrReplayBufferWriter(fs::path root_path, ZarrStoreKind
     return;
   }
   if (options.mode == ZarrOpenMode::Append && exists) {
-    impl_->load_existing();
+    try {
+      impl_->load_existing();
+    } catch (const fs::filesystem_error& e) {
+      throw IoError(root.string() + ": cannot read the existing dataset: " + e.what());
+    }
     impl_->store = std::make_unique<DirectoryStore>(root, false);
     return;
   }
