@@ -27,6 +27,9 @@ bool valid_object_name(const std::string& name) {
 void validate_layout(const ActEpisodeLayout& layout) {
   if (layout.qpos_width == 0) throw ConfigError("ACT export: qpos_width must be at least 1");
   if (layout.action_width == 0) throw ConfigError("ACT export: action_width must be at least 1");
+  if (layout.image_storage == ActImageStorage::Jpeg && layout.cameras.empty()) {
+    throw ConfigError("ACT export: JPEG image storage needs at least one camera");
+  }
   std::set<std::string> seen;
   for (const auto& camera : layout.cameras) {
     if (!valid_object_name(camera.name)) {
@@ -175,7 +178,8 @@ void ActEpisodeWriter::Impl::create_jpeg_datasets(const ActFrame& frame) {
                                                   .row_dims = {0},
                                                   .chunk = {1, chunk_bytes},
                                                   .grow_row_dims = true,
-                                                  .deflate_level = kJpegPaddingDeflateLevel});
+                                                  .deflate_level = kJpegPaddingDeflateLevel,
+                                                  .zero_fill = true});
   }
 }
 
@@ -266,7 +270,9 @@ void ActEpisodeWriter::append(const ActFrame& frame) {
   try {
     check_width("qpos", frame.qpos.size(), layout.qpos_width);
     if (!frame.qvel.empty()) check_width("qvel", frame.qvel.size(), layout.qpos_width);
-    if (layout.with_effort) check_width("effort", frame.effort.size(), layout.qpos_width);
+    if (layout.with_effort || !frame.effort.empty()) {
+      check_width("effort", frame.effort.size(), layout.with_effort ? layout.qpos_width : 0);
+    }
     check_width("action", frame.action.size(), layout.action_width);
   } catch (const ConfigError& e) {
     throw ConfigError(where + e.what());

@@ -117,6 +117,11 @@ GrowingDataset::GrowingDataset(hid_t parent, const std::string& name, Spec spec)
   h5::Id space = h5::make_space(H5Screate_simple(rank, dims_.data(), max_dims.data()), what);
   h5::Id dcpl = h5::make_plist(H5Pcreate(H5P_DATASET_CREATE), what);
   h5::check_status(H5Pset_chunk(dcpl.get(), rank, spec_.chunk.data()), what);
+  if (spec_.zero_fill) {
+    const std::uint64_t zero = 0;  // converted to the file type, any width up to 8 bytes
+    h5::check_status(H5Pset_fill_value(dcpl.get(), H5T_NATIVE_UINT64, &zero), what);
+    h5::check_status(H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_ALLOC), what);
+  }
   if (spec_.deflate_level >= 0) {
     h5::check_status(H5Pset_deflate(dcpl.get(), static_cast<unsigned>(spec_.deflate_level)), what);
   }

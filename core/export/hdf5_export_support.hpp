@@ -50,6 +50,9 @@ class GrowingDataset {
     std::vector<hsize_t> chunk;     // full chunk shape, rank 1 + row_dims.size()
     bool grow_row_dims = false;     // row dims unlimited too (padded JPEG rows)
     int deflate_level = -1;         // -1: no filter
+    // Elements never written read as 0 (padding), stated explicitly rather
+    // than left to the library's default fill behaviour.
+    bool zero_fill = false;
   };
 
   GrowingDataset() = default;
