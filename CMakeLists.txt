@@ -27,6 +27,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Test)
 include(${PROJECT_SOURCE_DIR}/cmake/SeedumiDependencies.cmake)
+include(${PROJECT_SOURCE_DIR}/cmake/SeedumiLayers.cmake)
+include(${PROJECT_SOURCE_DIR}/cmake/SeedumiTests.cmake)
 
 set(CMAKE_AUTOMOC_RELAXED_MODE OFF)
 
@@ -46,3 +48,5 @@ endif()
 if(SEEDUMI_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+# Every target exists now: refuse any link that runs up the layers (docs/ARCHITECTURE.md).
+seedumi_check_layer_links()

@@ -2,6 +2,7 @@ file(GLOB bench_sources CONFIGURE_DEPENDS bench_*.cpp)
 foreach(src ${bench_sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
+  seedumi_layer(${name} bench)
   target_link_libraries(${name} PRIVATE seedumi_drivers seedumi_core)
   seedumi_warnings(${name})
 endforeach()
@@ -30,7 +31,7 @@ endif()
 
 # The episode browser's refresh cost (needs Qt: its own block, not the glob's link line).
 if(TARGET seedumi_widgets_browser)
-  target_link_libraries(bench_browser_refresh PRIVATE seedumi_widgets_browser)
+  target_link_libraries(bench_browser_refresh PRIVATE seedumi_studio_controllers)
 endif()
 
 # The review panel's open as the reviewer sees it (Qt: its own block).

@@ -12,8 +12,8 @@
 
 #include <QApplication>
 
+#include "app/studio/catalog_episode_backend.hpp"
 #include "core/catalog/catalog.hpp"
-#include "widgets/browser/catalog_episode_backend.hpp"
 #include "widgets/browser/episode_filter_proxy.hpp"
 #include "widgets/browser/episode_table_model.hpp"
 

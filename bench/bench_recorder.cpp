@@ -24,7 +24,8 @@ namespace {
 double process_cpu_s() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
-  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 std::uint64_t folder_bytes(const fs::path& dir) {
@@ -35,7 +36,9 @@ std::uint64_t folder_bytes(const fs::path& dir) {
   return total;
 }
 
-void sleep_s(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
+void sleep_s(double s) {
+  std::this_thread::sleep_for(std::chrono::duration<double>(s));
+}
 
 }  // namespace
 
@@ -45,9 +48,12 @@ int main(int argc, char** argv) {
   fs::path data = fs::temp_directory_path() / "seedumi-bench-recorder";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
-    if (a == "--seconds") seconds = std::stod(argv[i + 1]);
-    else if (a == "--cycles") cycles = std::stoi(argv[i + 1]);
-    else if (a == "--data") data = argv[i + 1];
+    if (a == "--seconds")
+      seconds = std::stod(argv[i + 1]);
+    else if (a == "--cycles")
+      cycles = std::stoi(argv[i + 1]);
+    else if (a == "--data")
+      data = argv[i + 1];
   }
   fs::remove_all(data);
   EpisodeStore store{DataRoot(data)};
@@ -76,7 +82,9 @@ int main(int argc, char** argv) {
   nlohmann::json streams = nlohmann::json::array();
   std::uint64_t total_dropped = 0;
   for (const auto& s : summary.streams) {
-    streams.push_back({{"stream", s.stream}, {"received", s.received}, {"written", s.written},
+    streams.push_back({{"stream", s.stream},
+                       {"received", s.received},
+                       {"written", s.written},
                        {"dropped", s.dropped}});
     total_dropped += s.dropped;
   }
@@ -95,22 +103,21 @@ int main(int argc, char** argv) {
   source.stop();
   std::sort(ready_ms.begin(), ready_ms.end());
 
-  const nlohmann::json out{
-      {"benchmark", "recorder_sustained"},
-      {"seconds", seconds},
-      {"streams", streams},
-      {"total_dropped", total_dropped},
-      {"episode_status", episode_status_name(summary.status)},
-      {"error", summary.error},
-      {"source_cpu_cores", source_cpu_per_s},
-      {"recording_cpu_cores", total_cpu_per_s},
-      {"recorder_cpu_cores", total_cpu_per_s - source_cpu_per_s},
-      {"bytes_on_disk", bytes},
-      {"mb_per_minute", double(bytes) / 1e6 / wall_s * 60.0},
-      {"stop_to_ready_ms",
-       {{"cycles", cycles},
-        {"median", ready_ms.empty() ? 0.0 : ready_ms[ready_ms.size() / 2]},
-        {"max", ready_ms.empty() ? 0.0 : ready_ms.back()}}}};
+  const nlohmann::json out{{"benchmark", "recorder_sustained"},
+                           {"seconds", seconds},
+                           {"streams", streams},
+                           {"total_dropped", total_dropped},
+                           {"episode_status", episode_status_name(summary.status)},
+                           {"error", summary.error},
+                           {"source_cpu_cores", source_cpu_per_s},
+                           {"recording_cpu_cores", total_cpu_per_s},
+                           {"recorder_cpu_cores", total_cpu_per_s - source_cpu_per_s},
+                           {"bytes_on_disk", bytes},
+                           {"mb_per_minute", double(bytes) / 1e6 / wall_s * 60.0},
+                           {"stop_to_ready_ms",
+                            {{"cycles", cycles},
+                             {"median", ready_ms.empty() ? 0.0 : ready_ms[ready_ms.size() / 2]},
+                             {"max", ready_ms.empty() ? 0.0 : ready_ms.back()}}}};
   std::cout << out.dump(2) << std::endl;
   fs::remove_all(data);
   return total_dropped == 0 ? 0 : 1;

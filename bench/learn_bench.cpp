@@ -84,7 +84,8 @@ int main(int argc, char** argv) {
   const bool pose = layout == "joint-local-pose";
   const bool local = layout == "joint-local" || pose;
   if (!local && layout != "dense") {
-    std::fprintf(stderr, "learn_bench: layout '%s': expected joint-local, joint-local-pose or dense\n",
+    std::fprintf(stderr,
+                 "learn_bench: layout '%s': expected joint-local, joint-local-pose or dense\n",
                  layout.c_str());
     return 2;
   }
@@ -176,7 +177,8 @@ int main(int argc, char** argv) {
   }
 
   std::string hidden_json;
-  for (const std::size_t h : hidden) hidden_json += (hidden_json.empty() ? "" : ",") + std::to_string(h);
+  for (const std::size_t h : hidden)
+    hidden_json += (hidden_json.empty() ? "" : ",") + std::to_string(h);
   std::printf(
       "{\"bench\":\"learn\",\"layout\":\"%s\",\"samples\":%zu,\"input_width\":%zu,"
       "\"joints\":%zu,\"k\":%zu,\"finetune_rows\":%zu,\"finetune_epochs\":%zu,"

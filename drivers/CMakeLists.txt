@@ -3,7 +3,7 @@
 # adds its sources; a folder may build its own library when it needs Qt
 # (serial) or vendor SDKs (compiled only when found).
 add_library(seedumi_drivers STATIC)
-target_include_directories(seedumi_drivers PUBLIC ${PROJECT_SOURCE_DIR})
+seedumi_layer(seedumi_drivers drivers)
 target_link_libraries(seedumi_drivers PUBLIC seedumi_core)
 seedumi_warnings(seedumi_drivers)
 file(GLOB driver_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)

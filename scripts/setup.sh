@@ -23,6 +23,19 @@ else
   echo "setup: all ${#packages[@]} Debian packages already installed"
 fi
 
+# Node.js and npm for the Parquet tests' independent reader (DuckDB, tests/core/parquet): from
+# Debian only when the machine has no npm yet (a machine with another Node.js build keeps it).
+if ! command -v npm >/dev/null; then
+  echo "setup: installing nodejs and npm from Debian"
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -q
+  "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends nodejs npm
+fi
+if [ ! -d "$here/tests/core/parquet/node_modules/@duckdb/node-api" ]; then
+  echo "setup: installing the DuckDB reader for the Parquet tests (npm ci)"
+  (cd "$here/tests/core/parquet" && npm ci --no-audit --no-fund)
+fi
+
 generator=()
 command -v ninja >/dev/null && generator=(-G Ninja)
 if [ ! -f "$build_dir/CMakeCache.txt" ]; then

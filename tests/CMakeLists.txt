@@ -1,27 +1,29 @@
-# One executable per test file, so a crash in one never hides the others.
-# tests/core and tests/drivers: GoogleTest. tests/widgets: QtTest (offscreen).
-function(seedumi_add_gtests dir libs)
-  file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/test_*.cpp)
-  foreach(src ${test_sources})
-    get_filename_component(name ${src} NAME_WE)
-    set(target ${dir}_${name})
-    add_executable(${target} ${src})
-    target_link_libraries(${target} PRIVATE ${libs} GTest::gtest GTest::gtest_main)
-    target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
-    target_compile_definitions(${target} PRIVATE
-      SEEDUMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-      SEEDUMI_BINARY_DIR="${PROJECT_BINARY_DIR}")
-    seedumi_warnings(${target})
-    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${dir} TIMEOUT 600)
-  endforeach()
-endfunction()
+# The whole suite, one folder per layer of the tree (tests/<layer>/ mirrors <layer>/), every
+# test registered by seedumi_add_tests (cmake/SeedumiTests.cmake).
+# core: GoogleTest, no Qt, no drivers.
+seedumi_add_tests(core KIND gtest LIBS seedumi_core)
+seedumi_add_tests(learn KIND gtest LIBS seedumi_learn TIMEOUT 600)
 
-seedumi_add_gtests(core seedumi_core)
-if(TARGET seedumi_drivers)
-  seedumi_add_gtests(drivers "seedumi_drivers;seedumi_core")
-endif()
-foreach(sub widgets app)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
-    add_subdirectory(${sub})
-  endif()
-endforeach()
+# drivers: GoogleTest against pseudo-terminals, local fake servers and files.
+seedumi_add_tests(drivers KIND gtest LIBS seedumi_drivers seedumi_core)
+seedumi_add_tests(drivers/realman KIND gtest LIBS seedumi_drivers Eigen3::Eigen LABEL drivers)
+seedumi_add_tests(drivers/replay KIND gtest LIBS seedumi_drivers LABEL drivers)
+seedumi_add_tests(drivers/rig KIND gtest LIBS seedumi_drivers LABEL drivers)
+seedumi_add_tests(drivers/uvc KIND gtest LIBS seedumi_drivers LABEL drivers)
+seedumi_add_tests(drivers/serial KIND gtest LIBS seedumi_drivers_serial util LABEL drivers)
+seedumi_add_tests(drivers/sim KIND gtest LIBS seedumi_drivers_sim mujoco::mujoco)
+seedumi_add_tests(drivers/sim_camera KIND gtest LIBS seedumi_drivers_sim_camera OpenCV::imgcodecs)
+
+# app: the pipelines headless, the CLI's commands in-process, then end-to-end runs of the
+# real executables (tests/app/CMakeLists.txt).
+seedumi_add_tests(app/pipelines/calibration KIND gtest LIBS seedumi_pipelines LABEL calibration)
+# The CLI's commands in-process: `seedumi encoders` against a pty, `calibrate replay` over the
+# pipeline it drives.
+seedumi_add_tests(app/cli KIND gtest LIBS seedumi_cli_calibrate util LABEL cli)
+add_subdirectory(app)
+
+# widgets: QtTest on the offscreen platform (tests/widgets/CMakeLists.txt).
+add_subdirectory(widgets)
+
+# The layering and the one clang-format style (tests/layering/CMakeLists.txt).
+add_subdirectory(layering)

@@ -2,7 +2,7 @@ file(GLOB widget_sources CONFIGURE_DEPENDS *.cpp *.hpp)
 if(widget_sources)
   add_library(seedumi_widgets STATIC ${widget_sources})
   set_target_properties(seedumi_widgets PROPERTIES AUTOMOC ON)
-  target_include_directories(seedumi_widgets PUBLIC ${PROJECT_SOURCE_DIR})
+  seedumi_layer(seedumi_widgets widgets)
   # OpenCV: the fisheye view undistorts with cv::fisheye (calib3d) and cv::remap.
   target_link_libraries(seedumi_widgets PUBLIC Qt6::Widgets OpenCV::core OpenCV::imgproc
                                                OpenCV::calib3d)

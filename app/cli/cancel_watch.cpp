@@ -11,7 +11,7 @@ CancelWatch::CancelWatch(std::string message) : message_(std::move(message)) {
   watcher_ = std::thread([this] {
     while (!done_.load()) {
       if (interrupted_within(50)) {
-        cancel_.store(true);
+        cancel_.cancel();
         std::cerr << message_ << "\n";
         return;
       }

@@ -1,10 +1,12 @@
 #pragma once
-// Ctrl-C / SIGTERM as a cancel flag for a long calibration job: install_stop_signals() makes a
+// Ctrl-C / SIGTERM as the cancel token for a long calibration job: install_stop_signals() makes a
 // signal a pending stop, and a watcher thread turns it into the flag the job polls, printing
 // one line on stderr. Scoped: the watcher ends with the object.
 #include <atomic>
 #include <string>
 #include <thread>
+
+#include "core/jobs/cancel_token.hpp"
 
 namespace seedumi::cli {
 
@@ -16,11 +18,11 @@ class CancelWatch {
   CancelWatch(const CancelWatch&) = delete;
   CancelWatch& operator=(const CancelWatch&) = delete;
 
-  const std::atomic<bool>* flag() const { return &cancel_; }
-  bool cancelled() const { return cancel_.load(); }
+  CancelToken token() const { return cancel_.token(); }
+  bool cancelled() const { return cancel_.cancelled(); }
 
  private:
-  std::atomic<bool> cancel_{false};
+  CancelSource cancel_;
   std::atomic<bool> done_{false};
   std::string message_;
   std::thread watcher_;

@@ -12,11 +12,10 @@
 #include "app/cli/cli_context.hpp"
 #include "app/cli/cmd_calibrate_replay.hpp"
 #include "app/cli/cmd_calibrate_stages.hpp"
+#include "app/pipelines/calibration/calibration_pipeline.hpp"
+#include "app/pipelines/calibration/mapping_store.hpp"
 #include "core/errors.hpp"
 #include "core/learn/mapping_model.hpp"
-#include "drivers/calibration/calibration_pipeline.hpp"
-#include "drivers/calibration/mapping_store.hpp"
-#include "drivers/calibration/mapping_validation.hpp"
 
 namespace seedumi::cli {
 namespace {
@@ -45,9 +44,7 @@ struct CalibrateOptions {
 };
 
 CalibrationScale parse_scale(const std::string& scale) {
-  if (scale == "tiny") return CalibrationScale::Tiny;
-  if (scale == "quick") return CalibrationScale::Quick;
-  if (scale == "paper") return CalibrationScale::Paper;
+  if (const auto s = scale_from_name(scale)) return *s;
   throw ConfigError("--scale '" + scale + "': expected tiny, quick or paper");
 }
 
@@ -77,33 +74,6 @@ PoseContext parse_context(const std::string& flag, const std::string& value) {
   throw ConfigError(flag + " '" + value + "': expected pose or none");
 }
 
-// Writes P+ (and the polynomial and the report beside it) to <data>/mappings/<uid>/ and
-// registers it in the catalog. Returns the record.
-MappingRecord save_mapping(CliContext& ctx, const std::string& rig, const CalibrationReport& r,
-                           const nlohmann::json& report_json) {
-  nlohmann::json metrics = report_json["mappings"];
-  for (auto& [name, e] : metrics.items()) e.erase("per_object");
-  std::vector<std::string> episodes;
-  for (const auto seed : r.train_seeds) episodes.push_back("sim-grasp-" + std::to_string(seed));
-  MappingToStore m;
-  m.rig = rig;
-  m.kind = "p_plus";
-  const MappingVerdict verdict = judge_report(r);
-  m.validation = verdict.validation;
-  m.notes = verdict.why;
-  m.metrics = metrics;
-  m.model = &*r.f_plus_model;
-  m.metadata = mapping_metadata(r.options.history_length, std::move(episodes));
-  for (const auto& [name, e] : metrics.items()) {
-    m.metadata.metrics.emplace_back(name + "_free_rmse_rad", e["free_rmse_rad"].get<double>());
-    m.metadata.metrics.emplace_back(name + "_contact_rmse_rad",
-                                    e["contact_rmse_rad"].get<double>());
-  }
-  m.polynomial = &*r.polynomial_model;
-  m.report = report_json;
-  return store_mapping(ctx.root(), ctx.catalog(), m);
-}
-
 int run_calibrate(const GlobalOptions& global, const CalibrateOptions& o) {
   if (o.rig != "sim")
     throw ConfigError("unknown rig '" + o.rig +
@@ -123,16 +93,7 @@ int run_calibrate(const GlobalOptions& global, const CalibrateOptions& o) {
   if (o.train_grasps > 0) options.train_grasps_per_object = o.train_grasps;
   if (o.heldout_grasps > 0) options.heldout_grasps_per_object = o.heldout_grasps;
   if (o.polynomial_degree != 0) options.polynomial_degree = o.polynomial_degree;
-  for (const std::string& name : o.unseen_objects) {
-    const std::optional<SimObject> object = object_from_name(name);
-    if (!object || *object == SimObject::FreeSpace) {
-      std::string known;
-      for (const SimObject c : kCalibrationObjects) known += " " + std::string(object_name(c));
-      throw ConfigError("--unseen-object '" + name + "': not a calibration object; choose from" +
-                        known);
-    }
-    options.unseen_objects.push_back(*object);
-  }
+  options.unseen_objects = o.unseen_objects;  // checked by the session, names listed
   // Ctrl-C sets a pending stop; the watch turns it into the cancel flag.
   CalibrationReport report;
   {
@@ -141,17 +102,18 @@ int run_calibrate(const GlobalOptions& global, const CalibrateOptions& o) {
         options,
         [](const CalibrationProgress& p) {
           // Babbling reports every 1000 ticks; one line per simulated 10 s is plenty.
-          if (p.stage == CalibrationStage::Babbling && (p.has_sample || p.done % 10000 != 0))
-            return;
+          if (p.stage == CalibrationStage::Babbling && (p.sample || p.done % 10000 != 0)) return;
           std::cerr << describe(p) << "\n";
         },
-        watch.flag());
+        watch.token());
   }
   nlohmann::json j = to_json(report);
   int exit_code = report.cancelled ? 130 : 0;
   if (!report.cancelled && (o.save || o.activate)) {
     CliContext ctx(global);
-    const MappingRecord m = save_mapping(ctx, o.rig, report, j);
+    const MappingRecord m = store_calibration(ctx.root(), ctx.catalog(), o.rig, report,
+                                              parse_scale(o.scale), MappingOrigin::CalibrateAll)
+                                .record;
     j["saved"] = {{"uid", m.uid},
                   {"folder", (ctx.root().path() / m.relative_path).string()},
                   {"validation", m.validation == MappingValidation::Passed ? "passed" : "failed"}};

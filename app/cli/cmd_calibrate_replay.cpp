@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli/cancel_watch.hpp"
+#include "app/pipelines/calibration/paired_replay_catalog.hpp"
 #include "core/errors.hpp"
-#include "drivers/calibration/paired_replay_catalog.hpp"
 
 namespace seedumi::cli {
 namespace {
@@ -88,7 +88,7 @@ int run_replay(const GlobalOptions& global, const ReplayCliOptions& o) {
   PairedReplayOptions options;
   options.rig = o.rig;
   options.history_length_k = o.history_k;
-  options.cancel = watch.flag();
+  options.cancel = watch.token();
   options.progress_every_ticks = 1000;
   options.progress = [](const PairedReplayProgress& p) {
     if (!p.replay_uid.empty()) {

@@ -1,7 +1,7 @@
 #pragma once
 // seedumi-calibrate calibrate replay: paired replay of human_demo episodes on the simulated robot
 // through a mapping, recorded as robot_replay episodes linked to their sources
-// (drivers/calibration/paired_replay_catalog.hpp). Progress on stderr, Ctrl-C cancels.
+// (app/pipelines/calibration/paired_replay_catalog.hpp). Progress on stderr, Ctrl-C cancels.
 #include <CLI/CLI.hpp>
 
 #include "app/cli/cli_context.hpp"

@@ -12,8 +12,8 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli/cancel_watch.hpp"
+#include "app/pipelines/calibration/catalog_stages.hpp"
 #include "core/errors.hpp"
-#include "drivers/calibration/catalog_stages.hpp"
 
 namespace seedumi::cli {
 namespace {
@@ -21,18 +21,19 @@ namespace {
 constexpr int kExitCancelled = 130;
 
 // One stderr line per event; babbling reports every 1000 ticks, one line per 10 s is plenty.
-void print_progress(const char* command, const StageProgress& p) {
-  if (p.step == "babbling" && p.done % 10000 != 0) return;
-  std::cerr << "[" << command << "] " << p.step << " " << p.done << "/" << p.total << " "
-            << p.detail;
-  if (p.loss >= 0.0) std::cerr << " loss " << p.loss;
+void print_progress(const char* command, const CalibrationProgress& p) {
+  if (p.stage == CalibrationStage::Babbling && p.done % 10000 != 0) return;
+  std::cerr << "[" << command << "] " << stage_name(p.stage) << " " << p.done << "/" << p.total
+            << " " << p.unit;
+  if (!p.detail.empty()) std::cerr << " " << p.detail;
+  if (p.val_loss) std::cerr << " loss " << *p.val_loss;
   std::cerr << "\n";
 }
 
 StageControl control_for(const char* command, const CancelWatch& watch) {
   StageControl c;
-  c.cancel = watch.flag();
-  c.progress = [command](const StageProgress& p) { print_progress(command, p); };
+  c.cancel = watch.token();
+  c.progress = [command](const CalibrationProgress& p) { print_progress(command, p); };
   return c;
 }
 

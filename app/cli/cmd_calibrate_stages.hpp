@@ -1,6 +1,6 @@
 #pragma once
 // seedumi calibrate babble | fit | finetune | evaluate: the calibration pipeline one stage at a
-// time over recorded episodes of the catalog (drivers/calibration/catalog_stages.hpp).
+// time over recorded episodes of the catalog (app/pipelines/calibration/catalog_stages.hpp).
 // Progress on stderr, Ctrl-C cancels (exit 130) without losing what was recorded.
 #include <CLI/CLI.hpp>
 

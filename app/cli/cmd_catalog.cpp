@@ -21,7 +21,9 @@ int print_recovery(const GlobalOptions& g, const std::vector<RecoveryOutcome>& o
     std::cout << "nothing to recover\n";
   } else {
     for (const auto& r : outcomes) {
-      std::cout << r.uid << "  " << (r.error.empty() ? std::string(episode_status_name(r.status)) : "FAILED: " + r.error)
+      std::cout << r.uid << "  "
+                << (r.error.empty() ? std::string(episode_status_name(r.status))
+                                    : "FAILED: " + r.error)
                 << "  " << r.folder.string() << "  " << r.note << "\n";
     }
   }
@@ -40,10 +42,13 @@ int run_list(const GlobalOptions& g, const ListOptions& o) {
   if (o.tasks || o.objects) {
     nlohmann::json out = nlohmann::json::array();
     if (o.tasks) {
-      for (const auto& t : ctx.catalog().tasks()) out.push_back({{"name", t.name}, {"title", t.title}});
+      for (const auto& t : ctx.catalog().tasks())
+        out.push_back({{"name", t.name}, {"title", t.title}});
     } else {
       for (const auto& ob : ctx.catalog().objects()) {
-        out.push_back({{"name", ob.name}, {"title", ob.title}, {"stiffness", ob.stiffness},
+        out.push_back({{"name", ob.name},
+                       {"title", ob.title},
+                       {"stiffness", ob.stiffness},
                        {"grasp_type", ob.grasp_type}});
       }
     }
@@ -71,8 +76,9 @@ int run_list(const GlobalOptions& g, const ListOptions& o) {
               << std::endl;
   } else {
     for (const auto& r : rows) {
-      std::cout << r.uid << "  " << episode_kind_name(r.kind) << "  " << episode_status_name(r.status)
-                << "  " << (r.task.empty() ? "-" : r.task) << "  " << format_utc(r.started_ns) << "\n";
+      std::cout << r.uid << "  " << episode_kind_name(r.kind) << "  "
+                << episode_status_name(r.status) << "  " << (r.task.empty() ? "-" : r.task) << "  "
+                << format_utc(r.started_ns) << "\n";
     }
     std::cout << rows.size() << " episode(s) in " << ctx.root().path().string() << "\n";
   }
@@ -119,9 +125,12 @@ void add_label_commands(CLI::App& app, Runner& run) {
     run = [uid, value](const GlobalOptions& g) {
       CliContext ctx(g);
       std::optional<bool> v;
-      if (*value == "success") v = true;
-      else if (*value == "failure") v = false;
-      else if (*value != "none") throw ConfigError("label must be success, failure or none, not '" + *value + "'");
+      if (*value == "success")
+        v = true;
+      else if (*value == "failure")
+        v = false;
+      else if (*value != "none")
+        throw ConfigError("label must be success, failure or none, not '" + *value + "'");
       ctx.catalog().set_success(*uid, v);
       return 0;
     };
@@ -167,9 +176,11 @@ void add_label_commands(CLI::App& app, Runner& run) {
         if (r.relative_path.empty()) return;
         std::error_code ec;
         std::filesystem::remove_all(root / r.relative_path, ec);
-        if (ec) throw IoError((root / r.relative_path).string() + ": cannot delete: " + ec.message());
+        if (ec)
+          throw IoError((root / r.relative_path).string() + ": cannot delete: " + ec.message());
       });
-      std::cout << (g.json ? nlohmann::json{{"deleted", n}}.dump() : std::to_string(n) + " episode(s) deleted")
+      std::cout << (g.json ? nlohmann::json{{"deleted", n}}.dump()
+                           : std::to_string(n) + " episode(s) deleted")
                 << "\n";
       return 0;
     };

@@ -4,7 +4,6 @@
 #include "app/cli/cmd_encoders.hpp"
 #include "app/cli/stop_signals.hpp"
 
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -61,7 +60,6 @@ class CountingSink : public SampleSink {
   TimeNs device_span_ns_ = 0;
   TimeNs previous_device_ns_ = 0;
 };
-
 
 std::string_view level_name(StatusLevel level) {
   switch (level) {

@@ -65,7 +65,8 @@ nlohmann::json inspect_folder(const std::filesystem::path& folder, Catalog& cata
                        {"extra", h.extra}}},
                      {"streams", streams},
                      {"video", video}};
-  if (fh.footer) out["duration_s"] = double(fh.footer->end_monotonic_ns - h.start_anchor.monotonic_ns) * 1e-9;
+  if (fh.footer)
+    out["duration_s"] = double(fh.footer->end_monotonic_ns - h.start_anchor.monotonic_ns) * 1e-9;
   if (const auto row = catalog.get_episode(h.episode_uid)) out["catalog"] = to_json(*row);
   return out;
 }
@@ -74,9 +75,10 @@ void print_text(const nlohmann::json& j) {
   std::cout << j["uid"].get<std::string>() << "  (" << j["file_status"].get<std::string>() << ")  "
             << j["folder"].get<std::string>() << "\n";
   for (const auto& s : j["streams"]) {
-    std::printf("  %-18s %8zu samples  %8.1f Hz  dropped %s\n", s["stream"].get<std::string>().c_str(),
-                s["samples"].get<std::size_t>(), s["measured_rate_hz"].get<double>(),
-                s.contains("dropped") ? std::to_string(s["dropped"].get<std::uint64_t>()).c_str() : "?");
+    std::printf(
+        "  %-18s %8zu samples  %8.1f Hz  dropped %s\n", s["stream"].get<std::string>().c_str(),
+        s["samples"].get<std::size_t>(), s["measured_rate_hz"].get<double>(),
+        s.contains("dropped") ? std::to_string(s["dropped"].get<std::uint64_t>()).c_str() : "?");
   }
   if (!j["video"].is_null()) {
     std::printf("  video: %lld frames, %s\n", j["video"]["frames"].get<long long>(),

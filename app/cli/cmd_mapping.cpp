@@ -1,9 +1,9 @@
 // seedumi mapping list [--rig R] | show UID | activate UID | retire UID
 // The fitted mappings of each rig as the catalog records them (docs/CATALOG.md).
 #include <cstdio>
-#include <utility>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 #include "app/cli/cli_context.hpp"
 #include "app/cli/cmd_mapping.hpp"
@@ -32,11 +32,12 @@ nlohmann::json to_json(const MappingRecord& m, const DataRoot& root) {
 // P+'s held-out free / contact RMSE as "%.5f" text, "-" where the row has none (a p_minus from
 // `calibrate fit`, a p_plus from `calibrate finetune` before any `calibrate all` scored it).
 std::pair<std::string, std::string> p_plus_columns(const MappingRecord& m) {
-  const auto j = nlohmann::json::parse(m.metrics_json, nullptr, false);
+  const auto row = nlohmann::json::parse(m.metrics_json, nullptr, false);
+  // Rows store the report's shape ({"mappings": {...}}); rows written before kept the map alone.
+  const auto j = row.is_object() && row.contains("mappings") ? row["mappings"] : row;
   auto text = [&](const char* field) -> std::string {
-    if (j.is_discarded() || !j.is_object() || !j.contains("p_plus") ||
-        !j["p_plus"].is_object() || !j["p_plus"].contains(field) ||
-        !j["p_plus"][field].is_number())
+    if (j.is_discarded() || !j.is_object() || !j.contains("p_plus") || !j["p_plus"].is_object() ||
+        !j["p_plus"].contains(field) || !j["p_plus"][field].is_number())
       return "-";
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.5f", j["p_plus"][field].get<double>());

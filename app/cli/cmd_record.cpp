@@ -5,8 +5,8 @@
 #include <iostream>
 
 #include "app/cli/cli_context.hpp"
-#include "app/cli/stop_signals.hpp"
 #include "app/cli/json_views.hpp"
+#include "app/cli/stop_signals.hpp"
 #include "core/errors.hpp"
 #include "core/recorder/recording_controller.hpp"
 #include "drivers/registry/live_rig.hpp"
@@ -27,7 +27,6 @@ struct RecordOptions {
   int flush_ms = 100;
   std::string codec;
 };
-
 
 std::string health_line(const HealthReport& h) {
   std::string line;
@@ -74,8 +73,8 @@ int run_record(const GlobalOptions& global, const RecordOptions& o) {
     req.object = o.object;
     req.operator_name = o.operator_name;
     const std::string uid = controller.start_episode(req);
-    std::cerr << "started episode " << uid << " at monotonic_ns " << controller.current_started_monotonic_ns()
-              << std::endl;
+    std::cerr << "started episode " << uid << " at monotonic_ns "
+              << controller.current_started_monotonic_ns() << std::endl;
     const TimeNs end_ns = controller.current_started_monotonic_ns() + TimeNs(o.seconds * 1e9);
     TimeNs next_report = monotonic_now_ns() + kNsPerSecond;
     while (monotonic_now_ns() < end_ns) {
@@ -87,9 +86,10 @@ int run_record(const GlobalOptions& global, const RecordOptions& o) {
       if (!controller.recorder_failure().empty()) break;
       if (monotonic_now_ns() >= next_report) {
         const auto h = monitor.poll(hub);
-        const double elapsed = double(monotonic_now_ns() - controller.current_started_monotonic_ns()) * 1e-9;
-        std::cerr << "[" << uid << " " << int(elapsed) << "/" << int(o.seconds) << " s] " << health_line(h)
-                  << std::endl;
+        const double elapsed =
+            double(monotonic_now_ns() - controller.current_started_monotonic_ns()) * 1e-9;
+        std::cerr << "[" << uid << " " << int(elapsed) << "/" << int(o.seconds) << " s] "
+                  << health_line(h) << std::endl;
         next_report += kNsPerSecond;
       }
     }
@@ -102,7 +102,8 @@ int run_record(const GlobalOptions& global, const RecordOptions& o) {
     }
     results.push_back(to_json(summary));
     if (exit_code != 0) break;
-    if (o.gap_s > 0 && e + 1 < o.episodes && interrupted_within(int(o.gap_s * 1000))) cancelled = true;
+    if (o.gap_s > 0 && e + 1 < o.episodes && interrupted_within(int(o.gap_s * 1000)))
+      cancelled = true;
   }
   rig.stop();
   if (global.json) {
@@ -129,15 +130,19 @@ void add_record_command(CLI::App& app, Runner& run) {
   cmd->add_option("--seconds", opts->seconds, "length of each episode in seconds");
   cmd->add_option("--episodes", opts->episodes, "how many episodes, back to back");
   cmd->add_option("--gap", opts->gap_s, "seconds between episodes");
-  cmd->add_option("--kind", opts->kind, "human_demo | robot_replay | babbling | teleoperation | rollout");
+  cmd->add_option("--kind", opts->kind,
+                  "human_demo | robot_replay | babbling | teleoperation | rollout");
   cmd->add_option("--task", opts->task, "task name (see seedumi list --tasks)");
   cmd->add_option("--object", opts->object, "object name");
   cmd->add_option("--operator", opts->operator_name, "operator name");
-  cmd->add_option("--rig", opts->rig, "sim (default), synthetic, or a rig file (resources/rigs/*.json)");
+  cmd->add_option("--rig", opts->rig,
+                  "sim (default), synthetic, or a rig file (resources/rigs/*.json)");
   cmd->add_flag("--no-video", opts->no_video, "do not record the fisheye camera");
-  cmd->add_option("--flush-ms", opts->flush_ms, "episode file flush interval in ms")->check(CLI::Range(10, 1000));
+  cmd->add_option("--flush-ms", opts->flush_ms, "episode file flush interval in ms")
+      ->check(CLI::Range(10, 1000));
   cmd->add_option("--codec", opts->codec, "FFmpeg video encoder (default libx264)");
-  cmd->callback([opts, &run] { run = [opts](const GlobalOptions& g) { return run_record(g, *opts); }; });
+  cmd->callback(
+      [opts, &run] { run = [opts](const GlobalOptions& g) { return run_record(g, *opts); }; });
 }
 
 }  // namespace seedumi::cli

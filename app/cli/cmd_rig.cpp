@@ -218,7 +218,8 @@ void add_rig_command(CLI::App& app, Runner& run) {
   cmd->add_option("--rig", opts->rig, "which rig (sim)");
   cmd->add_option("--seconds", opts->seconds, "how long to run the live rig, in seconds");
   cmd->add_flag("--json", opts->json, "machine-readable output");
-  cmd->add_option("--config", opts->config, "rig config (JSON; see drivers/sim/sim_rig_config.hpp)");
+  cmd->add_option("--config", opts->config,
+                  "rig config (JSON; see drivers/sim/sim_rig_config.hpp)");
   cmd->add_option("--export", opts->export_dir,
                   "write the calibration traces and summaries as CSV here");
   cmd->add_flag("--no-calibration", opts->no_calibration, "skip the offline calibration runs");

@@ -31,8 +31,10 @@ nlohmann::json to_json(const EpisodeRecord& r) {
 nlohmann::json to_json(const EpisodeSummary& s) {
   nlohmann::json streams = nlohmann::json::array();
   for (const auto& c : s.streams) {
-    streams.push_back(
-        {{"stream", c.stream}, {"received", c.received}, {"written", c.written}, {"dropped", c.dropped}});
+    streams.push_back({{"stream", c.stream},
+                       {"received", c.received},
+                       {"written", c.written},
+                       {"dropped", c.dropped}});
   }
   return {{"uid", s.uid},
           {"folder", s.folder.string()},
@@ -60,18 +62,19 @@ nlohmann::json to_json(const RecoveryOutcome& r) {
 nlohmann::json to_json(const HealthReport& h) {
   nlohmann::json streams = nlohmann::json::array();
   for (const auto& s : h.streams) {
-    streams.push_back({{"stream", s.name},
-                       {"rate_hz", s.rate_hz},
-                       {"nominal_rate_hz", s.nominal_rate_hz},
-                       {"received", s.received},
-                       {"written", s.written},
-                       {"dropped", s.dropped},
-                       {"queue_depth", s.queue_depth},
-                       {"queue_capacity", s.queue_capacity},
-                       {"last_sample_age_ms",
-                        s.last_sample_age_ns < 0 ? nlohmann::json(nullptr)
-                                                 : nlohmann::json(double(s.last_sample_age_ns) * 1e-6)},
-                       {"level", std::string(health_level_name(s.level()))}});
+    streams.push_back(
+        {{"stream", s.name},
+         {"rate_hz", s.rate_hz},
+         {"nominal_rate_hz", s.nominal_rate_hz},
+         {"received", s.received},
+         {"written", s.written},
+         {"dropped", s.dropped},
+         {"queue_depth", s.queue_depth},
+         {"queue_capacity", s.queue_capacity},
+         {"last_sample_age_ms", s.last_sample_age_ns < 0
+                                    ? nlohmann::json(nullptr)
+                                    : nlohmann::json(double(s.last_sample_age_ns) * 1e-6)},
+         {"level", std::string(health_level_name(s.level()))}});
   }
   return {{"recording", h.recording}, {"recorder_error", h.recorder_error}, {"streams", streams}};
 }

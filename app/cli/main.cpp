@@ -3,8 +3,8 @@
 
 #include "app/cli/cli_context.hpp"
 #include "app/cli/cmd_calibrate.hpp"
-#include "app/cli/cmd_mapping.hpp"
 #include "app/cli/cmd_encoders.hpp"
+#include "app/cli/cmd_mapping.hpp"
 #include "app/cli/cmd_rig.hpp"
 #include "core/errors.hpp"
 

@@ -15,8 +15,8 @@
 #include <QTimer>
 #include <QVBoxLayout>
 
-#include "core/errors.hpp"
 #include "app/studio/exo_adapter.hpp"
+#include "core/errors.hpp"
 #include "core/hand/hand_layout.hpp"
 #include "widgets/browser/episode_browser.hpp"
 #include "widgets/exo/exo_panel.hpp"
@@ -67,29 +67,34 @@ MainWindow::MainWindow(StreamHub& hub, SessionBackend& session, LayoutPersistenc
   trace_layout->setSpacing(0);
   trace_layout->addWidget(new TraceViewToolbar(*traces_, fingers, trace_panel));
   trace_layout->addWidget(traces_, 1);
-  QDockWidget* traces =
-      addDock(tr("Live traces"), "dock_traces", trace_panel, Qt::LeftDockWidgetArea);
-  QDockWidget* health = addDock(tr("Health"), "dock_health", health_, Qt::LeftDockWidgetArea);
-  QDockWidget* session_dock =
-      addDock(tr("Session"), "dock_session", session_panel_, Qt::RightDockWidgetArea);
-  QDockWidget* fisheye = addDock(tr("Fisheye"), "dock_fisheye", fisheye_, Qt::RightDockWidgetArea);
+  QDockWidget* traces = addDock(tr("Live traces"), "dock_traces", trace_panel,
+                                Qt::LeftDockWidgetArea, DockFit::PaintsToFit);
+  QDockWidget* health =
+      addDock(tr("Health"), "dock_health", health_, Qt::LeftDockWidgetArea, DockFit::Scrolls);
+  QDockWidget* session_dock = addDock(tr("Session"), "dock_session", session_panel_,
+                                      Qt::RightDockWidgetArea, DockFit::PaintsToFit);
+  QDockWidget* fisheye = addDock(tr("Fisheye"), "dock_fisheye", fisheye_, Qt::RightDockWidgetArea,
+                                 DockFit::PaintsToFit);
   splitDockWidget(traces, health, Qt::Vertical);
   splitDockWidget(session_dock, fisheye, Qt::Vertical);
   // The 3D hands share the fisheye's place, one tab away; a model that fails
   // to load shows its reason in the dock rather than stopping the studio.
   QWidget* exo_content = nullptr;
   try {
-    exo_ = new ExoPanel(ExoModels::load(hand_model_dir()), &hand_poses_, ExoRenderRequest::Auto, this);
+    exo_ =
+        new ExoPanel(ExoModels::load(hand_model_dir()), &hand_poses_, ExoRenderRequest::Auto, this);
     exo_content = exo_;
   } catch (const Error& e) {
     exo_content = make_exo_error_panel(QString::fromStdString(e.what()), this);
   }
-  exo_dock_ = addDock(tr("3D hands"), "dock_exo", exo_content, Qt::RightDockWidgetArea);
+  exo_dock_ = addDock(tr("3D hands"), "dock_exo", exo_content, Qt::RightDockWidgetArea,
+                      DockFit::PaintsToFit);
   tabifyDockWidget(fisheye, exo_dock_);
   fisheye->raise();
   // Review shares the traces' place: live traces first, the review one tab away.
   review_ = new ReviewPanel(nullptr, this);
-  QDockWidget* review = addDock(tr("Review"), "dock_review", review_, Qt::LeftDockWidgetArea);
+  QDockWidget* review =
+      addDock(tr("Review"), "dock_review", review_, Qt::LeftDockWidgetArea, DockFit::Scrolls);
   // While the Review tab is on screen the 3D hands show the reviewed episode at the playhead
   // (human encoders and the robot side: its replay's encoders, else its own joint state).
   hand_poses_.setReviewPoses([this](HandPoses& out) {
@@ -97,16 +102,17 @@ MainWindow::MainWindow(StreamHub& hub, SessionBackend& session, LayoutPersistenc
       return false;
     const std::int64_t t = review_->playheadNs();
     out.human_rad = review_->jointsAt(ReviewTrack::HumanEncoders, t);
-    out.robot_rad = review_->replay() != nullptr ? review_->jointsAt(ReviewTrack::RobotEncoders, t)
-                                                 : review_->jointsAt(ReviewTrack::RobotJointState, t);
+    out.robot_rad = review_->replay() != nullptr
+                        ? review_->jointsAt(ReviewTrack::RobotEncoders, t)
+                        : review_->jointsAt(ReviewTrack::RobotJointState, t);
     return true;
   });
   tabifyDockWidget(traces, review);
   traces->raise();
   if (episodes != nullptr) {
     browser_ = new EpisodeBrowser(*episodes, this);
-    QDockWidget* episodes_dock =
-        addDock(tr("Episodes"), "dock_episodes", browser_, Qt::LeftDockWidgetArea);
+    QDockWidget* episodes_dock = addDock(tr("Episodes"), "dock_episodes", browser_,
+                                         Qt::LeftDockWidgetArea, DockFit::Scrolls);
     tabifyDockWidget(health, episodes_dock);
     // The operator watches health while recording. raise() picks the tab only
     // once the tab bar exists, which the layout makes on its first activation.
@@ -148,13 +154,10 @@ MainWindow::MainWindow(StreamHub& hub, SessionBackend& session, LayoutPersistenc
 MainWindow::~MainWindow() = default;
 
 QDockWidget* MainWindow::addDock(const QString& title, const QString& object_name, QWidget* content,
-                                 Qt::DockWidgetArea area) {
+                                 Qt::DockWidgetArea area, DockFit fit) {
   auto* dock = new QDockWidget(title, this);
   dock->setObjectName(object_name);  // saveState() keys the layout by object name
-  // Panels with long rows of controls (review, episodes, mapping) scroll instead of forcing the
-  // window wider than a 1280-pixel screen; views that paint to fit (traces, fisheye, 3D) do not.
-  if (object_name == QLatin1String("dock_review") || object_name == QLatin1String("dock_episodes") ||
-      object_name == QLatin1String("dock_mapping") || object_name == QLatin1String("dock_health")) {
+  if (fit == DockFit::Scrolls) {
     auto* scroll = new QScrollArea(dock);
     scroll->setWidgetResizable(true);
     scroll->setFrameShape(QFrame::NoFrame);
@@ -171,16 +174,18 @@ QDockWidget* MainWindow::addDock(const QString& title, const QString& object_nam
 
 void MainWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
-  QAction* open = file->addAction(tr("&Open episode\u2026"), this, &MainWindow::chooseEpisodeForReview);
+  QAction* open =
+      file->addAction(tr("&Open episode\u2026"), this, &MainWindow::chooseEpisodeForReview);
   open->setShortcut(QKeySequence::Open);
   file->addSeparator();
   QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
 
-  QMenu* view = menuBar()->addMenu(tr("&View"));
-  for (QDockWidget* dock : findChildren<QDockWidget*>()) view->addAction(dock->toggleViewAction());
-  view->addSeparator();
-  view->addAction(tr("&Reset layout"), this, &MainWindow::resetLayout);
+  view_menu_ = menuBar()->addMenu(tr("&View"));
+  for (QDockWidget* dock : findChildren<QDockWidget*>())
+    view_menu_->addAction(dock->toggleViewAction());
+  view_menu_->addSeparator();
+  view_menu_->addAction(tr("&Reset layout"), this, &MainWindow::resetLayout);
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->addAction(tr("&Keyboard shortcuts"), this, &MainWindow::showShortcuts);
@@ -203,12 +208,13 @@ void MainWindow::showShortcuts() {
 }
 
 void MainWindow::addMappingDock(MappingRegistry& registry, const std::string& rig,
-                                const std::filesystem::path& data_root) {
+                                CalibrationBackend* calibration) {
   if (mapping_ != nullptr) return;
   // The default layout gets the dock first; a saved layout is applied over it again.
   restoreState(default_state_, kLayoutVersion);
-  mapping_ = new MappingPanel(registry, rig, data_root, review_catalog_, this);
-  QDockWidget* dock = addDock(tr("Mapping"), "dock_mapping", mapping_, Qt::RightDockWidgetArea);
+  mapping_ = new MappingPanel(registry, rig, calibration, review_catalog_, this);
+  QDockWidget* dock =
+      addDock(tr("Mapping"), "dock_mapping", mapping_, Qt::RightDockWidgetArea, DockFit::Scrolls);
   if (auto* session_dock = findChild<QDockWidget*>("dock_session")) {
     tabifyDockWidget(session_dock, dock);
     QMainWindow::layout()->activate();
@@ -223,10 +229,9 @@ void MainWindow::addMappingDock(MappingRegistry& registry, const std::string& ri
   auto* tools = new QMenu(tr("&Tools"), menuBar());
   tools->addAction(tr("&Calibrate\u2026"), mapping_, [this] { mapping_->openWizard(); });
   menuBar()->insertMenu(help, tools);
-  for (QAction* a : menuBar()->actions())
-    if (a->menu() != nullptr && a->text() == tr("&View"))
-      a->menu()->insertAction(a->menu()->actions().value(a->menu()->actions().size() - 2),
-                              dock->toggleViewAction());
+  // Before the separator and Reset layout, after the docks built with the window.
+  const QList<QAction*> view_actions = view_menu_->actions();
+  view_menu_->insertAction(view_actions.value(view_actions.size() - 2), dock->toggleViewAction());
 }
 
 void MainWindow::setReviewCatalog(ReviewCatalog* catalog) {
@@ -253,17 +258,19 @@ void MainWindow::chooseEpisodeForReview() {
     return;
   }
   if (listing.empty()) {
-    QMessageBox::information(this, tr("Open episode"), tr("The catalog has no recorded episode yet."));
+    QMessageBox::information(this, tr("Open episode"),
+                             tr("The catalog has no recorded episode yet."));
     return;
   }
   QStringList items;
   for (const ReviewListing& l : listing) items << QString::fromStdString(l.uid + "  " + l.label);
   bool ok = false;
-  const QString choice =
-      QInputDialog::getItem(this, tr("Open episode"), tr("Episode to review:"), items, 0, false, &ok);
+  const QString choice = QInputDialog::getItem(this, tr("Open episode"), tr("Episode to review:"),
+                                               items, 0, false, &ok);
   if (!ok) return;
   const auto index = items.indexOf(choice);
-  if (index >= 0) openEpisodeForReview(QString::fromStdString(listing[static_cast<std::size_t>(index)].uid));
+  if (index >= 0)
+    openEpisodeForReview(QString::fromStdString(listing[static_cast<std::size_t>(index)].uid));
 }
 
 void MainWindow::setStatusLine(const QString& text) {

@@ -7,8 +7,8 @@
 #include <string>
 
 #include <QByteArray>
-#include <QStringList>
 #include <QMainWindow>
+#include <QStringList>
 
 #include "app/studio/exo_adapter.hpp"
 #include "app/studio/live_adapters.hpp"
@@ -16,6 +16,7 @@
 
 class QDockWidget;
 class QLabel;
+class QMenu;
 class QTimer;
 
 namespace seedumi {
@@ -26,6 +27,7 @@ class FisheyeView;
 class HealthPanel;
 class ReviewCatalog;
 class MappingPanel;
+class CalibrationBackend;
 class MappingRegistry;
 class ReviewPanel;
 class SessionBackend;
@@ -61,9 +63,10 @@ class MainWindow : public QMainWindow {
   void setReviewCatalog(ReviewCatalog* catalog);
   ReviewPanel* reviewPanel() const { return review_; }
   // The Mapping dock (a tab beside Session) and Tools > Calibrate…, after setReviewCatalog so
-  // the panel compares human episodes with their replays. The registry must outlive the window.
+  // the panel compares human episodes with their replays. Both must outlive the window;
+  // calibration may be nullptr (no wizard).
   void addMappingDock(MappingRegistry& registry, const std::string& rig,
-                      const std::filesystem::path& data_root);
+                      CalibrationBackend* calibration);
   MappingPanel* mappingPanel() const { return mapping_; }  // nullptr before addMappingDock
   // Raises the Review dock and opens the episode (the browser's openRequested lands here).
   void openEpisodeForReview(const QString& uid);
@@ -85,8 +88,11 @@ class MainWindow : public QMainWindow {
   void closeEvent(QCloseEvent* event) override;
 
  private:
+  // Panels with long rows of controls scroll instead of forcing the window wider than a
+  // 1280-pixel screen; views that paint to fit their dock do not.
+  enum class DockFit : std::uint8_t { PaintsToFit = 1, Scrolls };
   QDockWidget* addDock(const QString& title, const QString& object_name, QWidget* content,
-                       Qt::DockWidgetArea area);
+                       Qt::DockWidgetArea area, DockFit fit);
   void buildMenus();
   void showShortcuts();
 
@@ -100,6 +106,7 @@ class MainWindow : public QMainWindow {
   FisheyeView* fisheye_ = nullptr;
   ExoPanel* exo_ = nullptr;
   QDockWidget* exo_dock_ = nullptr;
+  QMenu* view_menu_ = nullptr;  // View: one toggle per dock, then Reset layout
   HealthPanel* health_ = nullptr;
   SessionPanel* session_panel_ = nullptr;
   EpisodeBrowser* browser_ = nullptr;

@@ -19,7 +19,7 @@ StudioReplayLauncher::StudioReplayLauncher(DataRoot root, const Catalog& gui_cat
 
 StudioReplayLauncher::~StudioReplayLauncher() {
   // Queued callbacks to this object die with it; the worker only has to stop.
-  cancel_.store(true);
+  cancel_.cancel();
   join_worker();
 }
 
@@ -62,7 +62,7 @@ void StudioReplayLauncher::start(const std::vector<std::string>& human_uids, Pro
       std::make_shared<ReplayMapping>(ReplayMapping::load(*source, kDefaultReplayHistoryK));
   join_worker();  // the previous batch's thread has already said finished
   running_ = true;
-  cancel_.store(false);
+  cancel_.reset();
   auto on_progress = std::make_shared<ProgressFn>(std::move(progress));
   auto on_finished = std::make_shared<FinishedFn>(std::move(finished));
   worker_ = std::thread([this, mapping, uids = human_uids, on_progress, on_finished] {
@@ -71,7 +71,7 @@ void StudioReplayLauncher::start(const std::vector<std::string>& human_uids, Pro
       Catalog catalog(root_.catalog_path());  // a catalog belongs to one thread
       PairedReplayOptions o;
       o.rig = rig_;
-      o.cancel = &cancel_;
+      o.cancel = cancel_.token();
       o.progress_every_ticks = 100;
       o.progress = [this, on_progress](const PairedReplayProgress& p) {
         const ReplayProgress rp{p.episodes_done, p.episodes_total, p.fraction, p.human_uid,
@@ -100,7 +100,7 @@ void StudioReplayLauncher::start(const std::vector<std::string>& human_uids, Pro
 }
 
 void StudioReplayLauncher::cancel() {
-  if (running_) cancel_.store(true);
+  if (running_) cancel_.cancel();
 }
 
 }  // namespace seedumi::studio

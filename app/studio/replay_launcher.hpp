@@ -1,8 +1,8 @@
 #pragma once
 // The studio's paired-replay launcher: the episode browser's ReplayLauncher over the real
-// pipeline (drivers/calibration/paired_replay_catalog.hpp). start() checks the request and loads
-// the mapping on the GUI thread, so a bad uid or mapping is refused at once; the robot then runs
-// on a worker thread with its own catalog connection, and every callback is queued back to the
+// pipeline (app/pipelines/calibration/paired_replay_catalog.hpp). start() checks the request and
+// loads the mapping on the GUI thread, so a bad uid or mapping is refused at once; the robot then
+// runs on a worker thread with its own catalog connection, and every callback is queued back to the
 // GUI thread. Destroying the launcher cancels the batch and waits for the tick in progress.
 #include <QObject>
 #include <atomic>
@@ -11,9 +11,10 @@
 #include <string>
 #include <thread>
 
+#include "app/pipelines/calibration/paired_replay_catalog.hpp"
 #include "core/catalog/catalog.hpp"
+#include "core/jobs/cancel_token.hpp"
 #include "core/storage/data_root.hpp"
-#include "drivers/calibration/paired_replay_catalog.hpp"
 #include "widgets/browser/episode_backend.hpp"
 
 namespace seedumi::studio {
@@ -45,7 +46,7 @@ class StudioReplayLauncher final : public QObject, public ReplayLauncher {
   const Catalog& gui_catalog_;
   std::string rig_;
   std::optional<std::filesystem::path> mapping_override_;
-  std::atomic<bool> cancel_{false};
+  CancelSource cancel_;
   bool running_ = false;  // GUI thread only
   std::thread worker_;
 };

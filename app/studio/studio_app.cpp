@@ -10,20 +10,19 @@
 #include <QTimer>
 #include <QWindow>
 
+#include "app/studio/catalog_episode_backend.hpp"
+#include "app/studio/catalog_mapping_registry.hpp"
 #include "app/studio/demo_session.hpp"
 #include "app/studio/main_window.hpp"
 #include "app/studio/recorder_session.hpp"
+#include "app/studio/replay_launcher.hpp"
+#include "app/studio/studio_calibration_backend.hpp"
 #include "app/studio/studio_options.hpp"
 #include "app/studio/studio_rig.hpp"
-#ifdef SEEDUMI_HAVE_PAIRED_REPLAY
-#include "app/studio/replay_launcher.hpp"
-#include "widgets/browser/episode_browser.hpp"
-#endif
-#include "core/review/review_catalog.hpp"
 #include "core/errors.hpp"
-#include "widgets/browser/catalog_episode_backend.hpp"
+#include "core/review/review_catalog.hpp"
+#include "widgets/browser/episode_browser.hpp"
 #include "widgets/fisheye_view.hpp"
-#include "widgets/mapping/catalog_mapping_registry.hpp"
 #include "widgets/session_panel.hpp"
 
 namespace seedumi::studio {
@@ -69,8 +68,9 @@ class StartupProbe {
  public:
   StartupProbe() : enabled_(qEnvironmentVariableIsSet("SEEDUMI_STUDIO_STARTUP_PROBE")) {}
   void mark(const char* phase) {
-    if (enabled_) marks_ += std::string(marks_.empty() ? "" : ", ") + "\"" + phase + "_ms\": " +
-                            std::to_string(elapsed_ms());
+    if (enabled_)
+      marks_ += std::string(marks_.empty() ? "" : ", ") + "\"" + phase +
+                "_ms\": " + std::to_string(elapsed_ms());
   }
   void reportWhenExposed(QWidget& window) {
     if (!enabled_) return;
@@ -152,18 +152,17 @@ int run_studio(int argc, char** argv) {
   // Fitted mappings of this data root, from the catalog (the same table `seedumi mapping` and
   // `seedumi calibrate --activate` use); outlives the window.
   CatalogMappingRegistry mappings(session->catalog(), session->root().path());
-#ifdef SEEDUMI_HAVE_PAIRED_REPLAY
+  // The wizard's calibration pipeline, on the sim rig (the only robot it calibrates for now);
+  // outlives the window, its destructor stops a stage in progress.
+  StudioCalibrationBackend calibration(session->root(), session->catalog(), "sim");
   // Paired replay on the offline sim robot (the only robot it drives for now). Built before the
   // window so it outlives it: its destructor cancels a batch in progress and waits for the tick.
   StudioReplayLauncher replay_launcher(session->root(), session->catalog(), "sim", std::nullopt);
-#endif
   MainWindow window(rig.hub(), *session, layout, &episodes);
-#ifdef SEEDUMI_HAVE_PAIRED_REPLAY
   if (window.episodeBrowser() != nullptr)
     window.episodeBrowser()->setReplayLauncher(&replay_launcher);
-#endif
   window.setReviewCatalog(&review_catalog);
-  window.addMappingDock(mappings, rig.name(), session->root().path());
+  window.addMappingDock(mappings, rig.name(), &calibration);
   window.sessionPanel()->setCountdownSeconds(options.countdown_s);
   window.sessionPanel()->setOperatorName(QString::fromStdString(options.operator_name));
   window.setStatusLine(QObject::tr("Rig: %1   \u00B7   Data: %2   \u00B7   Session: %3")

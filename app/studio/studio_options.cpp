@@ -67,7 +67,8 @@ StudioOptions parse_studio_options(const std::vector<std::string>& args) {
     if (arg == "--rig") {
       const std::string rig = value();
       if (rig != "sim" && rig != "synthetic" && !std::filesystem::is_regular_file(rig)) {
-        throw ConfigError("unknown rig '" + rig + "': use sim, synthetic or the path of a rig file");
+        throw ConfigError("unknown rig '" + rig +
+                          "': use sim, synthetic or the path of a rig file");
       }
       o.rig = rig;
     } else if (arg == "--data") {

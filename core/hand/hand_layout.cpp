@@ -58,11 +58,16 @@ std::optional<std::size_t> HandLayout::index_of(std::string_view name) const {
 
 std::string_view HandLayout::finger_name(Finger finger) {
   switch (finger) {
-    case Finger::Thumb: return "thumb";
-    case Finger::Index: return "index";
-    case Finger::Middle: return "middle";
-    case Finger::Ring: return "ring";
-    case Finger::Little: return "little";
+    case Finger::Thumb:
+      return "thumb";
+    case Finger::Index:
+      return "index";
+    case Finger::Middle:
+      return "middle";
+    case Finger::Ring:
+      return "ring";
+    case Finger::Little:
+      return "little";
   }
   return "unknown";
 }

@@ -12,7 +12,7 @@ add_library(seedumi_learn STATIC
   mapping_model.cpp
   mapping_finetune.cpp
   artifact_regressor.cpp)
-target_include_directories(seedumi_learn PUBLIC ${PROJECT_SOURCE_DIR})
+seedumi_layer(seedumi_learn core)
 # Torch is PRIVATE so users compile without its headers; its libs still propagate for linking
 # because the library is static.
 target_link_libraries(seedumi_learn PUBLIC seedumi_core PRIVATE ${TORCH_LIBRARIES} ${CMAKE_DL_LIBS})
@@ -20,22 +20,3 @@ target_link_libraries(seedumi_learn PUBLIC seedumi_core PRIVATE ${TORCH_LIBRARIE
 target_include_directories(seedumi_learn SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
 seedumi_warnings(seedumi_learn)
 
-if(SEEDUMI_BUILD_TESTS)
-  file(GLOB learn_tests CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/learn/test_*.cpp)
-  foreach(src ${learn_tests})
-    get_filename_component(name ${src} NAME_WE)
-    set(target learn_${name})
-    add_executable(${target} ${src})
-    target_link_libraries(${target} PRIVATE seedumi_learn GTest::gtest GTest::gtest_main)
-    target_compile_definitions(${target} PRIVATE
-      SEEDUMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEEDUMI_BINARY_DIR="${PROJECT_BINARY_DIR}")
-    seedumi_warnings(${target})
-    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS learn TIMEOUT 600)
-  endforeach()
-endif()
-
-if(SEEDUMI_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/learn_bench.cpp)
-  add_executable(learn_bench ${PROJECT_SOURCE_DIR}/bench/learn_bench.cpp)
-  target_link_libraries(learn_bench PRIVATE seedumi_learn)
-  seedumi_warnings(learn_bench)
-endif()

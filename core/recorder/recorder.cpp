@@ -183,8 +183,7 @@ void Recorder::run_table_writer() {
   TimeNs last_flush = monotonic_now_ns();
   // fdatasync through a descriptor of our own covers the whole inode, so the
   // video's completed fragments survive a power cut too, not only a kill.
-  const int video_fd =
-      video_ ? ::open((folder_ / kVideoFile).c_str(), O_RDONLY | O_CLOEXEC) : -1;
+  const int video_fd = video_ ? ::open((folder_ / kVideoFile).c_str(), O_RDONLY | O_CLOEXEC) : -1;
   try {
     for (;;) {
       const bool stopping = table_stop_.load(std::memory_order_acquire);
@@ -263,7 +262,8 @@ EpisodeFooter Recorder::stop() {
   footer.status = std::string(failed() ? kStatusRecovered : kStatusComplete);
   for (std::size_t k = 0; k < kStreamKindCount; ++k) {
     const auto c = counters(StreamKind(k));
-    footer.streams.push_back({std::string(stream_name(StreamKind(k))), c.received, c.written, c.dropped});
+    footer.streams.push_back(
+        {std::string(stream_name(StreamKind(k))), c.received, c.written, c.dropped});
   }
   video_.reset();
   try {

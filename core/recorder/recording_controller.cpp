@@ -59,7 +59,8 @@ void RecordingController::emit_event(EventKind kind, const std::string& text) {
 }
 
 std::string RecordingController::start_episode(const EpisodeRequest& request) {
-  if (recording()) throw ConfigError("episode " + record_.uid + " is still recording: stop it first");
+  if (recording())
+    throw ConfigError("episode " + record_.uid + " is still recording: stop it first");
   EpisodeRecord record;
   record.started_ns = realtime_now_ns();
   record.uid = make_episode_uid(record.started_ns, static_cast<std::uint32_t>(rng_()));
@@ -93,7 +94,9 @@ std::string RecordingController::start_episode(const EpisodeRequest& request) {
   return record.uid;
 }
 
-void RecordingController::mark(const std::string& text) { emit_event(EventKind::Mark, text); }
+void RecordingController::mark(const std::string& text) {
+  emit_event(EventKind::Mark, text);
+}
 
 EpisodeSummary RecordingController::stop_episode() {
   if (!recording()) throw ConfigError("no episode is recording");

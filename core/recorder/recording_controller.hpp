@@ -36,8 +36,8 @@ struct EpisodeSummary {
 
 class RecordingController {
  public:
-  RecordingController(EpisodeStore& store, Catalog& catalog, StreamHub& hub, RecorderOptions options,
-                      std::string station, std::string rig);
+  RecordingController(EpisodeStore& store, Catalog& catalog, StreamHub& hub,
+                      RecorderOptions options, std::string station, std::string rig);
   ~RecordingController();  // stops an episode in progress and ends the session
   RecordingController(const RecordingController&) = delete;
   RecordingController& operator=(const RecordingController&) = delete;

@@ -107,8 +107,8 @@ RecoveryOutcome recover_staged(EpisodeStore& store, Catalog& catalog, EpisodeSto
   }
   probe_video(a.dir, out);
 
-  write_manifest(a.dir, build_manifest(a.dir, out.uid, std::string(episode_status_name(
-                                                         EpisodeStatus::Recovered))));
+  write_manifest(a.dir, build_manifest(a.dir, out.uid,
+                                       std::string(episode_status_name(EpisodeStatus::Recovered))));
   out.folder = store.final_dir(record.session_uid, out.uid);
   durable_rename(a.dir, out.folder);
   settle_catalog_row(catalog, store, record, out, ended_ns);
@@ -135,7 +135,8 @@ std::vector<RecoveryOutcome> recover_abandoned(EpisodeStore& store, Catalog& cat
   // Rows still "recording" whose folder already moved: the crash came after
   // the rename and before the catalog update.
   for (const auto& row : catalog.episodes_in_status(EpisodeStatus::Recording)) {
-    if (std::filesystem::exists(store.root().staging_dir() / row.uid)) continue;  // live or failed above
+    if (std::filesystem::exists(store.root().staging_dir() / row.uid))
+      continue;  // live or failed above
     const auto folder = store.final_dir(row.session_uid, row.uid);
     RecoveryOutcome out;
     out.uid = row.uid;

@@ -20,7 +20,7 @@ struct RecoveredStream {
 
 struct RecoveryOutcome {
   std::string uid;
-  std::filesystem::path folder;   // where the episode is now
+  std::filesystem::path folder;  // where the episode is now
   EpisodeStatus status = EpisodeStatus::Recovered;
   std::vector<RecoveredStream> streams;
   std::int64_t video_frames = -1;  // -1: no video file

@@ -23,10 +23,14 @@ std::optional<StreamKind> stream_kind_from_name(std::string_view name) {
 
 std::string_view event_kind_name(EventKind kind) {
   switch (kind) {
-    case EventKind::Start: return "start";
-    case EventKind::Stop: return "stop";
-    case EventKind::Mark: return "mark";
-    case EventKind::Label: return "label";
+    case EventKind::Start:
+      return "start";
+    case EventKind::Stop:
+      return "stop";
+    case EventKind::Mark:
+      return "mark";
+    case EventKind::Label:
+      return "label";
   }
   return "unknown";
 }

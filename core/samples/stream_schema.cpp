@@ -8,22 +8,32 @@ namespace seedumi {
 
 std::size_t element_size(ColumnType type) {
   switch (type) {
-    case ColumnType::Int64: return 8;
-    case ColumnType::Int32: return 4;
-    case ColumnType::UInt32: return 4;
-    case ColumnType::Float64: return 8;
-    case ColumnType::Text: return kEventTextBytes;
+    case ColumnType::Int64:
+      return 8;
+    case ColumnType::Int32:
+      return 4;
+    case ColumnType::UInt32:
+      return 4;
+    case ColumnType::Float64:
+      return 8;
+    case ColumnType::Text:
+      return kEventTextBytes;
   }
   return 0;
 }
 
 std::string_view column_type_name(ColumnType type) {
   switch (type) {
-    case ColumnType::Int64: return "int64";
-    case ColumnType::Int32: return "int32";
-    case ColumnType::UInt32: return "uint32";
-    case ColumnType::Float64: return "float64";
-    case ColumnType::Text: return "text";
+    case ColumnType::Int64:
+      return "int64";
+    case ColumnType::Int32:
+      return "int32";
+    case ColumnType::UInt32:
+      return "uint32";
+    case ColumnType::Float64:
+      return "float64";
+    case ColumnType::Text:
+      return "text";
   }
   return "unknown";
 }
@@ -76,14 +86,14 @@ StreamSchema schema_for(StreamKind kind) {
                    {"tracker_confidence", ColumnType::UInt32, 1, ""}},
                   200.0, 256);
     case StreamKind::Fisheye:
-      return make(kind,
-                  {{"frame_index", ColumnType::Int64, 1, ""},
-                   {"video_pts_us", ColumnType::Int64, 1, "us"}},
-                  30.0, 64);
+      return make(
+          kind,
+          {{"frame_index", ColumnType::Int64, 1, ""}, {"video_pts_us", ColumnType::Int64, 1, "us"}},
+          30.0, 64);
     case StreamKind::Events:
       return make(kind,
-                  {{"kind", ColumnType::Int32, 1, ""}, {"text", ColumnType::Text, 1, "utf-8"}},
-                  0.0, 16);
+                  {{"kind", ColumnType::Int32, 1, ""}, {"text", ColumnType::Text, 1, "utf-8"}}, 0.0,
+                  16);
   }
   throw ConfigError("unknown stream kind");
 }

@@ -30,7 +30,7 @@ struct StreamSchema {
   std::string name;
   std::vector<ColumnSpec> columns;
   double nominal_rate_hz = 0.0;
-  std::size_t chunk_rows = 1024;  // HDF5 chunk length along time
+  std::size_t chunk_rows = 1024;                            // HDF5 chunk length along time
   std::size_t column_index(std::string_view column) const;  // throws ConfigError if absent
 };
 

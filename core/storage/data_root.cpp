@@ -13,7 +13,8 @@ DataRoot DataRoot::resolve(const std::optional<std::filesystem::path>& explicit_
 }
 
 DataRoot DataRoot::resolve(const DataRootSource& source) {
-  if (source.explicit_path && !source.explicit_path->empty()) return DataRoot(*source.explicit_path);
+  if (source.explicit_path && !source.explicit_path->empty())
+    return DataRoot(*source.explicit_path);
   const auto env = [&](const char* name) -> std::string {
     if (!source.environment.empty()) {
       const auto it = source.environment.find(name);
@@ -23,7 +24,8 @@ DataRoot DataRoot::resolve(const DataRootSource& source) {
     return value ? std::string(value) : std::string();
   };
   if (const auto v = env("SEEDUMI_DATA"); !v.empty()) return DataRoot(v);
-  if (const auto v = env("XDG_DATA_HOME"); !v.empty()) return DataRoot(std::filesystem::path(v) / "seedumi");
+  if (const auto v = env("XDG_DATA_HOME"); !v.empty())
+    return DataRoot(std::filesystem::path(v) / "seedumi");
   if (const auto v = env("HOME"); !v.empty()) {
     return DataRoot(std::filesystem::path(v) / ".local" / "share" / "seedumi");
   }

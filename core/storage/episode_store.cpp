@@ -7,7 +7,9 @@
 
 namespace seedumi {
 
-EpisodeStore::EpisodeStore(DataRoot root) : root_(std::move(root)) { root_.ensure_writable(); }
+EpisodeStore::EpisodeStore(DataRoot root) : root_(std::move(root)) {
+  root_.ensure_writable();
+}
 
 StagedEpisode EpisodeStore::stage(const EpisodeRecord& record) {
   StagedEpisode s;

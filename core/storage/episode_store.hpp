@@ -25,7 +25,6 @@ struct StagedEpisode {
   std::filesystem::path video_file() const { return dir / kVideoFile; }
 };
 
-
 class EpisodeStore {
  public:
   explicit EpisodeStore(DataRoot root);

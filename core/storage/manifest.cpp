@@ -69,8 +69,9 @@ void verify_manifest(const std::filesystem::path& folder, const Manifest& manife
     if (!std::filesystem::exists(path)) throw FormatError(path.string() + ": file is missing");
     const auto d = digest_file(path);
     if (d.bytes != f.digest.bytes) {
-      throw FormatError(path.string() + ": size is " + std::to_string(d.bytes) + " bytes, manifest says " +
-                        std::to_string(f.digest.bytes) + " (truncated or replaced)");
+      throw FormatError(path.string() + ": size is " + std::to_string(d.bytes) +
+                        " bytes, manifest says " + std::to_string(f.digest.bytes) +
+                        " (truncated or replaced)");
     }
     if (d.crc32 != f.digest.crc32) {
       throw FormatError(path.string() + ": checksum mismatch (the file is corrupt)");

@@ -58,8 +58,10 @@ HistorySnapshot LiveHistory::snapshot_since(TimeNs since_ns) const {
   const std::uint64_t valid_from = head_after > capacity_ ? head_after - capacity_ : 0;
   if (valid_from > lo) {
     const std::size_t skip = std::min<std::size_t>(n, static_cast<std::size_t>(valid_from - lo));
-    snap.t_host_ns.erase(snap.t_host_ns.begin(), snap.t_host_ns.begin() + static_cast<std::ptrdiff_t>(skip));
-    snap.values.erase(snap.values.begin(), snap.values.begin() + static_cast<std::ptrdiff_t>(skip * width_));
+    snap.t_host_ns.erase(snap.t_host_ns.begin(),
+                         snap.t_host_ns.begin() + static_cast<std::ptrdiff_t>(skip));
+    snap.values.erase(snap.values.begin(),
+                      snap.values.begin() + static_cast<std::ptrdiff_t>(skip * width_));
   }
   return snap;
 }

@@ -18,11 +18,11 @@ inline constexpr double kDropErrorFraction = 0.05;
 struct StreamHealth {
   StreamKind kind = StreamKind::HumanEncoders;
   std::string name;
-  double rate_hz = 0.0;          // measured from arrivals over the last second or so
+  double rate_hz = 0.0;  // measured from arrivals over the last second or so
   double nominal_rate_hz = 0.0;
-  std::uint64_t received = 0;    // arrivals since start (live) or in this episode (recording)
-  std::uint64_t written = 0;     // rows written to the episode file
-  std::uint64_t dropped = 0;     // samples the recorder could not queue
+  std::uint64_t received = 0;  // arrivals since start (live) or in this episode (recording)
+  std::uint64_t written = 0;   // rows written to the episode file
+  std::uint64_t dropped = 0;   // samples the recorder could not queue
   std::size_t queue_depth = 0;
   std::size_t queue_capacity = 0;
   TimeNs last_sample_age_ns = -1;  // -1: nothing received yet

@@ -8,9 +8,12 @@ namespace seedumi {
 
 std::string_view health_level_name(HealthLevel level) {
   switch (level) {
-    case HealthLevel::Ok: return "ok";
-    case HealthLevel::Warning: return "warning";
-    case HealthLevel::Error: return "error";
+    case HealthLevel::Ok:
+      return "ok";
+    case HealthLevel::Warning:
+      return "warning";
+    case HealthLevel::Error:
+      return "error";
   }
   return "unknown";
 }
@@ -105,7 +108,9 @@ std::shared_ptr<RecordingSink> StreamHub::detach_recorder() {
   return recorder_.exchange(nullptr);
 }
 
-const LiveHistory& StreamHub::history(StreamKind kind) const { return *state(kind).history; }
+const LiveHistory& StreamHub::history(StreamKind kind) const {
+  return *state(kind).history;
+}
 
 LatestFrame StreamHub::latest_frame() const {
   std::lock_guard lock(frame_mutex_);
@@ -127,7 +132,8 @@ HealthReport HealthMonitor::poll(const StreamHub& hub) {
   for (std::size_t k = 0; k < kStreamKindCount; ++k) mark.received[k] = hub.received(StreamKind(k));
   marks_.push_back(mark);
   // Rate over the span from the oldest poll still within ~1 s.
-  while (marks_.size() > 2 && report.at_ns - marks_[1].at_ns >= kNsPerSecond) marks_.erase(marks_.begin());
+  while (marks_.size() > 2 && report.at_ns - marks_[1].at_ns >= kNsPerSecond)
+    marks_.erase(marks_.begin());
   const Mark& oldest = marks_.front();
   const double span_s = double(report.at_ns - oldest.at_ns) * 1e-9;
 

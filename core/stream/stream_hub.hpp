@@ -62,7 +62,9 @@ class StreamHub final : public SampleSink {
     std::atomic<TimeNs> last_host_ns{-1};
   };
   StreamState& state(StreamKind kind) { return streams_[static_cast<std::size_t>(kind)]; }
-  const StreamState& state(StreamKind kind) const { return streams_[static_cast<std::size_t>(kind)]; }
+  const StreamState& state(StreamKind kind) const {
+    return streams_[static_cast<std::size_t>(kind)];
+  }
   void count(StreamKind kind, TimeNs host_ns);
 
   std::array<StreamState, kStreamKindCount> streams_;

@@ -1,7 +1,7 @@
 #include "core/time/clock.hpp"
 
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 
 namespace seedumi {
 namespace {
@@ -12,8 +12,12 @@ TimeNs read_clock(clockid_t id) {
 }
 }  // namespace
 
-TimeNs monotonic_now_ns() { return read_clock(CLOCK_MONOTONIC); }
-TimeNs realtime_now_ns() { return read_clock(CLOCK_REALTIME); }
+TimeNs monotonic_now_ns() {
+  return read_clock(CLOCK_MONOTONIC);
+}
+TimeNs realtime_now_ns() {
+  return read_clock(CLOCK_REALTIME);
+}
 
 ClockAnchor ClockAnchor::now() {
   // Bracket the realtime read between two monotonic reads to halve the error.

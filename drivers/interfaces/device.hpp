@@ -20,7 +20,8 @@ enum class StatusLevel : std::uint8_t { Ok, Warning, Error };
 
 struct DeviceStatus {
   StatusLevel level = StatusLevel::Ok;
-  std::string text;  // in words, for the operator: "connected, 1000 Hz", "unplugged, retrying in 2 s"
+  std::string
+      text;  // in words, for the operator: "connected, 1000 Hz", "unplugged, retrying in 2 s"
 };
 
 class Device {

@@ -4,7 +4,7 @@ add_library(seedumi_drivers_all STATIC all_drivers.cpp live_rig.cpp)
 if(TARGET seedumi_drivers_sim_camera)
   target_sources(seedumi_drivers_all PRIVATE sim_camera_driver.cpp)
 endif()
-target_include_directories(seedumi_drivers_all PUBLIC ${PROJECT_SOURCE_DIR})
+seedumi_layer(seedumi_drivers_all drivers)
 target_link_libraries(seedumi_drivers_all PUBLIC seedumi_drivers_sim seedumi_drivers_serial
                                                  seedumi_drivers seedumi_core)
 if(TARGET seedumi_drivers_sim_camera)

@@ -23,7 +23,9 @@ LiveRig::LiveRig(const std::string& rig_argument, SampleSink& sink, CameraUse ca
   has_camera_ = rig_->camera() != nullptr;
 }
 
-LiveRig::~LiveRig() { stop(); }
+LiveRig::~LiveRig() {
+  stop();
+}
 
 void LiveRig::start() {
   if (rig_) rig_->start();

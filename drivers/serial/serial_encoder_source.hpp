@@ -24,8 +24,8 @@ struct SerialEncoderConfig {
   std::string port_path;
   std::string serial_number;
   EncoderSide side = EncoderSide::Human;
-  std::string name;                  // empty: "human encoders" / "robot encoders"
-  std::int32_t baud_rate = 921600;   // USB CDC ignores it; a UART bridge needs ≥ 550 kbit/s
+  std::string name;                 // empty: "human encoders" / "robot encoders"
+  std::int32_t baud_rate = 921600;  // USB CDC ignores it; a UART bridge needs ≥ 550 kbit/s
   // Silence while connected that counts as an unplug. With the 10 ms read
   // poll, detection lands within 100 ms of the last byte (the bound).
   int no_data_timeout_ms = 90;

@@ -15,8 +15,8 @@
 #include "core/safety/command_guard.hpp"
 #include "core/samples/samples.hpp"
 #include "core/stream/sample_sink.hpp"
-#include "drivers/sim/sim_rig_config.hpp"
 #include "drivers/sim/sim_human.hpp"
+#include "drivers/sim/sim_rig_config.hpp"
 #include "drivers/sim/sim_robot.hpp"
 #include "drivers/sim/wrist.hpp"
 

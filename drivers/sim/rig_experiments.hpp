@@ -10,8 +10,8 @@
 #include <optional>
 #include <vector>
 
-#include "drivers/sim/sim_rig_config.hpp"
 #include "drivers/sim/rig_export.hpp"
+#include "drivers/sim/sim_rig_config.hpp"
 
 namespace seedumi {
 

@@ -60,6 +60,6 @@ RigActivity gesture_activity(Gesture gesture);
 
 SimRigConfig load_sim_rig_config(const std::filesystem::path& path);
 SimRigConfig parse_sim_rig_config(std::string_view json_text,
-                           const std::filesystem::path& path_for_messages);
+                                  const std::filesystem::path& path_for_messages);
 
 }  // namespace seedumi

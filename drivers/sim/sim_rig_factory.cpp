@@ -25,11 +25,13 @@ ParamSpec spec(std::string name, ParamType type, std::string help,
 std::shared_ptr<SimRig> shared_sim_rig(const DriverBuildContext& ctx) {
   return ctx.shared.get_or_make<SimRig>(kSharedKey, [&] {
     SimRigConfig config;
-    if (ctx.params.has("config")) config = load_sim_rig_config(ctx.resolve(ctx.params.string("config")));
-    if (ctx.params.has("seed")) config.seed = static_cast<std::uint64_t>(ctx.params.integer("seed"));
+    if (ctx.params.has("config"))
+      config = load_sim_rig_config(ctx.resolve(ctx.params.string("config")));
+    if (ctx.params.has("seed"))
+      config.seed = static_cast<std::uint64_t>(ctx.params.integer("seed"));
     if (ctx.params.has("robot_drive")) {
       config.drive = ctx.params.string("robot_drive") == "external" ? RobotDrive::External
-                                                                      : RobotDrive::MirrorHuman;
+                                                                    : RobotDrive::MirrorHuman;
     }
     return new SimRig(std::move(config), ctx.sink);
   });
@@ -45,12 +47,18 @@ std::shared_ptr<Device> build_sim(const DriverBuildContext& ctx, const DriverBui
   auto rig = shared_sim_rig(ctx);
   // Aliasing pointers: each role's device lives inside the shared rig.
   switch (ctx.role) {
-    case RigRole::HumanEncoders: return std::shared_ptr<Device>(rig, &rig->human_encoders());
-    case RigRole::RobotEncoders: return std::shared_ptr<Device>(rig, &rig->robot_encoders());
-    case RigRole::RobotHand: return std::shared_ptr<Device>(rig, &rig->hand());
-    case RigRole::RobotArm: return std::shared_ptr<Device>(rig, &rig->arm());
-    case RigRole::WristPose: return std::shared_ptr<Device>(rig, &rig->wrist_pose());
-    case RigRole::Camera: break;
+    case RigRole::HumanEncoders:
+      return std::shared_ptr<Device>(rig, &rig->human_encoders());
+    case RigRole::RobotEncoders:
+      return std::shared_ptr<Device>(rig, &rig->robot_encoders());
+    case RigRole::RobotHand:
+      return std::shared_ptr<Device>(rig, &rig->hand());
+    case RigRole::RobotArm:
+      return std::shared_ptr<Device>(rig, &rig->arm());
+    case RigRole::WristPose:
+      return std::shared_ptr<Device>(rig, &rig->wrist_pose());
+    case RigRole::Camera:
+      break;
   }
   return nullptr;
 }
@@ -64,7 +72,8 @@ void register_sim_drivers(RigFactory& factory, DriverBuilder camera) {
   d.roles = {RigRole::HumanEncoders, RigRole::RobotEncoders, RigRole::RobotHand,
              RigRole::RobotArm,      RigRole::WristPose,     RigRole::Camera};
   d.params = {
-      spec("config", ParamType::String, "sim rig settings file (scene, seeds, schedule), docs/RIG.md"),
+      spec("config", ParamType::String,
+           "sim rig settings file (scene, seeds, schedule), docs/RIG.md"),
       spec("seed", ParamType::Integer, "seed of the virtual operator"),
       spec("robot_drive", ParamType::String,
            "mirror_human: the robot follows the operator; external: commands come from the studio",

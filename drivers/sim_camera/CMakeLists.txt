@@ -20,6 +20,7 @@ add_library(seedumi_drivers_sim_camera STATIC
 target_link_libraries(seedumi_drivers_sim_camera
   PUBLIC seedumi_drivers seedumi_core mujoco::mujoco OpenCV::core OpenCV::imgproc OpenCV::calib3d
          Threads::Threads)
+seedumi_layer(seedumi_drivers_sim_camera drivers)
 seedumi_warnings(seedumi_drivers_sim_camera)
 
 if(SEEDUMI_EGL_LIB AND SEEDUMI_EGL_INCLUDE)
@@ -38,27 +39,9 @@ else()
   message(STATUS "sim camera: libGLX/libOpenGL/libX11 not found, no GLX fallback")
 endif()
 
-set(_sim_camera_tests ${PROJECT_SOURCE_DIR}/tests/drivers/sim_camera)
-if(SEEDUMI_BUILD_TESTS AND EXISTS ${_sim_camera_tests})
-  file(GLOB _sim_camera_test_sources CONFIGURE_DEPENDS ${_sim_camera_tests}/test_*.cpp)
-  foreach(src ${_sim_camera_test_sources})
-    get_filename_component(name ${src} NAME_WE)
-    set(target drivers_sim_camera_${name})
-    add_executable(${target} ${src})
-    target_link_libraries(${target} PRIVATE seedumi_drivers_sim_camera OpenCV::imgcodecs
-                                            GTest::gtest GTest::gtest_main)
-    target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
-    target_compile_definitions(${target} PRIVATE
-      SEEDUMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-      SEEDUMI_BINARY_DIR="${PROJECT_BINARY_DIR}")
-    seedumi_warnings(${target})
-    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60
-                         PROPERTIES LABELS drivers_sim_camera TIMEOUT 300)
-  endforeach()
-endif()
-
 if(SEEDUMI_BUILD_BENCH)
   add_executable(camera_bench ${PROJECT_SOURCE_DIR}/bench/camera_bench.cpp)
+  seedumi_layer(camera_bench bench)
   target_link_libraries(camera_bench PRIVATE seedumi_drivers_sim_camera OpenCV::imgcodecs)
   target_compile_definitions(camera_bench PRIVATE SEEDUMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # The live rig (drivers/sim, added before this folder) for --sim-rig.

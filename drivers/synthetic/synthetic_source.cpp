@@ -32,7 +32,9 @@ double grasp_closure(double phase) {
 SyntheticSource::SyntheticSource(SyntheticSourceConfig config, SampleSink& sink)
     : config_(config), sink_(sink) {}
 
-SyntheticSource::~SyntheticSource() { stop(); }
+SyntheticSource::~SyntheticSource() {
+  stop();
+}
 
 void SyntheticSource::start() {
   if (running_.exchange(true)) return;
@@ -52,7 +54,8 @@ void SyntheticSource::run_joints() {
   std::normal_distribution<double> encoder_noise(0.0, 0.0008);
   std::normal_distribution<double> pose_noise(0.0, 0.0005);
   const TimeNs tick_ns = static_cast<TimeNs>(1e9 / config_.encoder_rate_hz);
-  const int pose_every = std::max(1, static_cast<int>(config_.encoder_rate_hz / config_.pose_rate_hz));
+  const int pose_every =
+      std::max(1, static_cast<int>(config_.encoder_rate_hz / config_.pose_rate_hz));
   const TimeNs t0 = monotonic_now_ns();
   // Where each joint first touches the object, as a fraction of full closure.
   JointVector contact_at{};
@@ -83,7 +86,8 @@ void SyntheticSource::run_joints() {
       // the object pushes back and the robot closes less than commanded.
       const double contact_angle = open + (closed - open) * contact_at[j];
       double target = human_angle;
-      if (!abduction && target > contact_angle) target = contact_angle + 0.45 * (target - contact_angle);
+      if (!abduction && target > contact_angle)
+        target = contact_angle + 0.45 * (target - contact_angle);
       robot_angle[j] += (target - robot_angle[j]) * 0.02;
       const double load = std::max(0.0, human_angle - robot_angle[j]);
       state.position_rad[j] = robot_angle[j];

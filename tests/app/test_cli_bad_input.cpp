@@ -33,12 +33,14 @@ RunResult sh(const std::string& command) {
   return r;
 }
 
-std::string cli(const fs::path& data) { return std::string(SEEDUMI_CLI) + " --data '" + data.string() + "'"; }
+std::string cli(const fs::path& data) {
+  return std::string(SEEDUMI_CLI) + " --data '" + data.string() + "'";
+}
 
 struct CliBadInput : ::testing::Test {
-  fs::path data = fs::temp_directory_path() /
-                  ("seedumi-bad-" + std::to_string(::getpid()) + "-" +
-                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  fs::path data =
+      fs::temp_directory_path() / ("seedumi-bad-" + std::to_string(::getpid()) + "-" +
+                                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
   void SetUp() override { fs::remove_all(data); }
   void TearDown() override { fs::remove_all(data); }
   nlohmann::json list(const std::string& extra = "") {
@@ -59,7 +61,8 @@ TEST_F(CliBadInput, FullDiskStopsRecordingCleanlyAndKeepsWhatWasFlushed) {
                     " record --seconds 20 --no-video\"");
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_NE(r.out.find("error"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("episode.h5"), std::string::npos) << "the message names the file:\n" << r.out;
+  EXPECT_NE(r.out.find("episode.h5"), std::string::npos) << "the message names the file:\n"
+                                                         << r.out;
 
   // With space back, the next start recovers the episode; both open.
   const auto recovered = sh(cli(data) + " recover");
@@ -68,7 +71,8 @@ TEST_F(CliBadInput, FullDiskStopsRecordingCleanlyAndKeepsWhatWasFlushed) {
   ASSERT_EQ(episodes.size(), 2u);
   int complete = 0, partial = 0;
   for (const auto& e : episodes) {
-    const auto inspect = sh(cli(data) + " --json inspect " + e["uid"].get<std::string>() + " 2>/dev/null");
+    const auto inspect =
+        sh(cli(data) + " --json inspect " + e["uid"].get<std::string>() + " 2>/dev/null");
     ASSERT_EQ(inspect.exit_code, 0) << inspect.out;
     const auto j = nlohmann::json::parse(inspect.out);
     std::size_t samples = 0;

@@ -12,6 +12,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -72,7 +74,7 @@ std::string rig_file(const std::string& object) {
 
 // Recorded once for the whole suite (the stages build on each other).
 struct Pipeline {
-  std::string babbling, p_minus, p_plus;
+  std::string babbling, p_minus, p_plus, p_plus_all;
   std::vector<std::string> humans, replays;
   nlohmann::json fit, finetune, evaluate;
   RunResult finetune_without_replays;  // before any replay exists
@@ -105,6 +107,9 @@ Pipeline run_pipeline() {
   p.evaluate = json_of(run_cli("calibrate evaluate --json --mapping " + p.p_minus + " " + p.p_plus +
                                " --polynomial-of " + p.p_minus + " --episodes " + p.humans[0] +
                                " " + p.humans[1]));
+  // The one-shot pipeline into the same catalog: its mapping must look like the stages' ones.
+  p.p_plus_all =
+      json_of(run_cli("calibrate all --rig sim --scale tiny --save --json"))["saved"]["uid"];
   return p;
 }
 
@@ -172,6 +177,43 @@ void EvaluateScoresEveryMappingFreeAndContact(const Pipeline& p) {
   }
 }
 
+std::set<std::string> files_of(const fs::path& folder) {
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(folder)) names.insert(e.path().filename().string());
+  return names;
+}
+
+// `calibrate fit`, `calibrate finetune` and `calibrate all` write through the one mapping writer:
+// the same files, and report.json with the same provenance keys (the wizard's Accept is compared
+// with `calibrate all` in tst_wizard_accept).
+void EveryMakerWritesTheSameFilesAndProvenance(const Pipeline& p) {
+  Catalog c = catalog();
+  const std::vector<std::pair<std::string, std::string>> made{{p.p_minus, "calibrate fit"},
+                                                              {p.p_plus, "calibrate finetune"},
+                                                              {p.p_plus_all, "calibrate all"}};
+  std::optional<std::set<std::string>> files, keys;
+  for (const auto& [uid, maker] : made) {
+    const auto m = c.get_mapping(uid);
+    ASSERT_TRUE(m) << uid;
+    const fs::path folder = data_dir() / m->relative_path;
+    const auto report = nlohmann::json::parse(read_all(folder / "report.json"));
+    std::set<std::string> k;
+    for (const auto& [key, value] : report.items()) k.insert(key);
+    EXPECT_EQ(report["made_by"], maker);
+    EXPECT_EQ(report["uid"], uid);
+    EXPECT_FALSE(report["git_revision"].get<std::string>().empty());
+    if (!files) {
+      files = files_of(folder);
+      keys = k;
+      EXPECT_EQ(*files, (std::set<std::string>{"metadata.json", "model.pt", "polynomial.json",
+                                               "report.json"}));
+      continue;
+    }
+    EXPECT_EQ(files_of(folder), *files) << maker;
+    EXPECT_EQ(k, *keys) << maker;
+  }
+}
+
 void BadInputIsRefusedClearly(const Pipeline& p) {
   auto r = run_cli("calibrate fit --babbling ep-nope");
   EXPECT_EQ(r.exit_code, 2);
@@ -217,6 +259,7 @@ TEST(CliCalibrateStages, BabbleFitReplayFinetuneEvaluateThenBadInput) {
   ReplaysRecordTheCatalogMapping(p);
   FinetuneStoresAPPlusChildOfTheMapping(p);
   EvaluateScoresEveryMappingFreeAndContact(p);
+  EveryMakerWritesTheSameFilesAndProvenance(p);
   BadInputIsRefusedClearly(p);
   remove_data();
 }

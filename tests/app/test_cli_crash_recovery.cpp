@@ -1,8 +1,8 @@
 // kill -9 of a recording `seedumi record` at many random instants: after
 // recovery every episode opens, and the one in progress lost at most 250 ms of
 // encoder and pose data and 1 s of video.
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -66,8 +66,8 @@ Child spawn_recorder(const fs::path& data, double seconds, int episodes) {
   const std::string data_s = data.string();
   const std::string secs = std::to_string(seconds);
   const std::string eps = std::to_string(episodes);
-  std::vector<std::string> args = {SEEDUMI_CLI, "--data", data_s, "record", "--seconds", secs,
-                                   "--episodes", eps, "--task", "screw_driving"};
+  std::vector<std::string> args = {SEEDUMI_CLI, "--data",     data_s, "record", "--seconds",
+                                   secs,        "--episodes", eps,    "--task", "screw_driving"};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -108,7 +108,8 @@ TEST(CliCrashRecovery, KillNineAtRandomInstantsLosesAtMostTheBound) {
          line = read_line(child.err)) {
       long long mono = 0;
       char buf[128] = {};
-      if (std::sscanf(line.c_str(), "started episode %127s at monotonic_ns %lld", buf, &mono) == 2) {
+      if (std::sscanf(line.c_str(), "started episode %127s at monotonic_ns %lld", buf, &mono) ==
+          2) {
         uid = buf;
         started_ns = mono;
         break;
@@ -125,7 +126,8 @@ TEST(CliCrashRecovery, KillNineAtRandomInstantsLosesAtMostTheBound) {
          line = read_line(child.err)) {
       long long mono = 0;
       char buf[128] = {};
-      if (std::sscanf(line.c_str(), "started episode %127s at monotonic_ns %lld", buf, &mono) == 2) {
+      if (std::sscanf(line.c_str(), "started episode %127s at monotonic_ns %lld", buf, &mono) ==
+          2) {
         uid = buf;
         started_ns = mono;
       }
@@ -143,7 +145,8 @@ TEST(CliCrashRecovery, KillNineAtRandomInstantsLosesAtMostTheBound) {
       const auto uid_e = e["uid"].get<std::string>();
       EXPECT_NE(e["status"], "recording") << uid_e;
       const auto inspect = run_cli({"--data", data.string(), "--json", "inspect", uid_e});
-      EXPECT_EQ(inspect.exit_code, 0) << "trial " << trial << ": episode " << uid_e << " does not open";
+      EXPECT_EQ(inspect.exit_code, 0)
+          << "trial " << trial << ": episode " << uid_e << " does not open";
     }
 
     // The episode in progress at the kill: loss within the bound.
@@ -151,7 +154,8 @@ TEST(CliCrashRecovery, KillNineAtRandomInstantsLosesAtMostTheBound) {
                                   [&](const auto& e) { return e["uid"] == uid; });
     if (row == episodes.end()) {
       // Killed before the catalog row or any flush existed: it went to the bin.
-      const auto bin = run_cli({"--data", data.string(), "--json", "list", "--status", "discarded"});
+      const auto bin =
+          run_cli({"--data", data.string(), "--json", "list", "--status", "discarded"});
       EXPECT_NE(bin.out.find(uid), std::string::npos) << "episode " << uid << " vanished";
       continue;
     }
@@ -174,7 +178,8 @@ TEST(CliCrashRecovery, KillNineAtRandomInstantsLosesAtMostTheBound) {
       TimeNs last_frame_ns = started_ns;
       try {
         const auto probe = VideoReader::probe(folder / "fisheye.mp4");
-        if (probe.frame_count > 0) last_frame_ns = fisheye.first_t_host_ns + probe.last_pts_us * 1000;
+        if (probe.frame_count > 0)
+          last_frame_ns = fisheye.first_t_host_ns + probe.last_pts_us * 1000;
       } catch (const std::exception&) {
         // killed before the first fragment was complete
       }

@@ -1,9 +1,9 @@
 // Catalog: creation and seeds, the episode lifecycle and the bin, queries, links.
 #include <gtest/gtest.h>
 
-#include "tests/core/temp_dir.hpp"
 #include <sqlite3.h>
 #include <stdlib.h>
+#include "tests/core/temp_dir.hpp"
 
 #include <filesystem>
 #include <set>

@@ -2,10 +2,10 @@
 // the busy timeout must serialise their writes without SQLITE_BUSY escaping.
 #include <gtest/gtest.h>
 
-#include "tests/core/temp_dir.hpp"
 #include <stdlib.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include "tests/core/temp_dir.hpp"
 
 #include <cstdio>
 #include <filesystem>

@@ -2,11 +2,11 @@
 // file's name and left exactly as they were; nothing crashes.
 #include <gtest/gtest.h>
 
-#include "tests/core/temp_dir.hpp"
 #include <sqlite3.h>
 #include <stdlib.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include "tests/core/temp_dir.hpp"
 
 #include <filesystem>
 #include <fstream>

@@ -101,7 +101,8 @@ class TstStudioAdapters : public QObject {
     hub.on_encoders(EncoderSide::Human, encoder_at(1000, 0.5));
     HubHandPoseSource source(hub);
     QVERIFY(source.poses().human_rad.has_value());
-    QVERIFY(std::abs((*source.poses().human_rad)[3] - 0.53) < 1e-6);  // live: the human unit's reading
+    QVERIFY(std::abs((*source.poses().human_rad)[3] - 0.53) <
+            1e-6);  // live: the human unit's reading
     bool reviewing = true;
     source.setReviewPoses([&](HandPoses& out) {
       if (!reviewing) return false;

@@ -4,16 +4,16 @@
 #include <QDockWidget>
 #include <QImage>
 #include <QProcess>
-#include <QTemporaryDir>
 #include <QScrollArea>
+#include <QTemporaryDir>
 #include <QtTest>
 
+#include "app/studio/catalog_episode_backend.hpp"
 #include "app/studio/main_window.hpp"
 #include "app/studio/recorder_session.hpp"
 #include "app/studio/studio_options.hpp"
 #include "app/studio/studio_rig.hpp"
 #include "core/errors.hpp"
-#include "widgets/browser/catalog_episode_backend.hpp"
 #include "widgets/fisheye_view.hpp"
 
 using namespace seedumi;

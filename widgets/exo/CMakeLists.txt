@@ -9,6 +9,6 @@ add_library(seedumi_widgets_exo STATIC
   exo_sketch_view.cpp
   orbit_camera.cpp)
 set_target_properties(seedumi_widgets_exo PROPERTIES AUTOMOC ON)
-target_include_directories(seedumi_widgets_exo PUBLIC ${PROJECT_SOURCE_DIR})
+seedumi_layer(seedumi_widgets_exo widgets)
 target_link_libraries(seedumi_widgets_exo PUBLIC seedumi_core Qt6::Widgets Qt6::OpenGL)
 seedumi_warnings(seedumi_widgets_exo)

@@ -27,6 +27,8 @@ QString stage_words(CalibrationStage stage) {
   switch (stage) {
     case CalibrationStage::Babbling:
       return QObject::tr("Motor babbling");
+    case CalibrationStage::Recording:
+      return QObject::tr("Recording");
     case CalibrationStage::FitMapping:
       return QObject::tr("Fitting f\u03B80");
     case CalibrationStage::Demonstrations:
@@ -64,8 +66,9 @@ RobotCheckPage::RobotCheckPage(CalibrationWizard& wizard) : wizard_(wizard) {
   form->addRow(tr("Scale:"), scale_);
   unseen_ = new QComboBox(this);
   unseen_->setObjectName("unseen_object");
-  unseen_->addItem(tr("none (every object is trained on)"), -1);
-  for (const SimObject o : kCalibrationObjects) unseen_->addItem(qs(object_name(o)), int(o));
+  unseen_->addItem(tr("none (every object is trained on)"), QString());
+  for (const std::string& o : wizard_.backend().calibration_objects())
+    unseen_->addItem(qs(o), qs(o));
   unseen_->setToolTip(
       tr("An object left out of paired training and only evaluated: how the new "
          "mapping does on an object it has never seen"));
@@ -88,9 +91,9 @@ RobotCheckPage::RobotCheckPage(CalibrationWizard& wizard) : wizard_(wizard) {
   connect(again, &QPushButton::clicked, this, &RobotCheckPage::runCheck);
   auto update_options = [this] {
     wizard_.setScale(CalibrationScale(scale_->currentData().toInt()));
-    const int unseen = unseen_->currentData().toInt();
-    wizard_.setUnseenObject(unseen < 0 ? std::nullopt
-                                       : std::optional<SimObject>(SimObject(unseen)));
+    const QString unseen = unseen_->currentData().toString();
+    wizard_.setUnseenObject(unseen.isEmpty() ? std::nullopt
+                                             : std::optional<std::string>(unseen.toStdString()));
     const CalibrationOptions o = wizard_.options();
     estimate_->setText(
         tr("Babbling %1 s of robot time; %2 training and %3 held-out grasps per object; "
@@ -112,7 +115,13 @@ void RobotCheckPage::initializePage() {
 
 void RobotCheckPage::runCheck() {
   report_->setText(tr("Opening the robot\u2026"));
-  result_ = check_sim_robot();
+  checking_ = wizard_.backend().check_robot([this](const RobotCheckResult& r) { showCheck(r); });
+  if (!checking_) report_->setText(tr("A stage is still running; check again when it stops."));
+}
+
+void RobotCheckPage::showCheck(const RobotCheckResult& result) {
+  checking_ = false;
+  result_ = result;
   checked_ = true;
   const QString tick = result_.ok ? QStringLiteral("\u2713") : QStringLiteral("\u2717");
   QString text =
@@ -175,17 +184,15 @@ StagePage::StagePage(CalibrationWizard& wizard, int id, QString title, QString s
   cancel_button_->setEnabled(false);
   connect(run_button_, &QPushButton::clicked, this, &StagePage::run);
   connect(cancel_button_, &QPushButton::clicked, this, &StagePage::cancel);
-  connect(&wizard_.runner(), &CalibrationRunner::finished, this, &StagePage::finished);
-  connect(&wizard_.runner(), &CalibrationRunner::progressed, this,
-          [this](const CalibrationProgress& p) {
-            if (!owns_run_) return;
-            status_->setText(
-                stage_words(p.stage) + (p.round > 0 ? tr(", round %1").arg(p.round) : QString()) +
-                (p.detail.empty() ? QString()
-                                  : QStringLiteral(": ") + QString::fromStdString(p.detail)));
-            if (p.total > 0) setProgress(p.done, p.total);
-            onProgress(p);
-          });
+  connect(&wizard_, &CalibrationWizard::stepsFinished, this, &StagePage::finished);
+  connect(&wizard_, &CalibrationWizard::progressed, this, [this](const CalibrationProgress& p) {
+    if (!owns_run_) return;
+    status_->setText(
+        stage_words(p.stage) + (p.round > 0 ? tr(", round %1").arg(p.round) : QString()) +
+        (p.detail.empty() ? QString() : QStringLiteral(": ") + QString::fromStdString(p.detail)));
+    if (p.total > 0) setProgress(p.done, p.total);
+    onProgress(p);
+  });
 }
 
 void StagePage::initializePage() {
@@ -223,7 +230,7 @@ void StagePage::markDone() {
 
 void StagePage::run() {
   if (state_ == State::Running || state_ == State::Cancelling) return;
-  if (wizard_.runner().busy()) {
+  if (wizard_.backend().busy()) {
     pending_ = true;  // another page's cancelled run is still winding down
     setStatus(tr("Waiting for the cancelled stage to stop\u2026"));
     return;
@@ -234,7 +241,7 @@ void StagePage::run() {
 void StagePage::startNow() {
   pending_ = false;
   wizard_.invalidateAfter(id_);
-  if (!wizard_.runner().start(steps())) return;
+  if (!wizard_.startSteps(steps())) return;
   owns_run_ = true;
   state_ = State::Running;
   progress_->setRange(0, 0);  // busy until the first count arrives
@@ -250,7 +257,7 @@ void StagePage::cancel() {
   state_ = State::Cancelling;
   cancel_button_->setEnabled(false);
   setStatus(tr("Cancelling\u2026"));
-  wizard_.runner().cancel();
+  wizard_.backend().cancel();
 }
 
 void StagePage::markStale() {
@@ -313,7 +320,8 @@ void BabblingPage::onStarted() {
 }
 
 void BabblingPage::onProgress(const CalibrationProgress& p) {
-  if (p.has_sample) traces_->append(double(p.done) * 1e-3, p.command_rad, p.encoder_rad);
+  if (p.sample)
+    traces_->append(double(p.done) * 1e-3, p.sample->command_rad, p.sample->encoder_rad);
   setStatus(tr("Motor babbling: %1 of %2 samples (%3 s of robot time)")
                 .arg(p.done)
                 .arg(p.total)
@@ -321,8 +329,7 @@ void BabblingPage::onProgress(const CalibrationProgress& p) {
 }
 
 void BabblingPage::onDone() {
-  setStatus(
-      tr("Babbling done: %1 samples").arg(wizard_.runner().session().report().babbling_samples));
+  setStatus(tr("Babbling done: %1 samples").arg(wizard_.backend().report().babbling_samples));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -346,18 +353,18 @@ void FitPage::onProgress(const CalibrationProgress& p) {
   if (p.stage != CalibrationStage::FitMapping || p.done == 0) return;
   train_.resize(std::max(train_.size(), p.done), std::nan(""));
   val_.resize(std::max(val_.size(), p.done), std::nan(""));
-  train_[p.done - 1] = p.train_loss;
-  val_[p.done - 1] = p.val_loss;
+  train_[p.done - 1] = p.train_loss.value_or(std::nan(""));
+  val_[p.done - 1] = p.val_loss.value_or(std::nan(""));
   loss_->setSeries({{tr("train"), QColor(120, 120, 120), train_, Qt::DashLine},
                     {tr("validation"), mapping_colour("p_minus").darker(130), val_}});
   setStatus(tr("Fitting f\u03B80: epoch %1 of %2, validation loss %3")
                 .arg(p.done)
                 .arg(p.total)
-                .arg(p.val_loss, 0, 'g', 4));
+                .arg(p.val_loss.value_or(std::nan("")), 0, 'g', 4));
 }
 
 void FitPage::onDone() {
-  const CalibrationReport& r = wizard_.runner().session().report();
+  const CalibrationReport& r = wizard_.backend().report();
   if (val_.empty()) {
     loss_->setSeries({{tr("validation"), mapping_colour("p_minus").darker(130), r.f0_loss}});
   }
@@ -388,37 +395,44 @@ ReplayPage::ReplayPage(CalibrationWizard& wizard)
 }
 
 void ReplayPage::onStarted() {
-  const CalibrationOptions& o = wizard_.runner().session().options();
+  const CalibrationOptions& o = wizard_.backend().options();
   table_->setRowCount(0);
-  for (const SimObject object : kCalibrationObjects) {
+  objects_.clear();
+  for (const std::string& object : wizard_.backend().calibration_objects()) {
     const bool unseen = std::find(o.unseen_objects.begin(), o.unseen_objects.end(), object) !=
                         o.unseen_objects.end();
-    const int row = table_->rowCount();
-    table_->insertRow(row);
-    table_->setItem(row, kObjectName, new QTableWidgetItem(qs(object_name(object))));
-    table_->setItem(row, kObjectRole,
+    ObjectRow r;
+    r.row = table_->rowCount();
+    table_->insertRow(r.row);
+    table_->setItem(r.row, kObjectName, new QTableWidgetItem(qs(object)));
+    table_->setItem(r.row, kObjectRole,
                     new QTableWidgetItem(unseen ? tr("unseen: evaluated only") : tr("trained on")));
-    const std::size_t demos =
-        (unseen ? 0 : o.train_grasps_per_object) + o.heldout_grasps_per_object;
-    table_->setItem(row, kDemos, new QTableWidgetItem(tr("0 / %1").arg(demos)));
-    table_->setItem(
-        row, kReplays,
-        new QTableWidgetItem(unseen ? tr("\u2013") : tr("0 / %1").arg(o.train_grasps_per_object)));
+    r.demos.total = int((unseen ? 0 : o.train_grasps_per_object) + o.heldout_grasps_per_object);
+    r.replays.total = unseen ? 0 : int(o.train_grasps_per_object);
+    table_->setItem(r.row, kDemos, new QTableWidgetItem);
+    table_->setItem(r.row, kReplays, new QTableWidgetItem);
+    show(r.row, kDemos, r.demos);
+    show(r.row, kReplays, r.replays);
+    objects_.emplace(object, r);
   }
 }
 
-void ReplayPage::bump(const std::string& object, int column) {
-  const QString name = QString::fromStdString(object);
-  for (int row = 0; row < table_->rowCount(); ++row) {
-    if (table_->item(row, kObjectName)->text() != name) continue;
-    QTableWidgetItem* item = table_->item(row, column);
-    const QStringList parts = item->text().split(QStringLiteral(" / "));
-    if (parts.size() != 2) return;
-    const int done = parts[0].toInt() + 1;
-    item->setText(tr("%1 / %2").arg(done).arg(parts[1]));
-    if (done >= parts[1].toInt()) item->setForeground(QColor(0x2c, 0xa0, 0x2c));
+void ReplayPage::show(int row, int column, const Count& count) {
+  QTableWidgetItem* item = table_->item(row, column);
+  if (count.total == 0) {
+    item->setText(tr("\u2013"));  // an unseen object is never replayed for training
     return;
   }
+  item->setText(tr("%1 / %2").arg(count.done).arg(count.total));
+  if (count.done >= count.total) item->setForeground(QColor(0x2c, 0xa0, 0x2c));
+}
+
+void ReplayPage::bump(const std::string& object, int column) {
+  const auto it = objects_.find(object);
+  if (it == objects_.end()) return;
+  Count& count = column == kDemos ? it->second.demos : it->second.replays;
+  ++count.done;
+  show(it->second.row, column, count);
 }
 
 void ReplayPage::onProgress(const CalibrationProgress& p) {
@@ -427,7 +441,7 @@ void ReplayPage::onProgress(const CalibrationProgress& p) {
 }
 
 void ReplayPage::onDone() {
-  const CalibrationReport& r = wizard_.runner().session().report();
+  const CalibrationReport& r = wizard_.backend().report();
   setStatus(
       tr("%1 training and %2 held-out grasps; round 1 replayed and fine-tuned (%3 paired rows)")
           .arg(r.train_seeds.size())
@@ -470,9 +484,9 @@ FineTunePage::FineTunePage(CalibrationWizard& wizard)
 void FineTunePage::initializePage() {
   // The first round ran on the replay page; this page shows it and runs further ones on request.
   if (state() != State::Done && wizard_.stagePage(CalibrationWizard::Replay)->isComplete() &&
-      !wizard_.runner().busy() && wizard_.runner().session().rounds_done() > 0) {
+      !wizard_.backend().busy() && wizard_.backend().rounds_done() > 0) {
     showRounds();
-    setStatus(tr("%1 round(s) done").arg(wizard_.runner().session().rounds_done()));
+    setStatus(tr("%1 round(s) done").arg(wizard_.backend().rounds_done()));
     setProgress(1, 1);
     markDone();
     return;
@@ -497,7 +511,8 @@ void FineTunePage::onProgress(const CalibrationProgress& p) {
                                                                            : nullptr;
   if (live == nullptr) return;
   // g: validation loss per epoch; Eq. 1: its total (what the report keeps per epoch).
-  const double v = p.stage == CalibrationStage::FineTune ? p.train_loss : p.val_loss;
+  const double v =
+      (p.stage == CalibrationStage::FineTune ? p.train_loss : p.val_loss).value_or(std::nan(""));
   live->resize(std::max(live->size(), p.done), std::nan(""));
   (*live)[p.done - 1] = v;
   showRounds();
@@ -508,7 +523,7 @@ void FineTunePage::onDone() {
   live_ft_.clear();
   more_->setEnabled(true);
   showRounds();
-  setStatus(tr("%1 round(s) done").arg(wizard_.runner().session().rounds_done()));
+  setStatus(tr("%1 round(s) done").arg(wizard_.backend().rounds_done()));
 }
 
 void FineTunePage::showRounds() {
@@ -518,8 +533,8 @@ void FineTunePage::showRounds() {
     return mapping_colour("p_plus").darker(100 + int(i) * 30);
   };
   std::size_t done = 0;
-  if (!wizard_.runner().busy()) {
-    const CalibrationReport& r = wizard_.runner().session().report();
+  if (!wizard_.backend().busy()) {
+    const CalibrationReport& r = wizard_.backend().report();
     done = r.rounds.size();
     rounds_->setRowCount(0);
     for (std::size_t i = 0; i < r.rounds.size(); ++i) {

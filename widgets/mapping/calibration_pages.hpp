@@ -3,13 +3,13 @@
 // thread when shown, with a progress bar, Cancel and Run again; the concrete
 // pages add what they show of the progress (traces, loss curves, per-object
 // counts, the report).
+#include <map>
 #include <vector>
 
 #include <QWizardPage>
 
+#include "widgets/mapping/calibration_backend.hpp"
 #include "widgets/mapping/calibration_plots.hpp"
-#include "widgets/mapping/calibration_runner.hpp"
-#include "widgets/mapping/robot_check.hpp"
 
 class QCheckBox;
 class QComboBox;
@@ -33,6 +33,7 @@ class RobotCheckPage : public QWizardPage {
   bool isComplete() const override;
   bool validatePage() override;
   void runCheck();
+  bool checking() const { return checking_; }
   const RobotCheckResult& result() const { return result_; }
   QComboBox* scaleBox() const { return scale_; }
   QComboBox* unseenBox() const { return unseen_; }
@@ -43,8 +44,10 @@ class RobotCheckPage : public QWizardPage {
   QComboBox* unseen_ = nullptr;
   QLabel* estimate_ = nullptr;
   QLabel* report_ = nullptr;
+  void showCheck(const RobotCheckResult& result);
   RobotCheckResult result_;
   bool checked_ = false;
+  bool checking_ = false;
 };
 
 class StagePage : public QWizardPage {
@@ -142,8 +145,20 @@ class ReplayPage : public StagePage {
   void onDone() override;
 
  private:
+  // Demonstrations or replays of one object, counted here (the table only shows them).
+  struct Count {
+    int done = 0;
+    int total = 0;
+  };
+  struct ObjectRow {
+    int row = 0;
+    Count demos;
+    Count replays;
+  };
   void bump(const std::string& object, int column);
+  void show(int row, int column, const Count& count);
   QTableWidget* table_ = nullptr;
+  std::map<std::string, ObjectRow> objects_;
 };
 
 class FineTunePage : public StagePage {

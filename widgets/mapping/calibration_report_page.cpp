@@ -13,7 +13,7 @@
 #include <QTableWidget>
 #include <QVBoxLayout>
 
-#include "drivers/calibration/mapping_validation.hpp"
+#include "core/calibration/mapping_verdict.hpp"
 #include "widgets/mapping/calibration_plots.hpp"
 #include "widgets/mapping/calibration_wizard.hpp"
 
@@ -96,9 +96,9 @@ void ReportPage::onStarted() {
 void ReportPage::onProgress(const CalibrationProgress&) {}
 
 void ReportPage::onDone() {
-  showReport(wizard_.runner().session().report());
-  setStatus(tr("Evaluated on %1 held-out grasps")
-                .arg(wizard_.runner().session().report().heldout_seeds.size()));
+  showReport(wizard_.backend().report());
+  setStatus(
+      tr("Evaluated on %1 held-out grasps").arg(wizard_.backend().report().heldout_seeds.size()));
 }
 
 void ReportPage::showReport(const CalibrationReport& r) {
@@ -134,7 +134,7 @@ void ReportPage::showReport(const CalibrationReport& r) {
     const int row = objects_->rowCount();
     objects_->insertRow(row);
     bool unseen = false;
-    for (const SimObject o : r.options.unseen_objects) unseen = unseen || object_name(o) == object;
+    for (const std::string& o : r.options.unseen_objects) unseen = unseen || o == object;
     objects_->setItem(row, 0,
                       new QTableWidgetItem(QString::fromStdString(object) +
                                            (unseen ? tr(" (unseen)") : QString())));

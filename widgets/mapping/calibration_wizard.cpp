@@ -1,26 +1,20 @@
 #include "widgets/mapping/calibration_wizard.hpp"
 
-#include <random>
-#include <system_error>
-
-#include <QAbstractButton>
+#include <QPointer>
 
 #include "core/errors.hpp"
-#include "drivers/calibration/mapping_validation.hpp"
 #include "widgets/mapping/calibration_pages.hpp"
 #include "widgets/mapping/calibration_report_page.hpp"
-#include "widgets/mapping/mapping_artifact.hpp"
 
 namespace seedumi {
 
-CalibrationWizard::CalibrationWizard(MappingRegistry& registry, std::filesystem::path data_root,
-                                     std::string rig, QWidget* parent)
-    : QWizard(parent), registry_(registry), data_root_(std::move(data_root)), rig_(std::move(rig)) {
+CalibrationWizard::CalibrationWizard(CalibrationBackend& backend, QWidget* parent)
+    : QWizard(parent), backend_(backend) {
   setWindowTitle(tr("Calibrate the mapping"));
   setObjectName("calibration_wizard");
   setWizardStyle(QWizard::ClassicStyle);
   setOption(QWizard::NoBackButtonOnStartPage);
-  runner_ = new CalibrationRunner(calibration_options(scale_), this);
+  backend_.reset(scale_, calibration_options(scale_));
   setPage(RobotCheck, new RobotCheckPage(*this));
   setPage(Babbling, new BabblingPage(*this));
   setPage(Fit, new FitPage(*this));
@@ -31,15 +25,15 @@ CalibrationWizard::CalibrationWizard(MappingRegistry& registry, std::filesystem:
 }
 
 CalibrationWizard::~CalibrationWizard() {
-  runner_->cancel();  // the runner's destructor joins the worker
+  backend_.cancel();  // the backend outlives us and drops callbacks to a deleted wizard
 }
 
 void CalibrationWizard::setScale(CalibrationScale scale) {
   scale_ = scale;
 }
 
-void CalibrationWizard::setUnseenObject(std::optional<SimObject> object) {
-  unseen_ = object;
+void CalibrationWizard::setUnseenObject(std::optional<std::string> object) {
+  unseen_ = std::move(object);
 }
 
 CalibrationOptions CalibrationWizard::options() const {
@@ -50,10 +44,23 @@ CalibrationOptions CalibrationWizard::options() const {
 
 void CalibrationWizard::prepareSession() {
   const auto wanted = std::make_pair(scale_, unseen_);
-  if (session_options_ == wanted || runner_->busy()) return;
-  runner_->reset(options());
+  if (session_options_ == wanted || backend_.busy()) return;
+  backend_.reset(scale_, options());
   session_options_ = wanted;
   invalidateAfter(RobotCheck);
+}
+
+bool CalibrationWizard::startSteps(std::vector<CalibrationStep> steps) {
+  // The callbacks may outlive the wizard (the backend belongs to the panel): guard them.
+  QPointer<CalibrationWizard> self(this);
+  return backend_.start(
+      std::move(steps),
+      [self](const CalibrationProgress& p) {
+        if (self) emit self->progressed(p);
+      },
+      [self](StepOutcome outcome, const std::string& error) {
+        if (self) emit self->stepsFinished(outcome, QString::fromStdString(error));
+      });
 }
 
 StagePage* CalibrationWizard::stagePage(int id) const {
@@ -67,59 +74,34 @@ void CalibrationWizard::invalidateAfter(int id) {
 }
 
 std::optional<QString> CalibrationWizard::decide(CalibrationDecision decision) {
-  if (runner_->busy()) return tr("A stage is still running");
+  if (backend_.busy()) return tr("A stage is still running");
   if (decision == CalibrationDecision::Rejected) {
     decision_ = decision;
     emit mappingRejected();
     return std::nullopt;
   }
   if (decision != CalibrationDecision::Accepted) return tr("Choose accept or reject");
-  const CalibrationReport& report = runner_->session().report();
-  std::random_device rd;
-  const std::string uid = new_mapping_uid(realtime_now_ns(), rd());
-  const std::filesystem::path folder = data_root_ / "mappings" / uid;
-  MappingVerdict verdict;
+  AcceptedMapping stored;
   try {
-    verdict = judge_report(report);
-    const WrittenArtifact written = write_mapping_artifact(report, scale_, rig_, uid, folder);
-    try {
-      if (verdict.passed()) {
-        registry_.activate(rig_, uid, folder, written.metrics_json);
-      } else {
-        MappingEntry e;
-        e.uid = uid;
-        e.rig = rig_;
-        e.folder = folder;
-        e.state = MappingState::Rejected;
-        e.validation = MappingValidation::Failed;
-        e.metrics_json = written.metrics_json;
-        e.notes = verdict.why;
-        e.created_ns = realtime_now_ns();
-        registry_.add(e);
-      }
-    } catch (...) {
-      std::error_code ec;
-      std::filesystem::remove_all(folder, ec);  // an artifact no registry knows is clutter
-      throw;
-    }
+    stored = backend_.accept();
   } catch (const Error& e) {
     return tr("The mapping was not accepted: %1").arg(QString::fromStdString(e.what()));
   }
-  if (!verdict.passed()) {
+  if (!stored.verdict.passed()) {
     decision_ = CalibrationDecision::Rejected;
-    stored_rejected_uid_ = uid;
+    stored_rejected_uid_ = stored.uid;
     emit mappingRejected();
     return std::nullopt;
   }
   decision_ = decision;
-  accepted_uid_ = uid;
-  accepted_folder_ = folder;
-  emit mappingAccepted(QString::fromStdString(uid));
+  accepted_uid_ = stored.uid;
+  accepted_folder_ = stored.folder;
+  emit mappingAccepted(QString::fromStdString(stored.uid));
   return std::nullopt;
 }
 
 void CalibrationWizard::reject() {
-  runner_->cancel();
+  backend_.cancel();
   QWizard::reject();
 }
 

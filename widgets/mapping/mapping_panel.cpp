@@ -72,11 +72,11 @@ QTableWidget* make_table(int columns, const QStringList& headers, QWidget* paren
 }  // namespace
 
 MappingPanel::MappingPanel(MappingRegistry& registry, std::string rig,
-                           std::filesystem::path data_root, ReviewCatalog* catalog, QWidget* parent)
+                           CalibrationBackend* calibration, ReviewCatalog* catalog, QWidget* parent)
     : QWidget(parent),
       registry_(registry),
       rig_(std::move(rig)),
-      data_root_(std::move(data_root)),
+      calibration_(calibration),
       catalog_(catalog) {
   auto* layout = new QVBoxLayout(this);
   auto* top = new QHBoxLayout;
@@ -87,6 +87,7 @@ MappingPanel::MappingPanel(MappingRegistry& registry, std::string rig,
   top->addWidget(active_, 1);
   auto* calibrate = new QPushButton(tr("Calibrate\u2026"), this);
   calibrate->setObjectName("calibrate");
+  calibrate->setEnabled(calibration_ != nullptr);
   top->addWidget(calibrate, 0, Qt::AlignTop);
   layout->addLayout(top);
 
@@ -323,8 +324,9 @@ bool MappingPanel::showDiscrepancy(const QString& human_uid) {
 }
 
 CalibrationWizard* MappingPanel::openWizard() {
+  if (calibration_ == nullptr) return nullptr;
   if (wizard_ == nullptr) {
-    wizard_ = new CalibrationWizard(registry_, data_root_, rig_, this);
+    wizard_ = new CalibrationWizard(*calibration_, this);
     wizard_->setWindowFlag(Qt::Window);
     wizard_->setAttribute(Qt::WA_DeleteOnClose);
     connect(wizard_, &CalibrationWizard::mappingAccepted, this, [this](const QString& uid) {

@@ -11,6 +11,7 @@
 #include <QPointer>
 #include <QWidget>
 
+#include "widgets/mapping/calibration_backend.hpp"
 #include "widgets/mapping/mapping_registry.hpp"
 
 class QComboBox;
@@ -27,13 +28,15 @@ class ReviewCatalog;
 class MappingPanel : public QWidget {
   Q_OBJECT
  public:
-  // registry must outlive the panel; catalog may be nullptr (no discrepancy section).
-  MappingPanel(MappingRegistry& registry, std::string rig, std::filesystem::path data_root,
+  // registry and calibration must outlive the panel; calibration may be nullptr (no
+  // Calibrate button), catalog too (no discrepancy section).
+  MappingPanel(MappingRegistry& registry, std::string rig, CalibrationBackend* calibration,
                ReviewCatalog* catalog, QWidget* parent = nullptr);
 
   // Re-reads the registry (and the catalog's human episodes).
   void refresh();
-  // Opens the calibration wizard (one at a time); it refreshes this panel on accept.
+  // Opens the calibration wizard (one at a time); it refreshes this panel on accept. nullptr
+  // without a calibration backend.
   CalibrationWizard* openWizard();
   CalibrationWizard* wizard() const;  // nullptr when none is open
   // Makes the history's selected model the rig's active one; false (with the reason shown)
@@ -61,7 +64,7 @@ class MappingPanel : public QWidget {
 
   MappingRegistry& registry_;
   std::string rig_;
-  std::filesystem::path data_root_;
+  CalibrationBackend* calibration_ = nullptr;
   ReviewCatalog* catalog_ = nullptr;
   std::vector<MappingEntry> models_;  // as the history table lists them
   QLabel* active_ = nullptr;

@@ -27,7 +27,7 @@ struct MappingEntry {
   std::string kind = "p_plus";   // which of the wizard's mappings the artifact holds
   std::filesystem::path folder;  // the artifact folder (model.pt + metadata.json)
   MappingState state = MappingState::Candidate;
-  // The held-out verdict (drivers/calibration/mapping_validation.hpp): a Failed model is only ever
+  // The held-out verdict (core/calibration/mapping_verdict.hpp): a Failed model is only ever
   // added as Rejected, and never activated.
   MappingValidation validation = MappingValidation::Passed;
   std::string metrics_json = "{}";  // the evaluation that judged it (the wizard's report)

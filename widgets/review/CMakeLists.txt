@@ -8,6 +8,6 @@ add_library(seedumi_widgets_review STATIC
   review_timeline.cpp
   review_trace_source.cpp)
 set_target_properties(seedumi_widgets_review PROPERTIES AUTOMOC ON)
-target_include_directories(seedumi_widgets_review PUBLIC ${PROJECT_SOURCE_DIR})
+seedumi_layer(seedumi_widgets_review widgets)
 target_link_libraries(seedumi_widgets_review PUBLIC seedumi_widgets seedumi_core Qt6::Widgets)
 seedumi_warnings(seedumi_widgets_review)

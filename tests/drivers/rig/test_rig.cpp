@@ -116,8 +116,13 @@ RigFactory test_factory() {
   // set them (resources/rigs/sim-grasp-*.json) validate here as they do in the program.
   sim.params = {{"config", ParamType::String, Requirement::Optional, "", {}, {}, {}},
                 {"seed", ParamType::Integer, Requirement::Optional, "", {}, {}, {}},
-                {"robot_drive", ParamType::String, Requirement::Optional, "",
-                 {"mirror_human", "external"}, {}, {}}};
+                {"robot_drive",
+                 ParamType::String,
+                 Requirement::Optional,
+                 "",
+                 {"mirror_human", "external"},
+                 {},
+                 {}}};
   sim.build = build_stand_in;
   f.add(sim);
   DriverDescriptor serial;

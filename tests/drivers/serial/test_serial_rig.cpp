@@ -31,9 +31,9 @@ class CountingSink : public SampleSink {
 };
 
 RigConfig config_with(const std::string& role_json) {
-  return parse_rig_config(R"({"format": "seedumi-rig", "version": 1, "name": "t", "roles": {)" +
-                              role_json + "}}",
-                          "test.json");
+  return parse_rig_config(
+      R"({"format": "seedumi-rig", "version": 1, "name": "t", "roles": {)" + role_json + "}}",
+      "test.json");
 }
 
 }  // namespace
@@ -48,8 +48,9 @@ TEST(SerialRig, MissingPortIsAClearError) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("port"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(factory.build(config_with(R"("robot_hand": {"driver": "serial", "port": "/x"})"), sink),
-               ConfigError);
+  EXPECT_THROW(
+      factory.build(config_with(R"("robot_hand": {"driver": "serial", "port": "/x"})"), sink),
+      ConfigError);
 }
 
 TEST(SerialRig, ConfiguredBoardDeliversSamplesForItsRole) {
@@ -57,9 +58,9 @@ TEST(SerialRig, ConfiguredBoardDeliversSamplesForItsRole) {
   RigFactory factory;
   register_serial_drivers(factory);
   CountingSink sink;
-  Rig rig = factory.build(
-      config_with(R"("robot_encoders": {"driver": "serial", "port": ")" + board.slave_name() + "\"}"),
-      sink);
+  Rig rig = factory.build(config_with(R"("robot_encoders": {"driver": "serial", "port": ")" +
+                                      board.slave_name() + "\"}"),
+                          sink);
   ASSERT_NE(rig.encoders(EncoderSide::Robot), nullptr);
   EXPECT_EQ(rig.encoders(EncoderSide::Robot)->side(), EncoderSide::Robot);
   rig.start();

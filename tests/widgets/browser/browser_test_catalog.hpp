@@ -10,9 +10,9 @@
 #include <QDateTime>
 #include <QTime>
 
+#include "app/studio/catalog_episode_backend.hpp"
 #include "core/catalog/catalog.hpp"
 #include "tests/core/temp_dir.hpp"
-#include "widgets/browser/catalog_episode_backend.hpp"
 
 namespace seedumi::test {
 

@@ -12,12 +12,12 @@
 #include <QTemporaryDir>
 #include <QtTest>
 
+#include "app/studio/catalog_episode_backend.hpp"
 #include "app/studio/main_window.hpp"
 #include "app/studio/recorder_session.hpp"
 #include "app/studio/studio_rig.hpp"
 #include "core/time/clock.hpp"
 #include "tests/widgets/browser/browser_test_catalog.hpp"
-#include "widgets/browser/catalog_episode_backend.hpp"
 #include "widgets/browser/episode_browser.hpp"
 #include "widgets/browser/episode_table_model.hpp"
 #include "widgets/browser/episode_table_view.hpp"

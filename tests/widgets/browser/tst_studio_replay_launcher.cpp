@@ -8,11 +8,11 @@
 #include <QToolButton>
 #include <QtTest>
 
+#include "app/studio/catalog_episode_backend.hpp"
 #include "app/studio/replay_launcher.hpp"
 #include "core/errors.hpp"
+#include "tests/app/pipelines/calibration/paired_replay_test_data.hpp"
 #include "tests/core/temp_dir.hpp"
-#include "tests/drivers/calibration/paired_replay_test_data.hpp"
-#include "widgets/browser/catalog_episode_backend.hpp"
 #include "widgets/browser/episode_browser.hpp"
 #include "widgets/browser/episode_table_model.hpp"
 

@@ -2,10 +2,10 @@
 // what `seedumi mapping list` and the paired-replay launcher see.
 #include <QtTest>
 
+#include "app/studio/catalog_mapping_registry.hpp"
 #include "core/catalog/catalog.hpp"
 #include "core/errors.hpp"
 #include "tests/core/temp_dir.hpp"
-#include "widgets/mapping/catalog_mapping_registry.hpp"
 
 using namespace seedumi;
 namespace fs = std::filesystem;

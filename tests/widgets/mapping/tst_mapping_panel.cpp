@@ -11,12 +11,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/studio/catalog_mapping_registry.hpp"
+#include "core/catalog/catalog.hpp"
+#include "core/catalog/catalog_types.hpp"
 #include "core/errors.hpp"
 #include "tests/widgets/mapping/wizard_test_util.hpp"
 #include "widgets/mapping/calibration_plots.hpp"
-#include "core/catalog/catalog.hpp"
-#include "widgets/mapping/catalog_mapping_registry.hpp"
-#include "widgets/mapping/mapping_artifact.hpp"
 #include "widgets/mapping/mapping_panel.hpp"
 
 using namespace seedumi;
@@ -58,11 +58,12 @@ class TstMappingPanel : public QObject {
 
 void TstMappingPanel::uidsAreValidAndDistinct() {
   const TimeNs t = TimeNs(1'797'000'000) * kNsPerSecond;  // 2026-12-13T...Z
-  const std::string a = new_mapping_uid(t, 0x3fa2);
-  QCOMPARE(a.size(), std::string("map-YYYYMMDD-HHMMSS-xxxx").size());
+  // Every mapping, from the wizard or the CLI, gets the catalog's uid (one writer).
+  const std::string a = make_mapping_uid(t, 0x3fa2);
+  QCOMPARE(a.size(), std::string("map-YYYYMMDDTHHMMSS-mmm-xxxxxxxx").size());
   QVERIFY(a.rfind("map-2026", 0) == 0);
   QVERIFY(a.substr(a.size() - 4) == "3fa2");
-  QVERIFY(new_mapping_uid(t, 0x3fa3) != a);
+  QVERIFY(make_mapping_uid(t, 0x3fa3) != a);
 }
 
 void TstMappingPanel::registryActivatesRetiresAndPersists() {
@@ -142,7 +143,7 @@ void TstMappingPanel::panelListsModelsAndSwitchesActive() {
   r.add(new_one);
   r.activate("sim", new_one.uid, new_one.folder, new_one.metrics_json);
 
-  MappingPanel panel(r, "sim", root, nullptr);
+  MappingPanel panel(r, "sim", nullptr, nullptr);
   panel.resize(620, 760);
   panel.show();
   QVERIFY(QTest::qWaitForWindowExposed(&panel));

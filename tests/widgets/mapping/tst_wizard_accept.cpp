@@ -5,6 +5,7 @@
 // rig's active mapping when it passed validation, or stored as rejected (and
 // nothing active) when it failed.
 #include <fstream>
+#include <set>
 
 #include <QLabel>
 #include <QRadioButton>
@@ -13,14 +14,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/pipelines/calibration/mapping_store.hpp"
+#include "app/studio/catalog_mapping_registry.hpp"
+#include "app/studio/studio_calibration_backend.hpp"
+#include "core/calibration/mapping_verdict.hpp"
+#include "core/catalog/catalog.hpp"
 #include "core/episode/episode_header.hpp"
 #include "core/learn/mapping_model.hpp"
 #include "tests/widgets/mapping/wizard_test_util.hpp"
 #include "widgets/mapping/calibration_plots.hpp"
-#include "core/catalog/catalog.hpp"
-#include "drivers/calibration/mapping_validation.hpp"
-#include "widgets/mapping/catalog_mapping_registry.hpp"
-#include "widgets/mapping/mapping_artifact.hpp"
 #include "widgets/mapping/mapping_panel.hpp"
 
 using namespace seedumi;
@@ -36,10 +38,12 @@ void TstWizardAccept::endToEndAccept() {
   const fs::path root = test::fresh_root("accept");
   Catalog catalog(root / "catalog.sqlite");
   CatalogMappingRegistry registry(catalog, root);
-  CalibrationWizard wizard(registry, root, "sim");
+  studio::StudioCalibrationBackend backend(DataRoot(root), catalog, "sim");
+  CalibrationWizard wizard(backend);
   test::choose_tiny(wizard);
   wizard.show();
   QVERIFY(QTest::qWaitForWindowExposed(&wizard));
+  test::wait_robot_check(wizard);
 
   // Robot check: the guard armed and moved the sim hand within its step bound.
   auto* check = qobject_cast<RobotCheckPage*>(wizard.currentPage());
@@ -67,7 +71,7 @@ void TstWizardAccept::endToEndAccept() {
   auto* replay = qobject_cast<ReplayPage*>(wizard.currentPage());
   test::wait_done(replay);
   QTableWidget* objects = replay->objectTable();
-  QCOMPARE(objects->rowCount(), int(kCalibrationObjects.size()));
+  QCOMPARE(objects->rowCount(), int(backend.calibration_objects().size()));
   for (int row = 0; row < objects->rowCount(); ++row) {
     QCOMPARE(objects->item(row, 2)->text(), QStringLiteral("2 / 2"));  // 1 training + 1 held-out
     QCOMPARE(objects->item(row, 3)->text(), QStringLiteral("1 / 1"));
@@ -81,7 +85,7 @@ void TstWizardAccept::endToEndAccept() {
   QTest::mouseClick(finetune->moreButton(), Qt::LeftButton);
   QCOMPARE(finetune->state(), StagePage::State::Running);
   test::wait_done(finetune);
-  QCOMPARE(wizard.runner().session().rounds_done(), std::size_t(2));
+  QCOMPARE(wizard.backend().rounds_done(), std::size_t(2));
   QCOMPARE(finetune->finetunePlot()->series().size(), std::size_t(2));
   QCOMPARE(finetune->forwardPlot()->series().size(), std::size_t(2));
 
@@ -91,13 +95,13 @@ void TstWizardAccept::endToEndAccept() {
   test::wait_done(report);
   QVERIFY(!report->isComplete());  // accept or reject first
   QVERIFY(report->heatmap()->maxValue() > 0.0);
-  QCOMPARE(report->objectTable()->rowCount(), int(kCalibrationObjects.size()));
+  QCOMPARE(report->objectTable()->rowCount(), int(backend.calibration_objects().size()));
   if (qEnvironmentVariableIsSet("SEEDUMI_SCREENSHOT_DIR")) {
     const QString dir = qEnvironmentVariable("SEEDUMI_SCREENSHOT_DIR");
     QVERIFY(wizard.grab().save(dir + "/studio-wizard-report.png"));
   }
   // The page shows the verdict the CLI would record, before the choice.
-  const MappingVerdict verdict = judge_report(wizard.runner().session().report());
+  const MappingVerdict verdict = judge_report(wizard.backend().report());
   QVERIFY2(report->summaryLabel()->text().contains(verdict.passed() ? "Validation: passed"
                                                                     : "Validation FAILED"),
            qPrintable(report->summaryLabel()->text()));
@@ -110,7 +114,8 @@ void TstWizardAccept::endToEndAccept() {
   const fs::path folder = root / "mappings" / uid;
   QVERIFY(fs::exists(folder / learn::kModelFileName));
   QVERIFY(fs::exists(folder / learn::kMetadataFileName));
-  QVERIFY(fs::exists(folder / kCalibrationFileName));
+  QVERIFY(fs::exists(folder / kReportFileName));
+  QVERIFY(fs::exists(folder / kPolynomialFileName));
   const learn::MappingModel model = learn::MappingModel::load(
       folder, {wuji_joint_names(), calibration_options(CalibrationScale::Tiny).history_length});
   QCOMPARE(model.output_size(), kJointCount);
@@ -138,8 +143,35 @@ void TstWizardAccept::endToEndAccept() {
     QVERIFY(!reread.active_mapping("sim").has_value());
   }
 
+  // `seedumi calibrate all --save` stores the same report through the same writer: the two
+  // folders hold the same files, and report.json the same provenance keys.
+  const fs::path cli_root = root / "cli";
+  fs::create_directories(cli_root);
+  Catalog cli_catalog(cli_root / "catalog.sqlite");
+  const StoredCalibration cli =
+      store_calibration(DataRoot(cli_root), cli_catalog, "sim", wizard.backend().report(),
+                        CalibrationScale::Tiny, MappingOrigin::CalibrateAll);
+  auto files_of = [](const fs::path& dir) {
+    std::set<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+    return names;
+  };
+  auto keys_of = [](const fs::path& dir) {
+    std::ifstream in(dir / kReportFileName);
+    std::set<std::string> keys;
+    for (const auto& [k, v] : nlohmann::json::parse(in).items()) keys.insert(k);
+    return keys;
+  };
+  QVERIFY(files_of(folder) == files_of(cli.folder));
+  QVERIFY(keys_of(folder) == keys_of(cli.folder));
+  QCOMPARE(keys_of(folder).size(), kMappingProvenanceKeys.size());
+  {
+    std::ifstream in(folder / kReportFileName);
+    QCOMPARE(nlohmann::json::parse(in)["made_by"].get<std::string>(), std::string("studio wizard"));
+  }
+
   // The Mapping panel over the same registry lists it, active or rejected.
-  MappingPanel panel(registry, "sim", root, nullptr);
+  MappingPanel panel(registry, "sim", nullptr, nullptr);
   panel.resize(640, 560);
   panel.show();
   QVERIFY(QTest::qWaitForWindowExposed(&panel));

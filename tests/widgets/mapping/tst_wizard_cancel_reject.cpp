@@ -7,9 +7,10 @@
 #include <QTableWidget>
 #include <QtTest>
 
-#include "tests/widgets/mapping/wizard_test_util.hpp"
+#include "app/studio/catalog_mapping_registry.hpp"
+#include "app/studio/studio_calibration_backend.hpp"
 #include "core/catalog/catalog.hpp"
-#include "widgets/mapping/catalog_mapping_registry.hpp"
+#include "tests/widgets/mapping/wizard_test_util.hpp"
 
 using namespace seedumi;
 namespace fs = std::filesystem;
@@ -24,13 +25,14 @@ void TstWizardCancelReject::cancelBabblingThenRerunThenReject() {
   const fs::path root = test::fresh_root("cancel_reject");
   Catalog catalog(root / "catalog.sqlite");
   CatalogMappingRegistry registry(catalog, root);
-  CalibrationWizard wizard(registry, root, "sim");
+  studio::StudioCalibrationBackend backend(DataRoot(root), catalog, "sim");
+  CalibrationWizard wizard(backend);
   test::choose_tiny(wizard);
   auto* check = qobject_cast<RobotCheckPage*>(wizard.page(CalibrationWizard::RobotCheck));
-  check->unseenBox()->setCurrentIndex(check->unseenBox()->findData(int(SimObject::SpongeBlock)));
+  check->unseenBox()->setCurrentIndex(check->unseenBox()->findData(QStringLiteral("sponge_block")));
   wizard.show();
   QVERIFY(QTest::qWaitForWindowExposed(&wizard));
-  QVERIFY(check->isComplete());
+  test::wait_robot_check(wizard);
 
   test::press_next(wizard);
   auto* babbling = qobject_cast<BabblingPage*>(wizard.currentPage());
@@ -45,10 +47,10 @@ void TstWizardCancelReject::cancelBabblingThenRerunThenReject() {
   QTRY_COMPARE_WITH_TIMEOUT(babbling->state(), StagePage::State::Cancelled, test::kStageTimeoutMs);
   QVERIFY(!wizard.button(QWizard::NextButton)->isEnabled());
   QVERIFY(babbling->runButton()->isEnabled());
-  QCOMPARE(wizard.runner().session().report().babbling_samples, std::size_t(0));
+  QCOMPARE(wizard.backend().report().babbling_samples, std::size_t(0));
   QTest::mouseClick(babbling->runButton(), Qt::LeftButton);
   test::wait_done(babbling);
-  QVERIFY(wizard.runner().session().report().babbling_samples > 100000);
+  QVERIFY(wizard.backend().report().babbling_samples > 100000);
 
   test::press_next(wizard);
   test::wait_done(wizard.stagePage(CalibrationWizard::Fit));
@@ -64,7 +66,7 @@ void TstWizardCancelReject::cancelBabblingThenRerunThenReject() {
     QCOMPARE(replay->objectTable()->item(row, 3)->text(), QStringLiteral("\u2013"));
   }
   QVERIFY(found);
-  QCOMPARE(wizard.runner().session().report().train_seeds.size(), kCalibrationObjects.size() - 1);
+  QCOMPARE(wizard.backend().report().train_seeds.size(), backend.calibration_objects().size() - 1);
 
   test::press_next(wizard);
   QVERIFY(wizard.stagePage(CalibrationWizard::FineTune)->isComplete());

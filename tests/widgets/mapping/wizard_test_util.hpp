@@ -33,6 +33,13 @@ inline void choose_tiny(CalibrationWizard& wizard) {
   QCOMPARE(wizard.scale(), CalibrationScale::Tiny);
 }
 
+// The robot check runs off the GUI thread: wait for its result.
+inline void wait_robot_check(CalibrationWizard& wizard) {
+  auto* page = qobject_cast<RobotCheckPage*>(wizard.page(CalibrationWizard::RobotCheck));
+  QVERIFY(page != nullptr);
+  QTRY_VERIFY_WITH_TIMEOUT(!page->checking() && page->isComplete(), kStageTimeoutMs);
+}
+
 inline void press_next(CalibrationWizard& wizard) {
   QAbstractButton* next = wizard.button(QWizard::NextButton);
   QVERIFY(next->isEnabled());

@@ -1,0 +1,21 @@
+# seedumi_pipelines: the jobs that orchestrate devices, the catalog, the recorder and the
+# learners (docs/ARCHITECTURE.md). Qt-free; both executables run them through this one
+# library, and tests/app/pipelines runs them headless. One folder per pipeline.
+add_library(seedumi_pipelines STATIC
+  # Calibration (paper §4, M.1 + M.2): in memory on the sim rig (calibration_session) and
+  # stage by stage over the catalog (catalog_*), one artifact writer (mapping_store).
+  calibration/calibration_data.cpp
+  calibration/calibration_pipeline.cpp
+  calibration/calibration_session.cpp
+  calibration/catalog_babbling.cpp
+  calibration/catalog_evaluate.cpp
+  calibration/catalog_fit.cpp
+  calibration/catalog_recording.cpp
+  calibration/mapping_store.cpp
+  calibration/paired_dataset.cpp
+  calibration/paired_replay_catalog.cpp
+  calibration/sim_robot_check.cpp)
+seedumi_layer(seedumi_pipelines pipelines)
+target_link_libraries(seedumi_pipelines PUBLIC seedumi_calibration_types seedumi_drivers_sim
+                                               seedumi_drivers seedumi_learn seedumi_core)
+seedumi_warnings(seedumi_pipelines)

@@ -1,0 +1,326 @@
+// The fit and finetune stages: f_θ0 from recorded babbling, g_φ and Eq. 1 from recorded replays.
+#include <algorithm>
+#include <cmath>
+
+#include "app/pipelines/calibration/calibration_data.hpp"
+#include "app/pipelines/calibration/catalog_stages.hpp"
+#include "app/pipelines/calibration/mapping_store.hpp"
+#include "app/pipelines/calibration/paired_dataset.hpp"
+#include "core/episode/episode_header.hpp"
+#include "core/errors.hpp"
+#include "core/learn/artifact_regressor.hpp"
+#include "core/learn/mapping_finetune.hpp"
+#include "core/storage/episode_store.hpp"
+
+namespace seedumi {
+namespace {
+
+using learn::Matrix;
+using learn::MlpRegressor;
+
+// [a | b] row by row.
+Matrix hcat(const Matrix& a, const Matrix& b) {
+  Matrix out(a.rows, a.cols + b.cols);
+  for (std::size_t r = 0; r < a.rows; ++r) {
+    std::copy(a.row(r), a.row(r) + a.cols, out.row(r));
+    std::copy(b.row(r), b.row(r) + b.cols, out.row(r) + a.cols);
+  }
+  return out;
+}
+
+void append_rows(Matrix& to, const Matrix& from) {
+  if (to.cols == 0) to.cols = from.cols;
+  to.data.insert(to.data.end(), from.data.begin(), from.data.end());
+  to.rows += from.rows;
+}
+
+Matrix every_nth(const Matrix& m, std::size_t stride) {
+  Matrix out;
+  for (std::size_t r = 0; r < m.rows; r += stride)
+    calibration_detail::append_row(out, m.row(r), m.cols);
+  out.cols = m.cols;
+  return out;
+}
+
+std::vector<JointVector> joint_rows(const Matrix& m) {
+  std::vector<JointVector> out(m.rows);
+  for (std::size_t r = 0; r < m.rows; ++r)
+    for (std::size_t j = 0; j < kJointCount; ++j) out[r][j] = static_cast<double>(m.at(r, j));
+  return out;
+}
+
+std::filesystem::path episode_file(const DataRoot& root, const EpisodeRecord& e) {
+  return root.path() / e.relative_path / kEpisodeFile;
+}
+
+// A finished (complete or recovered, not discarded) episode of `kind`, or a ConfigError that
+// names the uid and says what to run instead.
+EpisodeRecord require_episode(const Catalog& catalog, const std::string& uid, EpisodeKind kind,
+                              const std::string& stage, const std::string& hint) {
+  const std::optional<EpisodeRecord> e = catalog.get_episode(uid);
+  if (!e) throw ConfigError(stage + ": no episode '" + uid + "' in " + catalog.path().string());
+  if (e->kind != kind)
+    throw ConfigError(stage + ": episode '" + uid + "' is a " +
+                      std::string(episode_kind_name(e->kind)) + " episode, not " +
+                      std::string(episode_kind_name(kind)) + "; " + hint);
+  if (e->status != EpisodeStatus::Complete && e->status != EpisodeStatus::Recovered)
+    throw ConfigError(stage + ": episode '" + uid + "' is " +
+                      std::string(episode_status_name(e->status)) +
+                      "; only finished (complete or recovered) episodes are used" +
+                      (e->status == EpisodeStatus::Discarded ? " (restore it from the bin)" : ""));
+  if (e->relative_path.empty())
+    throw ConfigError(stage + ": episode '" + uid + "' has no files on disk");
+  return *e;
+}
+
+// The babbling episodes' rows on their recorded clock: e ⊕ h (the history of the robot-side
+// encoders, build_history with the recorded times) and the command in effect at each reading.
+// Commands and encoders are stamped alike, so pair_streams matches them one to one.
+struct BabblingRows {
+  Matrix e, h, q;
+};
+BabblingRows read_babbling_rows(const DataRoot& root, const Catalog& catalog,
+                                const std::vector<std::string>& uids, std::size_t k,
+                                const std::string& stage) {
+  if (uids.empty()) throw ConfigError(stage + ": no babbling episodes given");
+  BabblingRows rows;
+  for (std::size_t i = 0; i < uids.size(); ++i) {
+    if (std::find(uids.begin(), uids.begin() + static_cast<std::ptrdiff_t>(i), uids[i]) !=
+        uids.begin() + static_cast<std::ptrdiff_t>(i))
+      throw ConfigError(stage + ": babbling episode '" + uids[i] + "' is listed twice");
+    const EpisodeRecord e = require_episode(catalog, uids[i], EpisodeKind::Babbling, stage,
+                                            "record one with `seedumi calibrate babble`");
+    const std::filesystem::path file = episode_file(root, e);
+    const TimedJointStream enc = read_encoder_stream(file, "robot_encoders");
+    // The commands on the encoders' clock: read as a paired stream of the same episode.
+    const TimedJointStream cmd = read_command_stream(file, enc.origin_host_ns);
+    PairingOptions po;
+    po.history_length_k = k;
+    const PairedDataset d = pair_streams(enc, cmd, enc, po);
+    append_rows(rows.e, d.e_h);
+    append_rows(rows.h, d.h_h);
+    append_rows(rows.q, d.q_r);
+  }
+  return rows;
+}
+
+bool cancelled(const StageControl& c) {
+  return c.cancelled();
+}
+
+}  // namespace
+
+FitStageResult fit_from_babbling(const DataRoot& root, Catalog& catalog, const FitStageOptions& o,
+                                 const StageControl& control) {
+  if (o.history_length_k == 0) throw ConfigError("fit: --history-k must be >= 1");
+  if (o.epochs == 0) throw ConfigError("fit: --epochs must be >= 1");
+  if (o.stride == 0) throw ConfigError("fit: the row stride must be >= 1");
+  if (o.polynomial_degree < 1 || o.polynomial_degree > kMaxPolynomialDegree)
+    throw ConfigError("fit: --polynomial-degree " + std::to_string(o.polynomial_degree) +
+                      " is out of range (1.." + std::to_string(kMaxPolynomialDegree) + ")");
+  const BabblingRows all =
+      read_babbling_rows(root, catalog, o.babbling_uids, o.history_length_k, "fit");
+  const Matrix x = every_nth(hcat(all.e, all.h), o.stride);
+  const Matrix y = every_nth(all.q, o.stride);
+  if (x.rows < o.min_rows)
+    throw ConfigError("fit: the babbling episodes give " + std::to_string(x.rows) +
+                      " training rows (one in " + std::to_string(o.stride) + " of " +
+                      std::to_string(all.e.rows) + " readings); at least " +
+                      std::to_string(o.min_rows) +
+                      " are needed: record a longer run with `seedumi calibrate babble`");
+  FitStageResult out;
+  out.rows = x.rows;
+  learn::TrainReport report;
+  const MlpRegressor f0 = MlpRegressor::train(
+      x, y,
+      calibration_detail::mlp_config(o.layout, o.context, learn::ContextTraining::Frozen, o.hidden,
+                                     o.epochs, o.seed),
+      [&](const learn::TrainProgress& p) {
+        control.report(stage_event(CalibrationStage::FitMapping, p.epoch, o.epochs, "epochs", "f0",
+                                   p.val_loss));
+      },
+      control.cancel.flag(), &report);
+  if (report.stop == learn::TrainStop::Cancelled || cancelled(control)) {
+    out.cancelled = true;
+    return out;
+  }
+  out.val_loss = report.best_val_loss;
+  out.epochs_run = report.epochs_run;
+  PolynomialFitOptions popt;
+  popt.degree = o.polynomial_degree;
+  const PolynomialBaseline polynomial =
+      PolynomialBaseline::fit(joint_rows(all.e), joint_rows(all.q), popt);
+
+  MappingToStore m;
+  m.rig = o.rig;
+  m.kind = "p_minus";
+  m.origin = MappingOrigin::StageFit;
+  m.options = {{"babbling_uids", o.babbling_uids},
+               {"history_length_k", o.history_length_k},
+               {"epochs", o.epochs},
+               {"hidden", o.hidden},
+               {"stride", o.stride},
+               {"polynomial_degree", o.polynomial_degree},
+               {"seed", o.seed},
+               {"min_rows", o.min_rows}};
+  m.model = &f0;
+  m.polynomial = &polynomial;
+  m.metadata = mapping_metadata(o.history_length_k, o.babbling_uids);
+  m.metadata.metrics = {{"f0_val_loss", out.val_loss},
+                        {"training_rows", static_cast<double>(out.rows)}};
+  // Judged only on the babbling validation split so far: `calibrate evaluate` scores it on
+  // held-out human episodes.
+  const bool finite = std::isfinite(out.val_loss);
+  m.validation = finite ? MappingValidation::Passed : MappingValidation::Failed;
+  m.notes = finite ? "f_θ0 from babbling; validated on the babbling split only"
+                   : "f_θ0 training gave a non-finite validation loss";
+  m.metrics = {{"f0_val_loss", out.val_loss},
+               {"training_rows", out.rows},
+               {"epochs_run", out.epochs_run},
+               {"babbling_episodes", o.babbling_uids}};
+  m.report = nlohmann::json{{"stage", "fit"},
+                            {"babbling_episodes", o.babbling_uids},
+                            {"history_length_k", o.history_length_k},
+                            {"metrics", m.metrics}};
+  out.mapping = store_mapping(root, catalog, m);
+  out.folder = root.path() / out.mapping.relative_path;
+  return out;
+}
+
+FinetuneStageResult finetune_from_replays(const DataRoot& root, Catalog& catalog,
+                                          const FinetuneStageOptions& o,
+                                          const StageControl& control) {
+  const StoredMapping parent = find_stored_mapping(root, catalog, o.mapping_uid);
+  const std::size_t k = stored_history_length(parent.folder);
+  const MlpRegressor f = learn::load_mlp_regressor(parent.folder, {wuji_joint_names(), k});
+
+  FinetuneStageResult out;
+  // D_map: every complete replay the mapping drove, with its human source.
+  EpisodeFilter filter;
+  filter.kind = EpisodeKind::RobotReplay;
+  filter.status = EpisodeStatus::Complete;
+  learn::FineTuneData ft;
+  Matrix gx, gy;
+  PairingOptions po;
+  po.history_length_k = k;
+  std::uint32_t episode_id = 0;
+  for (const EpisodeRecord& replay : catalog.list_episodes(filter)) {
+    if (replay.mapping_uid != o.mapping_uid) continue;
+    const std::optional<ReplayLink> link = catalog.source_of(replay.uid);
+    if (!link) continue;  // a robot_replay without a source is no paired data
+    const EpisodeRecord human = require_episode(catalog, link->human_uid, EpisodeKind::HumanDemo,
+                                                "finetune", "its replays cannot be paired");
+    const PairedDataset d =
+        build_paired_dataset(episode_file(root, human), episode_file(root, replay), po);
+    if (d.rows() == 0) continue;
+    const Matrix x = hcat(d.e_h, d.h_h);
+    append_rows(ft.x_human, x);
+    append_rows(ft.g_context, d.h_h);
+    append_rows(ft.e_human, d.e_h);
+    append_rows(ft.q_replay, d.q_r);
+    ft.episode.insert(ft.episode.end(), d.rows(), episode_id++);
+    // g_φ: [q_r | h_h] -> e_r (the human-side history, as Eq. 1 feeds g).
+    append_rows(gx, hcat(d.q_r, d.h_h));
+    append_rows(gy, d.e_r);
+    out.replay_uids.push_back(replay.uid);
+    out.human_uids.push_back(human.uid);
+  }
+  if (out.replay_uids.empty())
+    throw ConfigError("finetune: mapping '" + o.mapping_uid +
+                      "' drove no complete robot_replay episodes with a human source; replay "
+                      "human demos through it first: seedumi calibrate replay --mapping " +
+                      parent.folder.string() + " HUMAN_UID...");
+  out.paired_rows = ft.episode.size();
+  if (!o.babbling_uids.empty()) {
+    const BabblingRows b = read_babbling_rows(root, catalog, o.babbling_uids, k, "finetune");
+    append_rows(gx, every_nth(hcat(b.q, b.h), o.babbling_stride));
+    append_rows(gy, every_nth(b.e, o.babbling_stride));
+  }
+
+  learn::TrainReport g_report;
+  const MlpRegressor g = MlpRegressor::train(
+      gx, gy,
+      calibration_detail::mlp_config(learn::MlpLayout::JointLocal, o.g_context,
+                                     learn::ContextTraining::Learned, o.g_hidden, o.g_epochs,
+                                     o.seed + 1),
+      [&](const learn::TrainProgress& p) {
+        control.report(stage_event(CalibrationStage::FitForwardModel, p.epoch, o.g_epochs, "epochs",
+                                   "g", p.val_loss));
+      },
+      control.cancel.flag(), &g_report);
+  if (g_report.stop == learn::TrainStop::Cancelled || cancelled(control)) {
+    out.cancelled = true;
+    return out;
+  }
+  out.g_val_loss = g_report.best_val_loss;
+
+  learn::FineTuneConfig cfg;
+  cfg.epochs = o.epochs;
+  cfg.beta = o.beta;
+  cfg.lambda = o.lambda;
+  cfg.learning_rate = o.learning_rate;
+  cfg.seed = o.seed;
+  learn::FineTuneReport ft_report;
+  const MlpRegressor f_plus = learn::fine_tune_mapping(
+      f, g, ft, cfg,
+      [&](const learn::FineTuneProgress& p) {
+        control.report(
+            stage_event(CalibrationStage::FineTune, p.epoch, o.epochs, "epochs", "f", p.total));
+      },
+      control.cancel.flag(), &ft_report);
+  if (ft_report.cancelled || cancelled(control)) {
+    out.cancelled = true;
+    return out;
+  }
+  for (const auto& h : ft_report.history) out.finetune_loss.push_back(h.total);
+
+  std::vector<std::string> provenance = out.human_uids;
+  provenance.insert(provenance.end(), out.replay_uids.begin(), out.replay_uids.end());
+  provenance.insert(provenance.end(), o.babbling_uids.begin(), o.babbling_uids.end());
+  MappingToStore m;
+  m.rig = parent.record.rig;
+  m.kind = "p_plus";
+  m.origin = MappingOrigin::StageFinetune;
+  m.options = {{"mapping_uid", o.mapping_uid},
+               {"babbling_uids", o.babbling_uids},
+               {"beta", o.beta},
+               {"lambda", o.lambda},
+               {"learning_rate", o.learning_rate},
+               {"epochs", o.epochs},
+               {"g_epochs", o.g_epochs},
+               {"g_hidden", o.g_hidden},
+               {"babbling_stride", o.babbling_stride},
+               {"seed", o.seed}};
+  m.parent_uid = parent.record.uid;
+  m.model = &f_plus;
+  m.metadata = mapping_metadata(k, provenance);
+  const double last = out.finetune_loss.empty() ? 0.0 : out.finetune_loss.back();
+  m.metadata.metrics = {{"g_val_loss", out.g_val_loss},
+                        {"finetune_loss", last},
+                        {"paired_rows", static_cast<double>(out.paired_rows)}};
+  const bool finite = std::isfinite(last) && std::isfinite(out.g_val_loss);
+  m.validation = finite ? MappingValidation::Passed : MappingValidation::Failed;
+  m.notes = finite ? "P+ fine-tuned (Eq. 1) from " + parent.record.uid +
+                         "; not yet evaluated on held-out episodes"
+                   : "Eq. 1 gave a non-finite loss";
+  m.metrics = {{"g_val_loss", out.g_val_loss},        {"finetune_loss", out.finetune_loss},
+               {"paired_rows", out.paired_rows},      {"parent_uid", parent.record.uid},
+               {"replay_uids", out.replay_uids},      {"human_uids", out.human_uids},
+               {"babbling_episodes", o.babbling_uids}};
+  m.report = nlohmann::json{{"stage", "finetune"},   {"parent_uid", parent.record.uid},
+                            {"history_length_k", k}, {"beta", o.beta},
+                            {"lambda", o.lambda},    {"learning_rate", o.learning_rate},
+                            {"metrics", m.metrics}};
+  // The baseline travels with the mapping family, so `evaluate --polynomial-of` finds it here.
+  if (!std::filesystem::is_regular_file(parent.folder / kPolynomialFileName))
+    throw ConfigError("finetune: mapping '" + parent.record.uid + "' has no " +
+                      kPolynomialFileName + " in " + parent.folder.string());
+  const PolynomialBaseline polynomial =
+      PolynomialBaseline::load(parent.folder / kPolynomialFileName);
+  m.polynomial = &polynomial;
+  out.mapping = store_mapping(root, catalog, m);
+  out.folder = root.path() / out.mapping.relative_path;
+  return out;
+}
+
+}  // namespace seedumi

@@ -1,0 +1,190 @@
+#pragma once
+// The calibration pipeline one stage at a time over RECORDED episodes of the catalog, so a lab
+// can run them one by one (paper §4): babble (M.1 motor babbling recorded as a babbling
+// episode) -> fit (f_θ0 and the polynomial from babbling episodes) -> paired replay of human
+// demos (paired_replay_catalog.hpp) -> finetune (g_φ and Eq. 1 from those replays) ->
+// evaluate (held-out human episodes replayed through each mapping, encoder-tracking errors).
+// Each stage reports progress and stops at a set cancel flag; nothing it already recorded is
+// lost, and nothing half-done is registered as complete.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/pipelines/calibration/calibration_pipeline.hpp"
+#include "core/catalog/catalog.hpp"
+#include "core/jobs/cancel_token.hpp"
+#include "core/learn/mlp_regressor.hpp"
+#include "core/mapping/babbling_protocol.hpp"
+#include "core/mapping/metrics.hpp"
+#include "core/safety/command_guard.hpp"
+#include "core/storage/data_root.hpp"
+
+namespace seedumi {
+
+// One event of a catalog stage (the round is 0: a staged command is one round).
+inline CalibrationProgress stage_event(CalibrationStage stage, std::size_t done, std::size_t total,
+                                       std::string unit, std::string detail = {},
+                                       std::optional<double> val_loss = std::nullopt) {
+  CalibrationProgress p;
+  p.stage = stage;
+  p.done = done;
+  p.total = total;
+  p.unit = std::move(unit);
+  p.detail = std::move(detail);
+  p.val_loss = val_loss;
+  return p;
+}
+
+// Every stage reports the pipeline's one progress event and stops at the one cancel token.
+struct StageControl {
+  CalibrationProgressFn progress;
+  CancelToken cancel;
+  bool cancelled() const { return cancel.cancelled(); }
+  void report(CalibrationProgress p) const {
+    if (progress) progress(p);
+  }
+};
+
+// ---- babble ------------------------------------------------------------------------------
+
+struct BabbleStageOptions {
+  std::string rig = "sim";
+  std::optional<double> duration_s;  // absent: the protocol's length (~200 s, every joint once)
+  std::optional<std::uint64_t> seed;
+  std::filesystem::path protocol;  // empty: resources/babbling/default.json
+  CommandGuardConfig guard;
+};
+
+struct BabbleStageResult {
+  std::string episode_uid;  // empty when cancelled before anything was recorded
+  std::string session_uid;
+  EpisodeStatus status = EpisodeStatus::Complete;
+  std::filesystem::path folder;
+  std::size_t samples = 0;
+  double duration_s = 0.0;
+  bool cancelled = false;
+  GuardStatus guard;
+  JointCoverage coverage;
+};
+
+// Runs the protocol on the sim robot through the command guard, then records it as a babbling
+// episode (complete) in a session of its own. Cancelled while babbling: nothing is recorded;
+// while writing: the partial episode is kept as recovered, noted, in the bin. Throws
+// DegenerateRunError when a joint never moved (nothing recorded), ConfigError for a bad rig.
+BabbleStageResult babble_to_catalog(const DataRoot& root, Catalog& catalog,
+                                    const BabbleStageOptions& options,
+                                    const StageControl& control = {});
+
+// ---- fit -----------------------------------------------------------------------------------
+
+struct FitStageOptions {
+  std::string rig = "sim";
+  std::vector<std::string> babbling_uids;
+  std::size_t history_length_k = 4;
+  std::size_t epochs = 30;
+  std::vector<std::size_t> hidden{64, 64};
+  learn::MlpLayout layout = learn::MlpLayout::JointLocal;
+  // As `calibrate all`: the pose context is there but frozen at zero while fitting on babbling
+  // (it sweeps one joint at a time); Eq. 1 learns it from whole-hand replays.
+  PoseContext context = PoseContext::Pose;
+  std::size_t stride = 10;  // keep one babbling row in N (1 kHz is redundant)
+  int polynomial_degree = 3;
+  std::uint64_t seed = 1;
+  std::size_t min_rows = 500;  // fewer training rows than this: refused
+};
+
+struct FitStageResult {
+  MappingRecord mapping;  // empty uid when cancelled
+  std::filesystem::path folder;
+  std::size_t rows = 0;
+  double val_loss = 0.0;
+  std::size_t epochs_run = 0;
+  bool cancelled = false;
+};
+
+// f_θ0 (joint-local MLP on e ⊕ h -> q) and the polynomial from the babbling episodes' recorded
+// robot_encoders and robot_commands, stored as a "p_minus" mapping. ConfigError naming the uid
+// for an unknown episode, one that is not a finished babbling episode, or too few rows.
+FitStageResult fit_from_babbling(const DataRoot& root, Catalog& catalog,
+                                 const FitStageOptions& options, const StageControl& control = {});
+
+// ---- finetune ----------------------------------------------------------------------------
+
+struct FinetuneStageOptions {
+  std::string mapping_uid;                 // f to start from (in the catalog)
+  std::vector<std::string> babbling_uids;  // extra g_φ rows (optional)
+  double beta = 0.1;
+  double lambda = 0.01;
+  double learning_rate = 1e-4;
+  std::size_t epochs = 10;
+  std::size_t g_epochs = 30;
+  std::vector<std::size_t> g_hidden{64, 64};
+  PoseContext g_context = PoseContext::Pose;  // as `calibrate all` (docs/RESULTS.md)
+  std::size_t babbling_stride = 10;
+  std::uint64_t seed = 1;
+};
+
+struct FinetuneStageResult {
+  MappingRecord mapping;  // empty uid when cancelled
+  std::filesystem::path folder;
+  std::vector<std::string> replay_uids;
+  std::vector<std::string> human_uids;
+  std::size_t paired_rows = 0;
+  double g_val_loss = 0.0;
+  std::vector<double> finetune_loss;  // Eq. 1 total per epoch
+  bool cancelled = false;
+};
+
+// The complete robot_replay episodes driven by the mapping (episodes.mapping_uid) and their
+// human sources -> D_map -> g_φ on [q_r | h_h] -> e_r (+ babbling rows) -> Eq. 1 -> a "p_plus"
+// mapping whose parent is the given one. ConfigError when the mapping is unknown or has no
+// complete replays, or a babbling uid is bad.
+FinetuneStageResult finetune_from_replays(const DataRoot& root, Catalog& catalog,
+                                          const FinetuneStageOptions& options,
+                                          const StageControl& control = {});
+
+// ---- evaluate ----------------------------------------------------------------------------
+
+// Contact from the recorded robot_joint_state: a sample is in contact when some joint's
+// |effort| exceeds this fraction of its effort limit (why: docs/LEARNING.md "Stages one by one").
+inline constexpr double kContactEffortFraction = 0.5;
+// The rule on one joint-state sample of the sim robot (its effort limits: sim_params.hpp).
+bool effort_says_contact(const JointVector& effort_nm, double fraction = kContactEffortFraction);
+
+struct EvaluateStageOptions {
+  std::string rig = "sim";
+  std::vector<std::string> mapping_uids;
+  std::string polynomial_of;  // a mapping uid whose polynomial.json is evaluated too (optional)
+  std::vector<std::string> human_uids;
+  double contact_effort_fraction = kContactEffortFraction;
+};
+
+struct MappingScore {
+  std::string name;         // the mapping uid, or "<uid>.polynomial"
+  std::string mapping_uid;  // the catalog row it comes from
+  std::vector<std::string> replay_uids;
+  std::size_t rows = 0;
+  std::size_t contact_rows = 0;
+  TrackingMetrics metrics;
+};
+
+struct EvaluateStageResult {
+  std::vector<MappingScore> scores;
+  std::string contact_source;  // how free space and contact were told apart
+  bool cancelled = false;
+  std::string error;  // non-empty: a replay batch stopped here (scores so far are kept)
+};
+
+// Replays every human episode through every mapping (recording linked robot_replay episodes),
+// pairs them and scores encoder tracking overall, free space and contact, per joint.
+EvaluateStageResult evaluate_mappings(const DataRoot& root, Catalog& catalog,
+                                      const EvaluateStageOptions& options,
+                                      const StageControl& control = {});
+
+nlohmann::json to_json(const EvaluateStageResult& result);
+
+}  // namespace seedumi

@@ -1,0 +1,82 @@
+# One helper registers every test of the tree: one executable per test file,
+# so a crash in one never hides the others.
+#
+#   seedumi_add_tests(<folder under tests/>
+#     KIND gtest|qttest         GoogleTest (test_*.cpp) or QtTest (tst_*.cpp)
+#     LIBS lib...               what the tests link (the layer check applies)
+#     [NAMES name...]           these files only (without .cpp) instead of the glob
+#     [SOURCES file...]         extra sources of every test (headers for AUTOMOC, ...)
+#     [DEFINITIONS def...]      extra compile definitions
+#     [DEPENDS target...]       targets a test runs (an executable under test)
+#     [PREFIX name]             target name prefix (default: the folder, / -> _)
+#     [LABEL label] [TIMEOUT s] [SERIAL] [XVFB])
+#
+# QtTest executables run on the offscreen platform, or under Xvfb with XVFB
+# (anything that needs OpenGL). Every test sees SEEDUMI_SOURCE_DIR and
+# SEEDUMI_BINARY_DIR.
+function(seedumi_add_tests folder)
+  cmake_parse_arguments(T "SERIAL;XVFB" "KIND;PREFIX;LABEL;TIMEOUT"
+                        "LIBS;NAMES;SOURCES;DEFINITIONS;DEPENDS" ${ARGN})
+  set(dir ${PROJECT_SOURCE_DIR}/tests/${folder})
+  if(T_KIND STREQUAL "gtest")
+    set(pattern test_*.cpp)
+  elseif(T_KIND STREQUAL "qttest")
+    set(pattern tst_*.cpp)
+  else()
+    message(FATAL_ERROR "seedumi_add_tests(${folder}): KIND gtest or qttest")
+  endif()
+  if(NOT T_PREFIX)
+    string(REPLACE "/" "_" T_PREFIX ${folder})
+  endif()
+  if(NOT T_LABEL)
+    set(T_LABEL ${T_PREFIX})
+  endif()
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  if(T_NAMES)
+    set(sources)
+    foreach(name ${T_NAMES})
+      list(APPEND sources ${dir}/${name}.cpp)
+    endforeach()
+  else()
+    file(GLOB sources CONFIGURE_DEPENDS ${dir}/${pattern})
+  endif()
+  foreach(src ${sources})
+    get_filename_component(name ${src} NAME_WE)
+    set(target ${T_PREFIX}_${name})
+    add_executable(${target} ${src} ${T_SOURCES})
+    seedumi_layer(${target} tests)
+    target_link_libraries(${target} PRIVATE ${T_LIBS})
+    target_compile_definitions(${target} PRIVATE SEEDUMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                 SEEDUMI_BINARY_DIR="${PROJECT_BINARY_DIR}"
+                                                 ${T_DEFINITIONS})
+    if(T_DEPENDS)
+      add_dependencies(${target} ${T_DEPENDS})
+    endif()
+    seedumi_warnings(${target})
+    if(T_KIND STREQUAL "gtest")
+      target_link_libraries(${target} PRIVATE GTest::gtest GTest::gtest_main)
+      set(props LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT})
+      if(T_SERIAL)
+        list(APPEND props RUN_SERIAL TRUE)
+      endif()
+      gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
+    else()
+      set_target_properties(${target} PROPERTIES AUTOMOC ON)
+      target_link_libraries(${target} PRIVATE Qt6::Test)
+      if(T_XVFB)
+        add_test(NAME ${target} COMMAND xvfb-run -a -s "-screen 0 1280x800x24"
+                                        $<TARGET_FILE:${target}>)
+        set_tests_properties(${target} PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT})
+      else()
+        add_test(NAME ${target} COMMAND ${target})
+        set_tests_properties(${target} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
+                                                  LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT})
+      endif()
+      if(T_SERIAL)
+        set_tests_properties(${target} PROPERTIES RUN_SERIAL TRUE)
+      endif()
+    endif()
+  endforeach()
+endfunction()

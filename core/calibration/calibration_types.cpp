@@ -1,0 +1,199 @@
+#include "core/calibration/calibration_types.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace seedumi {
+
+std::string stage_name(CalibrationStage stage) {
+  switch (stage) {
+    case CalibrationStage::Babbling:
+      return "babbling";
+    case CalibrationStage::Recording:
+      return "recording";
+    case CalibrationStage::FitMapping:
+      return "fit_f0";
+    case CalibrationStage::Demonstrations:
+      return "demonstrate";
+    case CalibrationStage::PairedReplay:
+      return "paired_replay";
+    case CalibrationStage::FitForwardModel:
+      return "fit_g";
+    case CalibrationStage::FineTune:
+      return "finetune";
+    case CalibrationStage::Evaluate:
+      return "evaluate";
+  }
+  return "unknown";
+}
+
+std::string describe(const CalibrationProgress& p) {
+  std::string s = "[" + stage_name(p.stage) + "]";
+  if (p.round > 0) s += " round " + std::to_string(p.round) + ":";
+  if (!p.detail.empty()) s += " " + p.detail;
+  s += " " + std::to_string(p.done) + "/" + std::to_string(p.total);
+  char buf[64];
+  if (!p.unit.empty()) s += " " + p.unit;
+  if (p.train_loss) {
+    std::snprintf(buf, sizeof buf, " loss %.3g", *p.train_loss);
+    s += buf;
+  }
+  if (p.val_loss) {
+    std::snprintf(buf, sizeof buf, " val %.3g", *p.val_loss);
+    s += buf;
+  }
+  return s;
+}
+
+std::string scale_name(CalibrationScale scale) {
+  switch (scale) {
+    case CalibrationScale::Tiny:
+      return "tiny";
+    case CalibrationScale::Quick:
+      return "quick";
+    case CalibrationScale::Paper:
+      return "paper";
+  }
+  return "unknown";
+}
+
+std::optional<CalibrationScale> scale_from_name(std::string_view name) {
+  for (const CalibrationScale s :
+       {CalibrationScale::Tiny, CalibrationScale::Quick, CalibrationScale::Paper})
+    if (scale_name(s) == name) return s;
+  return std::nullopt;
+}
+
+const MappingEvaluation* find_evaluation(const CalibrationReport& report, std::string_view name) {
+  for (const MappingEvaluation& m : report.mappings)
+    if (m.name == name) return &m;
+  return nullptr;
+}
+
+CalibrationOptions calibration_options(CalibrationScale scale) {
+  CalibrationOptions o;
+  switch (scale) {
+    case CalibrationScale::Tiny:
+      o.babbling_s = 200.0;  // the sweeps reach the last finger at ~190 s
+      o.train_grasps_per_object = 1;
+      o.heldout_grasps_per_object = 1;
+      o.f_hidden = {16};
+      o.g_hidden = {16};
+      o.f_epochs = 3;
+      o.g_epochs = 3;
+      o.finetune_epochs = 1;
+      o.babbling_stride = 40;
+      break;
+    case CalibrationScale::Quick:
+      // Measured (docs/RESULTS.md): a second round and 30 fine-tuning epochs per round took
+      // P+ contact RMSE from 0.73x to 0.54x of P−.
+      o.refine_rounds = 2;
+      o.finetune_epochs = 30;
+      break;
+    case CalibrationScale::Paper:
+      o.babbling_s = 600.0;
+      o.train_grasps_per_object = 50;  // 5 objects x 50 = 250 paired episodes
+      o.heldout_grasps_per_object = 5;
+      // Joint-local nets see 20x the rows of a dense one: 64-64 is as accurate on this rig and
+      // keeps Eq. 1 at paper scale inside the 10-minute goal (bench/learn_bench.cpp).
+      o.f_epochs = 100;
+      o.g_epochs = 60;
+      // Measured (docs/RESULTS.md): 2 rounds x 8 epochs reached 0.61x of P− under contact,
+      // 3 rounds x 5 epochs 0.29x; 15 epochs of ~35 s over 875 000 rows is ~9 min of Eq. 1.
+      o.refine_rounds = 3;
+      o.finetune_epochs = 5;
+      o.forward_model_stride = 10;  // g on ~90 000 paired rows per round, like babbling's stride
+      break;
+  }
+  return o;
+}
+
+namespace {
+nlohmann::json summary(const TrackingMetrics& m) {
+  return {{"free_rmse_rad", m.free_space.overall_rmse_rad},
+          {"free_max_abs_rad", m.free_space.overall_max_abs_rad},
+          {"free_samples", m.free_space.overall_samples},
+          {"contact_rmse_rad", m.contact.overall_rmse_rad},
+          {"contact_max_abs_rad", m.contact.overall_max_abs_rad},
+          {"contact_samples", m.contact.overall_samples},
+          {"all_rmse_rad", m.all.overall_rmse_rad},
+          {"all_max_abs_rad", m.all.overall_max_abs_rad}};
+}
+}  // namespace
+
+nlohmann::json to_json(const CalibrationOptions& o) {
+  auto layout = [](learn::MlpLayout l) {
+    return l == learn::MlpLayout::JointLocal ? "joint_local" : "dense";
+  };
+  auto context = [](PoseContext c) { return c == PoseContext::Pose ? "pose" : "none"; };
+  return {{"babbling_s", o.babbling_s},
+          {"train_grasps_per_object", o.train_grasps_per_object},
+          {"heldout_grasps_per_object", o.heldout_grasps_per_object},
+          {"history_length_k", o.history_length},
+          {"f_layout", layout(o.f_layout)},
+          {"g_layout", layout(o.g_layout)},
+          {"f_context", context(o.f_context)},
+          {"g_context", context(o.g_context)},
+          {"f_hidden", o.f_hidden},
+          {"g_hidden", o.g_hidden},
+          {"f_epochs", o.f_epochs},
+          {"g_epochs", o.g_epochs},
+          {"finetune_epochs", o.finetune_epochs},
+          {"finetune_beta", o.finetune_beta},
+          {"finetune_lambda", o.finetune_lambda},
+          {"finetune_learning_rate", o.finetune_learning_rate},
+          {"babbling_stride", o.babbling_stride},
+          {"forward_model_stride", o.forward_model_stride},
+          {"polynomial_degree", o.polynomial_degree},
+          {"seed", o.seed},
+          {"heldout_seed_offset", o.heldout_seed_offset},
+          {"refine_rounds", o.refine_rounds},
+          {"unseen_objects", o.unseen_objects}};
+}
+
+nlohmann::json to_json(const CalibrationReport& r) {
+  nlohmann::json j{{"cancelled", r.cancelled},
+                   {"wall_s", r.wall_s},
+                   {"babbling_s", r.options.babbling_s},
+                   {"babbling_samples", r.babbling_samples},
+                   {"paired_episodes", r.train_seeds.size()},
+                   {"paired_rows", r.paired_rows},
+                   {"heldout_episodes", r.heldout_seeds.size()},
+                   {"train_seeds", r.train_seeds},
+                   {"heldout_seeds", r.heldout_seeds},
+                   {"objects", r.objects},
+                   {"f0_val_loss", r.f0_val_loss},
+                   {"g_val_loss", r.g_val_loss},
+                   {"f0_loss", r.f0_loss}};
+  nlohmann::json maps = nlohmann::json::object();
+  for (const auto& m : r.mappings) {
+    nlohmann::json e = summary(m.overall);
+    // Per joint, HandLayout order: what the report's heatmap shows.
+    e["joint_free_rmse_rad"] = m.overall.free_space.rmse_rad;
+    e["joint_contact_rmse_rad"] = m.overall.contact.rmse_rad;
+    e["joint_lag_s"] = m.overall.lag.lag_s;
+    nlohmann::json per = nlohmann::json::object();
+    for (const auto& [name, metrics] : m.per_object) per[name] = summary(metrics);
+    e["per_object"] = std::move(per);
+    maps[m.name] = std::move(e);
+  }
+  j["mappings"] = std::move(maps);
+  nlohmann::json rounds = nlohmann::json::array();
+  for (const auto& rr : r.rounds) {
+    nlohmann::json e{
+        {"round", rr.round}, {"g_val_loss", rr.g_val_loss}, {"finetune_loss", rr.finetune_loss}};
+    if (rr.p_plus) e["p_plus"] = summary(rr.p_plus->overall);
+    e["g_loss"] = rr.g_loss;
+    rounds.push_back(std::move(e));
+  }
+  j["rounds"] = std::move(rounds);
+  j["unseen_objects"] = r.options.unseen_objects;
+  nlohmann::json joints = nlohmann::json::array();
+  for (const auto& joint : HandLayout::wuji().joints()) joints.push_back(std::string(joint.name));
+  j["joint_names"] = std::move(joints);
+  // What produced the figures, so a report can be reproduced from itself.
+  j["options"] = to_json(r.options);
+  return j;
+}
+
+}  // namespace seedumi

@@ -1,0 +1,56 @@
+// The verdict the CLI and the wizard both record for a fine-tuned mapping.
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "core/calibration/mapping_verdict.hpp"
+#include "core/errors.hpp"
+
+namespace seedumi {
+namespace {
+
+TrackingMetrics metrics(double free_rad, double contact_rad) {
+  TrackingMetrics m;
+  m.free_space.overall_rmse_rad = free_rad;
+  m.contact.overall_rmse_rad = contact_rad;
+  return m;
+}
+
+TEST(MappingValidation, BetterUnderContactAndNoWorseInFreeSpacePasses) {
+  const MappingVerdict v = judge_fine_tuned(metrics(0.020, 0.023), metrics(0.010, 0.010));
+  EXPECT_TRUE(v.passed());
+  EXPECT_TRUE(v.why.empty());
+  // Up to 10 % worse in free space is still a pass.
+  EXPECT_TRUE(judge_fine_tuned(metrics(0.020, 0.023), metrics(0.0219, 0.015)).passed());
+}
+
+TEST(MappingValidation, WorseUnderContactFailsAndSaysByHowMuch) {
+  const MappingVerdict v = judge_fine_tuned(metrics(0.020, 0.023), metrics(0.010, 0.025));
+  EXPECT_FALSE(v.passed());
+  EXPECT_NE(v.why.find("under contact"), std::string::npos) << v.why;
+  EXPECT_NE(v.why.find("0.0250"), std::string::npos) << v.why;
+}
+
+TEST(MappingValidation, MoreThanTenPercentWorseInFreeSpaceFails) {
+  const MappingVerdict v = judge_fine_tuned(metrics(0.020, 0.023), metrics(0.0225, 0.010));
+  EXPECT_FALSE(v.passed());
+  EXPECT_NE(v.why.find("free space"), std::string::npos) << v.why;
+}
+
+TEST(MappingValidation, NonFiniteErrorsFail) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(judge_fine_tuned(metrics(0.02, 0.02), metrics(nan, 0.01)).passed());
+  EXPECT_FALSE(judge_fine_tuned(metrics(0.02, 0.02), metrics(0.01, nan)).passed());
+}
+
+TEST(MappingValidation, AReportWithoutEvaluationIsAnError) {
+  CalibrationReport r;
+  EXPECT_THROW(judge_report(r), ConfigError);
+  r.mappings.push_back({"p_minus", metrics(0.02, 0.02), {}});
+  r.mappings.push_back({"p_plus", metrics(0.01, 0.01), {}});
+  r.mappings.push_back({"polynomial", metrics(0.03, 0.03), {}});
+  EXPECT_TRUE(judge_report(r).passed());
+}
+
+}  // namespace
+}  // namespace seedumi
