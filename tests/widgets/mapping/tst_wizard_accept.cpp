@@ -158,8 +158,9 @@ void TstWizardAccept::endToEndAccept() {
   };
   auto keys_of = [](const fs::path& dir) {
     std::ifstream in(dir / kReportFileName);
+    const nlohmann::json report = nlohmann::json::parse(in);
     std::set<std::string> keys;
-    for (const auto& [k, v] : nlohmann::json::parse(in).items()) keys.insert(k);
+    for (const auto& [k, v] : report.items()) keys.insert(k);
     return keys;
   };
   QVERIFY(files_of(folder) == files_of(cli.folder));
