@@ -8,6 +8,7 @@
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
+#include <QPointer>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QTableWidget>
@@ -115,7 +116,12 @@ void RobotCheckPage::initializePage() {
 
 void RobotCheckPage::runCheck() {
   report_->setText(tr("Opening the robot\u2026"));
-  checking_ = wizard_.backend().check_robot([this](const RobotCheckResult& r) { showCheck(r); });
+  // The backend outlives the wizard: a check still running when the wizard closes must not call
+  // into a deleted page.
+  QPointer<RobotCheckPage> self(this);
+  checking_ = wizard_.backend().check_robot([self](const RobotCheckResult& r) {
+    if (self) self->showCheck(r);
+  });
   if (!checking_) report_->setText(tr("A stage is still running; check again when it stops."));
 }
 
