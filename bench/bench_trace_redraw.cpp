@@ -125,7 +125,7 @@ std::vector<TraceChannel> channels() {
   return out;
 }
 
-enum class QcpLayout { SmallMultiples, OnePlot };
+enum class QcpLayout { SmallMultiples = 0, OnePlot };
 
 // QCustomPlot holding the raw rows of the last 10 s in 40 graphs.
 class QcpTraces {

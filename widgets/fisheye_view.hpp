@@ -28,7 +28,7 @@ struct FisheyeLens {
   std::array<double, 4> k{};  // k1..k4
 };
 
-enum class FisheyeDisplay : std::uint8_t { Raw, Undistorted };
+enum class FisheyeDisplay : std::uint8_t { Raw = 0, Undistorted };
 
 struct FrameStats {
   double measured_fps = 0.0;

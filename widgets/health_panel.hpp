@@ -15,7 +15,7 @@ class QTableWidget;
 
 namespace seedumi {
 
-enum class HealthRowLevel : std::uint8_t { Ok, Warning, Error };
+enum class HealthRowLevel : std::uint8_t { Ok = 0, Warning, Error };
 
 struct HealthRow {
   QString name;

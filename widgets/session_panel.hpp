@@ -26,7 +26,7 @@ namespace seedumi {
 class SessionPanel : public QWidget {
   Q_OBJECT
  public:
-  enum class State : std::uint8_t { Idle, CountingDown, Recording };
+  enum class State : std::uint8_t { Idle = 0, CountingDown, Recording };
   // Monotonic nanoseconds; injectable so tests control session time.
   using Clock = std::function<std::int64_t()>;
   static constexpr double kThroughputWindowS = 30.0 * 60.0;

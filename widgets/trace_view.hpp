@@ -23,7 +23,7 @@ namespace seedumi {
 
 // Overlaid: both sides in one plot with the discrepancy band between them.
 // SideBySide: the human plot left of the robot plot, same range, no band.
-enum class TraceArrangement : std::uint8_t { Overlaid, SideBySide };
+enum class TraceArrangement : std::uint8_t { Overlaid = 0, SideBySide };
 
 class TraceView : public QWidget {
   Q_OBJECT

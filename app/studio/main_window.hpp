@@ -39,7 +39,7 @@ namespace seedumi::studio {
 
 // Restore: load the layout saved by the last run and save it on close.
 // Default: the built-in layout, settings untouched (screenshots, tests, --reset-layout).
-enum class LayoutPersistence : std::uint8_t { Restore, Default };
+enum class LayoutPersistence : std::uint8_t { Restore = 0, Default };
 
 class MainWindow : public QMainWindow {
   Q_OBJECT

@@ -11,7 +11,7 @@
 namespace seedumi::studio {
 
 // Screen: a display exists or the user picked a Qt platform; Headless: neither.
-enum class DisplayMode : std::uint8_t { Screen, Headless };
+enum class DisplayMode : std::uint8_t { Screen = 0, Headless };
 
 struct StudioOptions {
   std::string rig = "sim";  // sim | synthetic | a rig file (resources/rigs/*.json)

@@ -102,8 +102,8 @@ struct EpisodeMarker {
 };
 
 // A fitted encoder-to-command mapping (an artifact folder in the data root).
-enum class MappingStatus : std::uint8_t { Candidate, Active, Retired, Rejected };
-enum class MappingValidation : std::uint8_t { Passed, Failed };
+enum class MappingStatus : std::uint8_t { Candidate = 0, Active, Retired, Rejected };
+enum class MappingValidation : std::uint8_t { Passed = 0, Failed };
 std::string_view mapping_status_name(MappingStatus status);
 std::optional<MappingStatus> mapping_status_from_name(std::string_view name);
 
@@ -121,10 +121,10 @@ struct MappingRecord {
   std::optional<TimeNs> activated_ns;
 };
 
-enum class SuccessFilter : std::uint8_t { Any, Success, Failure, Unlabelled };
-enum class DiscardedEpisodes : std::uint8_t { Exclude, Include };
-enum class EpisodeSortKey : std::uint8_t { StartedAt, Duration, Task, Object, Operator };
-enum class SortDirection : std::uint8_t { Ascending, Descending };
+enum class SuccessFilter : std::uint8_t { Any = 0, Success, Failure, Unlabelled };
+enum class DiscardedEpisodes : std::uint8_t { Exclude = 0, Include };
+enum class EpisodeSortKey : std::uint8_t { StartedAt = 0, Duration, Task, Object, Operator };
+enum class SortDirection : std::uint8_t { Ascending = 0, Descending };
 
 struct EpisodeFilter {
   std::optional<EpisodeKind> kind;

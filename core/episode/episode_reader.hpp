@@ -22,15 +22,15 @@
 namespace seedumi {
 
 enum class ReadMode : std::uint8_t {
-  Closed,  // a finished file
-  Swmr,    // a file a writer is still writing, or whose writer died
+  Closed = 0,  // a finished file
+  Swmr,        // a file a writer is still writing, or whose writer died
   // A file whose writer died outside SWMR mode (during creation or while
   // writing the footer): ignores the "open for write" flags without changing
   // the file. For recovery; the content may be incomplete.
   Salvage,
 };
 
-enum class TimeBase : std::uint8_t { Host, Device };
+enum class TimeBase : std::uint8_t { Host = 0, Device };
 
 struct StreamInfo {
   StreamSchema schema;  // rebuilt from the file

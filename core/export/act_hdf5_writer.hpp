@@ -36,8 +36,8 @@ struct ActCamera {
 };
 
 enum class ActImageStorage : std::uint8_t {
-  Raw,   // (T, H, W, 3) RGB bytes, both ACT and act-plus-plus read it
-  Jpeg,  // act-plus-plus only: the caller hands in encoded JPEG bytes per frame
+  Raw = 0,  // (T, H, W, 3) RGB bytes, both ACT and act-plus-plus read it
+  Jpeg,     // act-plus-plus only: the caller hands in encoded JPEG bytes per frame
 };
 
 struct ActEpisodeLayout {

@@ -33,7 +33,7 @@
 namespace seedumi::parquet {
 
 enum class ColumnType {
-  Int32,        // INT32
+  Int32 = 0,    // INT32
   Int64,        // INT64
   Float32,      // FLOAT
   Float64,      // DOUBLE

@@ -27,10 +27,10 @@
 
 namespace seedumi {
 
-enum class RobomimicFloat : std::uint8_t { Float32, Float64 };
+enum class RobomimicFloat : std::uint8_t { Float32 = 0, Float64 };
 
 struct RobomimicObsKey {
-  enum class Element : std::uint8_t { Float, UInt8 };
+  enum class Element : std::uint8_t { Float = 0, UInt8 };
   std::string name;  // "robot0_joint_pos", "agentview_image": the config's obs keys
   Element element = Element::Float;
   // Shape of one step: {20} for a joint vector, {H, W, 3} for an RGB image

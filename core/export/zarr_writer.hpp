@@ -24,20 +24,20 @@
 namespace seedumi {
 
 enum class ZarrStoreKind {
-  Directory,  // a folder (".zarr"): the only kind that can be appended to later
-  Zip,        // one ".zarr.zip" file, entries STORED (chunks are compressed already)
+  Directory = 0,  // a folder (".zarr"): the only kind that can be appended to later
+  Zip,            // one ".zarr.zip" file, entries STORED (chunks are compressed already)
 };
 
 enum class ZarrOpenMode {
-  Create,  // the root must not exist yet
-  Append,  // Directory only: continue an existing dataset (created if missing)
+  Create = 0,  // the root must not exist yet
+  Append,      // Directory only: continue an existing dataset (created if missing)
 };
 
-enum class ZarrDtype { UInt8, Int32, Int64, Float32, Float64 };
+enum class ZarrDtype { UInt8 = 0, Int32, Int64, Float32, Float64 };
 
 // A codec numcodecs decodes without extra packages (Debian's python3-numcodecs).
 struct ZarrCompressor {
-  enum class Kind { None, Zstd };
+  enum class Kind { None = 0, Zstd };
   Kind kind = Kind::None;
   int level = 0;  // zstd level, 1..22
   static ZarrCompressor none() { return {}; }

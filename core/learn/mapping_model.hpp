@@ -44,7 +44,7 @@ void save_artifact(const MlpRegressor& model, ArtifactMetadata metadata,
                    const std::filesystem::path& folder);
 
 // NonFiniteInput: a NaN or Inf in x (a dropped encoder); InternalError: libtorch failed.
-enum class InferStatus { Ok, NonFiniteInput, InternalError };
+enum class InferStatus { Ok = 0, NonFiniteInput, InternalError };
 
 // What the caller requires of a loaded artifact.
 struct ArtifactExpectation {

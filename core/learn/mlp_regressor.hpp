@@ -43,7 +43,7 @@ struct Normalisation {
 //    encoder measures one joint, so this is the physical structure; a dense net instead learns
 //    cross-joint cues from babbling (which sweeps one joint at a time) that do not hold in whole-
 //    hand grasps, and replays them with ~10x the error of a per-joint polynomial.
-enum class MlpLayout : std::uint8_t { Dense, JointLocal };
+enum class MlpLayout : std::uint8_t { Dense = 0, JointLocal };
 
 struct MlpShape {
   MlpLayout layout = MlpLayout::Dense;
@@ -58,7 +58,7 @@ struct MlpShape {
 // Whether training may use the pose context of a JointLocal net. Frozen keeps its weights at zero
 // (the net is exactly joint-local): M.1 babbling sweeps one joint at a time, so any cross-joint
 // cue learned there is spurious. Fine-tuning on whole-hand paired replays then learns them.
-enum class ContextTraining : std::uint8_t { Frozen, Learned };
+enum class ContextTraining : std::uint8_t { Frozen = 0, Learned };
 
 struct MlpConfig {
   MlpShape shape;
@@ -79,7 +79,7 @@ struct TrainProgress {
   double val_loss = 0.0;    // MSE in normalised output units
 };
 
-enum class TrainStop { MaxEpochs, EarlyStopping, Cancelled };
+enum class TrainStop { MaxEpochs = 0, EarlyStopping, Cancelled };
 
 struct TrainReport {
   TrainStop stop = TrainStop::MaxEpochs;

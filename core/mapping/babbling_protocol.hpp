@@ -21,7 +21,7 @@
 
 namespace seedumi {
 
-enum class BabblingSegmentType : std::uint8_t { Sweep, Coupled, Pose, Hold };
+enum class BabblingSegmentType : std::uint8_t { Sweep = 0, Coupled, Pose, Hold };
 
 struct BabblingSegment {
   BabblingSegmentType type = BabblingSegmentType::Hold;

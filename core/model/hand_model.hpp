@@ -18,7 +18,7 @@
 
 namespace seedumi::model {
 
-enum class JointType : std::uint8_t { Revolute, Prismatic, Fixed };
+enum class JointType : std::uint8_t { Revolute = 0, Prismatic, Fixed };
 
 struct ModelJoint {
   std::string name;

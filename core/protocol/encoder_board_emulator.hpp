@@ -32,10 +32,10 @@ struct EncoderBoardConfig {
 };
 
 enum class EmittedKind : std::uint8_t {
-  IntactFrame,   // sent unchanged: the decoder must accept it
-  DamagedFrame,  // a byte dropped and/or bits flipped: must never be accepted
-  LostFrame,     // never sent (0 bytes): shows up only as a sequence gap
-  Garbage,       // random bytes between frames
+  IntactFrame = 0,  // sent unchanged: the decoder must accept it
+  DamagedFrame,     // a byte dropped and/or bits flipped: must never be accepted
+  LostFrame,        // never sent (0 bytes): shows up only as a sequence gap
+  Garbage,          // random bytes between frames
 };
 
 struct EmittedSegment {

@@ -23,7 +23,7 @@ namespace seedumi {
 
 class EpisodeFileWriter;
 
-enum class VideoMode : std::uint8_t { Record, Off };
+enum class VideoMode : std::uint8_t { Record = 0, Off };
 
 struct RecorderOptions {
   std::size_t encoder_queue_rows = 8192;  // per encoder stream, ~8 s at 1 kHz

@@ -1,7 +1,7 @@
 #include "core/recorder/recording_controller.hpp"
 
 #include "core/errors.hpp"
-#include "core/recorder/recovery.hpp"
+#include "core/recorder/episode_lifecycle.hpp"
 
 namespace seedumi {
 
@@ -72,22 +72,13 @@ std::string RecordingController::start_episode(const EpisodeRequest& request) {
   record.notes = request.notes;
   record.mapping_uid = request.mapping_uid;
 
-  // Files first, then the catalog row: a row never points at nothing, and a
-  // crash in between leaves a staged folder that recovery turns into a row.
-  StagedEpisode staged = store_.stage(record);
-  std::shared_ptr<Recorder> recorder;
-  try {
-    recorder = std::make_shared<Recorder>(staged.dir, make_header(record), options_);
-    catalog_.begin_episode(record);
-  } catch (...) {
-    recorder.reset();
-    std::error_code ec;
-    std::filesystem::remove_all(staged.dir, ec);
-    throw;
-  }
+  StartedEpisode started =
+      start_episode_files(store_, catalog_, record, [&](const std::filesystem::path& dir) {
+        return std::make_shared<Recorder>(dir, make_header(record), options_);
+      });
   record_ = record;
-  staged_ = std::move(staged);
-  recorder_ = recorder;
+  staged_ = std::move(started.staged);
+  recorder_ = std::move(started.recorder);
   started_monotonic_ns_ = monotonic_now_ns();
   hub_.attach_recorder(recorder_);
   emit_event(EventKind::Start, record.uid);
@@ -121,37 +112,15 @@ EpisodeSummary RecordingController::stop_episode() {
   if (failed && summary.error.empty()) summary.error = recorder->failure();
   recorder.reset();
 
-  if (footer) {
-    summary.streams = footer->streams;
-    summary.status = failed ? EpisodeStatus::Recovered : EpisodeStatus::Complete;
-    try {
-      summary.folder = store_.commit(staged, std::string(episode_status_name(summary.status)));
-      catalog_.finish_episode(record_.uid, summary.status, footer->end_realtime_ns,
-                              store_.relative_to_root(summary.folder).string());
-      EpisodeStore::release(staged);
-    } catch (const std::exception& e) {
-      summary.error += (summary.error.empty() ? "" : "; ") + std::string(e.what());
-      footer.reset();
-    }
-  }
-  if (!footer) {
-    // The files could not be closed or moved (full disk, vanished folder). Let
-    // go of the lock and try the crash-recovery path now; if that fails too the
-    // folder stays staged and the next start (or `seedumi recover`) retries.
-    staged.lock.release();
-    summary.folder = staged.dir;
-    summary.status = EpisodeStatus::Recording;
-    try {
-      for (const auto& r : recover_abandoned(store_, catalog_)) {
-        if (r.uid == record_.uid && r.error.empty()) {
-          summary.folder = r.folder;
-          summary.status = EpisodeStatus::Recovered;
-        }
-      }
-    } catch (const std::exception& e) {
-      summary.error += "; recovery failed: " + std::string(e.what());
-    }
-  }
+  if (footer) summary.streams = footer->streams;
+  const SettledEpisode settled =
+      settle_episode_files(store_, catalog_, record_.uid, std::move(staged),
+                           footer ? FilesClosed::Cleanly : FilesClosed::NotClosed,
+                           failed ? EpisodeStatus::Recovered : EpisodeStatus::Complete,
+                           footer ? footer->end_realtime_ns : realtime_now_ns());
+  summary.status = settled.status;
+  summary.folder = settled.folder;
+  if (!settled.error.empty()) summary.error += (summary.error.empty() ? "" : "; ") + settled.error;
   summary.stop_to_ready_ns = monotonic_now_ns() - stop_ns;
   return summary;
 }

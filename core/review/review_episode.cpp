@@ -22,7 +22,7 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 // discrepancy show them at once); FirstUse ones on the first track() call
 // that asks (no view shows the robot's joint state at open, and it is a third
 // of the bytes).
-enum class TrackLoad : std::uint8_t { Open, FirstUse };
+enum class TrackLoad : std::uint8_t { Open = 0, FirstUse };
 
 struct TrackSpec {
   ReviewTrack which;

@@ -66,7 +66,7 @@ struct ReviewOpenTimings {
 // is named before anything parses it; HDF5's Fletcher32 and the video decoder
 // catch flipped bits in what is read). Full: the CRC-32 of every file too,
 // which reads every byte (seconds for a long episode).
-enum class ManifestCheck : std::uint8_t { Sizes, Full };
+enum class ManifestCheck : std::uint8_t { Sizes = 0, Full };
 
 class ReviewEpisode {
  public:

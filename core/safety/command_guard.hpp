@@ -19,8 +19,8 @@ namespace seedumi {
 
 // What the hand is told while a fault (not an e-stop) is latched.
 enum class FaultResponse : std::uint8_t {
-  StopSending,  // hand stays enabled and keeps the last checked command it received
-  DisableHand,  // hand is disabled (motors limp), like an e-stop
+  StopSending = 0,  // hand stays enabled and keeps the last checked command it received
+  DisableHand,      // hand is disabled (motors limp), like an e-stop
 };
 
 struct CommandGuardConfig {
@@ -46,22 +46,22 @@ struct CommandGuardConfig {
 };
 
 enum class GuardState : std::uint8_t {
-  Disarmed,  // nothing is sent; waits for arm()
-  Tracking,  // moves the output toward a fresh target, bounded per tick
-  Holding,   // no fresh target: repeats the last output
-  Faulted,   // latched: nothing is sent until clear_fault()
-  EStopped,  // latched: the hand is disabled until clear_fault() and arm()
+  Disarmed = 0,  // nothing is sent; waits for arm()
+  Tracking,      // moves the output toward a fresh target, bounded per tick
+  Holding,       // no fresh target: repeats the last output
+  Faulted,       // latched: nothing is sent until clear_fault()
+  EStopped,      // latched: the hand is disabled until clear_fault() and arm()
 };
 std::string_view guard_state_name(GuardState state);
 
 enum class GuardAction : std::uint8_t {
-  Send,         // send GuardOutput::command_rad to the hand
+  Send = 0,     // send GuardOutput::command_rad to the hand
   SendNothing,  // send nothing; the hand keeps its last (checked) command
   DisableHand,  // disable the hand now
 };
 
 enum class FaultKind : std::uint8_t {
-  None,
+  None = 0,
   NonFiniteCommand,       // a submitted target held NaN or Inf
   NonFiniteMeasurement,   // the hand reported a NaN/Inf position or effort
   HandFaultBits,          // the hand reported fault bits (over-current, comms lost, ...)
@@ -74,7 +74,7 @@ enum class FaultKind : std::uint8_t {
 std::string_view fault_kind_name(FaultKind kind);
 
 enum class SubmitResult : std::uint8_t {
-  Accepted,
+  Accepted = 0,
   Clamped,               // accepted after clamping at least one joint into the safe range
   RejectedNonFinite,     // NaN/Inf: rejected, and a fault is latched
   RejectedWhileStopped,  // Faulted or EStopped: ignored
@@ -82,7 +82,7 @@ enum class SubmitResult : std::uint8_t {
 };
 
 enum class ArmResult : std::uint8_t {
-  Armed,
+  Armed = 0,
   AlreadyArmed,
   NeedsClearFault,     // Faulted or EStopped
   RefusedMeasurement,  // measurement non-finite, faulted or out of range: a fault is latched

@@ -14,7 +14,7 @@ namespace seedumi {
 
 inline constexpr std::size_t kEventTextBytes = 128;
 
-enum class ColumnType : std::uint8_t { Int64, Int32, UInt32, Float64, Text };
+enum class ColumnType : std::uint8_t { Int64 = 0, Int32, UInt32, Float64, Text };
 std::size_t element_size(ColumnType type);  // Text: kEventTextBytes
 std::string_view column_type_name(ColumnType type);
 

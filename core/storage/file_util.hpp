@@ -24,7 +24,7 @@ FileDigest digest_file(const std::filesystem::path& path);
 // can be taken belongs to nobody alive.
 class FileLock {
  public:
-  enum class Mode { Wait, TryOnly };
+  enum class Mode { Wait = 0, TryOnly };
   FileLock() = default;
   static FileLock acquire(const std::filesystem::path& path, Mode mode);  // TryOnly: may be !held()
   FileLock(FileLock&& other) noexcept;

@@ -5,7 +5,7 @@
 
 namespace seedumi {
 
-enum class EncoderSide : std::uint8_t { Human, Robot };
+enum class EncoderSide : std::uint8_t { Human = 0, Robot };
 inline StreamKind stream_of(EncoderSide side) {
   return side == EncoderSide::Human ? StreamKind::HumanEncoders : StreamKind::RobotEncoders;
 }

@@ -9,7 +9,7 @@
 
 namespace seedumi {
 
-enum class HealthLevel : std::uint8_t { Ok, Warning, Error };
+enum class HealthLevel : std::uint8_t { Ok = 0, Warning, Error };
 std::string_view health_level_name(HealthLevel level);
 
 inline constexpr double kDropWarningFraction = 0.01;

@@ -14,7 +14,7 @@ using namespace video_detail;
 
 namespace {
 
-enum class WriterState { Open, Finished, Failed };
+enum class WriterState { Open = 0, Finished, Failed };
 
 std::string quoted(const std::filesystem::path& path) {
   return "'" + path.string() + "'";

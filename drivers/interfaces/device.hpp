@@ -16,7 +16,7 @@
 
 namespace seedumi {
 
-enum class StatusLevel : std::uint8_t { Ok, Warning, Error };
+enum class StatusLevel : std::uint8_t { Ok = 0, Warning, Error };
 
 struct DeviceStatus {
   StatusLevel level = StatusLevel::Ok;

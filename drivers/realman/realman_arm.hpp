@@ -23,7 +23,7 @@ namespace seedumi {
 
 // The arm's measured pose can stand in for the wrist-pose stream on a rig
 // without a tracker; by default it is only kept for latest_pose().
-enum class ArmPosePublishing : std::uint8_t { Off, AsWristPose };
+enum class ArmPosePublishing : std::uint8_t { Off = 0, AsWristPose };
 
 struct RealManArmConfig {
   std::string host = "192.168.1.18";
@@ -68,7 +68,7 @@ class RealManArm final : public RobotArm {
   std::string last_disconnect() const;  // why the last connection ended, in words
 
  private:
-  enum class Phase : std::uint8_t { Idle, Connecting, Connected, Retrying };
+  enum class Phase : std::uint8_t { Idle = 0, Connecting, Connected, Retrying };
   void run();
   int connect_once(std::string& error);  // a connected socket, or -1 with error set
   std::string session(int fd);           // returns why the connection ended

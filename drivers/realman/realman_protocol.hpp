@@ -24,8 +24,8 @@
 namespace seedumi::realman {
 
 enum class MotionCommand : std::uint8_t {
-  MovepCanfd,  // "transparent transmission": no planning, for streaming targets
-  Movel,       // planned straight-line motion, for slow, sparse targets
+  MovepCanfd = 0,  // "transparent transmission": no planning, for streaming targets
+  Movel,           // planned straight-line motion, for slow, sparse targets
 };
 
 struct MotionSettings {
@@ -50,10 +50,10 @@ const char* motion_command_name(MotionCommand command);
 // What one incoming message said.
 struct ArmReply {
   enum class Kind : std::uint8_t {
-    ArmState,    // current_arm_state: pose (and error code)
-    CommandAck,  // {"command":..., "receive_state":...}
-    Trajectory,  // current_trajectory_state
-    Other,       // valid JSON this driver does not use
+    ArmState = 0,  // current_arm_state: pose (and error code)
+    CommandAck,    // {"command":..., "receive_state":...}
+    Trajectory,    // current_trajectory_state
+    Other,         // valid JSON this driver does not use
   };
   Kind kind = Kind::Other;
   std::string command;                      // CommandAck: the command answered

@@ -12,7 +12,7 @@ namespace seedumi {
 class Rig;
 class SyntheticSource;
 
-enum class CameraUse : std::uint8_t { On, Off };
+enum class CameraUse : std::uint8_t { On = 0, Off };
 
 class LiveRig {
  public:

@@ -49,11 +49,11 @@ class StreamSet {
   std::uint32_t bits_ = 0;
 };
 
-enum class ReplayEnd : std::uint8_t { Stop, Loop };
+enum class ReplayEnd : std::uint8_t { Stop = 0, Loop };
 // Drop: a frame whose successor is already due is skipped (a live camera's
 // behaviour when the consumer falls behind; counted in status). Keep: every
 // frame is decoded and delivered, late if need be.
-enum class LateFrames : std::uint8_t { Drop, Keep };
+enum class LateFrames : std::uint8_t { Drop = 0, Keep };
 
 struct ReplayOptions {
   double speed = 1.0;  // > 0; 2.0 plays twice as fast

@@ -13,7 +13,7 @@
 
 namespace seedumi::replay_detail {
 
-enum class WaitResult : std::uint8_t { Due, Seeked, Stopped };
+enum class WaitResult : std::uint8_t { Due = 0, Seeked, Stopped };
 
 class ReplayClock {
  public:

@@ -24,8 +24,8 @@
 
 namespace seedumi {
 
-enum class ParamType : std::uint8_t { String, Number, Integer, Boolean, NumberArray, Object };
-enum class Requirement : std::uint8_t { Optional, Required };
+enum class ParamType : std::uint8_t { String = 0, Number, Integer, Boolean, NumberArray, Object };
+enum class Requirement : std::uint8_t { Optional = 0, Required };
 std::string_view param_type_name(ParamType type);
 
 struct ParamSpec {
@@ -85,7 +85,7 @@ struct DriverDescriptor {
   std::string unavailable_reason;
 };
 
-enum class UnavailableDrivers : std::uint8_t { Reject, Accept };
+enum class UnavailableDrivers : std::uint8_t { Reject = 0, Accept };
 
 struct RigMember {
   RigRole role;

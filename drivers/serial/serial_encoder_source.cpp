@@ -34,7 +34,7 @@ std::string format_ms(int ms) {
 }
 
 // Why the worker is about to wait before trying the port again.
-enum class RetryCause : std::uint8_t { PortNotFound, OpenFailed, LinkLost };
+enum class RetryCause : std::uint8_t { PortNotFound = 0, OpenFailed, LinkLost };
 
 std::string error_counts(const EncoderDecoderCounters& c) {
   return std::to_string(c.crc_errors) + " CRC errors, " + std::to_string(c.header_errors) +

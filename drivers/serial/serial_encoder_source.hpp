@@ -35,7 +35,7 @@ struct SerialEncoderConfig {
   EncoderCalibration calibration;
 };
 
-enum class SerialLinkState : std::uint8_t { Stopped, Connecting, Connected, Disconnected };
+enum class SerialLinkState : std::uint8_t { Stopped = 0, Connecting, Connected, Disconnected };
 
 struct SerialEncoderStats {
   EncoderDecoderCounters decoder;

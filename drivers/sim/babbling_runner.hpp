@@ -29,7 +29,7 @@ struct BabblingSample {
   JointVector effort_nm{};
 };
 
-enum class CoverageCheck : std::uint8_t { Require, Skip };
+enum class CoverageCheck : std::uint8_t { Require = 0, Skip };
 
 struct BabblingRunOptions {
   BabblingOverrides overrides;

@@ -18,9 +18,9 @@
 
 namespace seedumi {
 
-enum class GraspType : std::uint8_t { Power, TripodPrecision, Pinch, Spherical, LateralPalmar };
-enum class Gesture : std::uint8_t { OpenClose, FingerWave, Point, Spread };
-enum class MotionPhase : std::uint8_t { Approach, Close, Hold, Release, Rest, Gesture };
+enum class GraspType : std::uint8_t { Power = 0, TripodPrecision, Pinch, Spherical, LateralPalmar };
+enum class Gesture : std::uint8_t { OpenClose = 0, FingerWave, Point, Spread };
+enum class MotionPhase : std::uint8_t { Approach = 0, Close, Hold, Release, Rest, Gesture };
 
 std::string_view grasp_type_name(GraspType type);
 std::optional<GraspType> grasp_type_from_name(std::string_view name);
@@ -75,7 +75,7 @@ class MotionPlan {
   JointVector start_posture() const;
   // The intended joint angles at t (held at the ends), with tremor unless
   // asked for the clean plan.
-  enum class Tremor : std::uint8_t { On, Off };
+  enum class Tremor : std::uint8_t { On = 0, Off };
   JointVector target(double t_s, Tremor tremor = Tremor::On) const;
   MotionPhase phase(double t_s) const;
   // Start times of the phases (grasps; a gesture has one Gesture phase).

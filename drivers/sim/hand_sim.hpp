@@ -42,7 +42,7 @@ class HandSim {
   void switch_object(SimObject object);
   SimObject object() const { return object_; }
   // Limp: the servos stop pulling (a disabled hand); only damping and friction remain.
-  enum class ServoMode : std::uint8_t { Active, Limp };
+  enum class ServoMode : std::uint8_t { Active = 0, Limp };
   void set_servo_mode(ServoMode mode);
   // The grasp pose of an object (the palm frame), from the scene's grasp site.
   MountPose grasp_pose(SimObject object) const;

@@ -18,8 +18,8 @@
 namespace seedumi {
 
 enum class ReplayMapping : std::uint8_t {
-  RobotUnitInverse,  // q = robot_unit.static_inverse(e_h): a perfect babbling-only mapping f0
-  NominalInverse,    // q = nominal_inverse(e_h): the design linkage, no unit calibration
+  RobotUnitInverse = 0,  // q = robot_unit.static_inverse(e_h): a perfect babbling-only mapping f0
+  NominalInverse,        // q = nominal_inverse(e_h): the design linkage, no unit calibration
 };
 
 struct ReplayStep {

@@ -30,10 +30,10 @@ namespace seedumi {
 // Who commands the robot hand in the live rig: the built-in teleoperation
 // through the ideal mapping (the robot follows the operator), or the
 // RobotHand / RobotArm interfaces (replay, the studio, a policy).
-enum class RobotDrive : std::uint8_t { MirrorHuman, External };
+enum class RobotDrive : std::uint8_t { MirrorHuman = 0, External };
 
 struct RigActivity {
-  enum class Kind : std::uint8_t { Grasp, Gesture };
+  enum class Kind : std::uint8_t { Grasp = 0, Gesture };
   Kind kind = Kind::Grasp;
   SimObject object = SimObject::FreeSpace;  // grasps: the object; gestures: free space
   GraspIntent grasp;

@@ -104,7 +104,7 @@ std::vector<std::string> wrap(const std::string& text, std::size_t width) {
   return lines;
 }
 
-enum class Backing : std::uint8_t { None, DarkBox };
+enum class Backing : std::uint8_t { None = 0, DarkBox };
 
 // Centred text; on a dark box where it must be readable over the schematic.
 void text_line(cv::Mat& img, const std::string& text, int y, double scale, int thickness,

@@ -28,8 +28,8 @@
 
 namespace seedumi {
 
-enum class MountAxes : std::uint8_t { OpenCv, MujocoCamera };
-enum class ShadowMode : std::uint8_t { Off, On };
+enum class MountAxes : std::uint8_t { OpenCv = 0, MujocoCamera };
+enum class ShadowMode : std::uint8_t { Off = 0, On };
 
 struct FisheyeRendererConfig {
   CameraIntrinsics intrinsics = sim_fisheye_intrinsics();
@@ -45,7 +45,7 @@ struct FisheyeRendererConfig {
   int shadow_map_px = 0;  // 0: the model's <quality shadowsize>
 };
 
-enum class RenderMode : std::uint8_t { OpenGl, Degraded };
+enum class RenderMode : std::uint8_t { OpenGl = 0, Degraded };
 
 // Milliseconds spent per stage of one frame.
 struct FrameCost {

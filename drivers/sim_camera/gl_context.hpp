@@ -13,7 +13,7 @@
 
 namespace seedumi {
 
-enum class GlBackend : std::uint8_t { Auto, Egl, Glx, None };
+enum class GlBackend : std::uint8_t { Auto = 0, Egl, Glx, None };
 
 std::string_view gl_backend_name(GlBackend backend);
 

@@ -34,7 +34,7 @@ inline double mean_level(const std::vector<std::uint8_t>& bgr) {
 // makes the catalog's started..ended (wall clock) shorter than the samples'
 // span. AtLastSample waits until the clock reaches the last sample, as in a
 // real recording, so catalog times such as markers fit the whole episode.
-enum class StopTime : std::uint8_t { WhenFed, AtLastSample };
+enum class StopTime : std::uint8_t { WhenFed = 0, AtLastSample };
 
 class ReviewDataRoot {
  public:

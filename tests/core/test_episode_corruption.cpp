@@ -27,7 +27,7 @@ std::size_t open_descriptor_count() {
   return count;
 }
 
-enum class Outcome { Intact, Detected, Undetected };
+enum class Outcome { Intact = 0, Detected, Undetected };
 
 Outcome open_and_read_all(const std::filesystem::path& file, ReadMode mode,
                           const test::Snapshot& original) {

@@ -69,7 +69,7 @@ enum FullDiskResult : int {
   kNotStopped = 6,
 };
 
-enum class FailurePoint { Create, Flush, Close };
+enum class FailurePoint { Create = 0, Flush, Close };
 
 void limit_file_size(rlim_t bytes) {
   const rlimit limit{bytes, bytes};

@@ -31,7 +31,7 @@ std::vector<TraceChannel> hand_like_channels() {
 // 1 kHz rows for the 10 s before kNow: the robot side falls short of the human one.
 class FakeTraceSource final : public TraceSource {
  public:
-  enum class Shape { Waves, FlatWithSpike, Flat, Nothing };
+  enum class Shape { Waves = 0, FlatWithSpike, Flat, Nothing };
   explicit FakeTraceSource(Shape shape) : shape_(shape) {}
   std::int64_t now_ns() const override { return now_; }
   TraceSamples samples_since(TraceSide side, std::int64_t since_ns) const override {

@@ -38,7 +38,7 @@ struct ReplayProgress {
   std::string replay_uid;          // set when this update reports a new linked replay
 };
 
-enum class ReplayResult : std::uint8_t { Finished, Cancelled, Failed };
+enum class ReplayResult : std::uint8_t { Finished = 0, Cancelled, Failed };
 
 struct ReplayOutcome {
   ReplayResult result = ReplayResult::Finished;

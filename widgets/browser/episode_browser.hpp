@@ -32,7 +32,7 @@ class EpisodeTableModel;
 class EpisodeTableView;
 
 enum class BrowserAction : std::uint8_t {
-  Open,
+  Open = 0,
   LabelSuccess,
   LabelFailure,
   ClearLabel,
@@ -44,7 +44,7 @@ enum class BrowserAction : std::uint8_t {
 };
 inline constexpr std::size_t kBrowserActionCount = 9;
 
-enum class MessageLevel : std::uint8_t { Info, Error };
+enum class MessageLevel : std::uint8_t { Info = 0, Error };
 
 class EpisodeBrowser : public QWidget {
   Q_OBJECT

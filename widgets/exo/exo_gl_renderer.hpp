@@ -66,7 +66,7 @@ class ExoGlRenderer : protected QOpenGLFunctions {
     int colour = -1;  // u_colour, or u_id in the id program
     int light = -1;
   };
-  enum class Pass : std::uint8_t { Colour, Ids };
+  enum class Pass : std::uint8_t { Colour = 0, Ids };
 
   bool build(Program& p, const char* fragment_source);
   void upload(const model::HandModel& model, GpuModel& gpu);

@@ -56,7 +56,7 @@ class ExoInteraction {
   void paintOverlay(QPainter& painter, QSize viewport_px) const;
 
  private:
-  enum class Drag : std::uint8_t { None, Orbit, Pan };
+  enum class Drag : std::uint8_t { None = 0, Orbit, Pan };
 
   const ExoScene& scene_;
   Picker picker_;

@@ -26,8 +26,8 @@ class ExoGlWindow;
 class ExoInteraction;
 class ExoSketchView;
 
-enum class ExoRenderPath : std::uint8_t { OpenGL, Software };
-enum class ExoRenderRequest : std::uint8_t { Auto, Software };
+enum class ExoRenderPath : std::uint8_t { OpenGL = 0, Software };
+enum class ExoRenderRequest : std::uint8_t { Auto = 0, Software };
 
 struct OpenGlProbe {
   bool usable = false;

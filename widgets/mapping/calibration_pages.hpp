@@ -53,7 +53,7 @@ class RobotCheckPage : public QWizardPage {
 class StagePage : public QWizardPage {
   Q_OBJECT
  public:
-  enum class State : std::uint8_t { Idle, Running, Cancelling, Done, Cancelled, Failed };
+  enum class State : std::uint8_t { Idle = 0, Running, Cancelling, Done, Cancelled, Failed };
 
   StagePage(CalibrationWizard& wizard, int id, QString title, QString subtitle);
   void initializePage() override;  // starts the stage unless it is done

@@ -16,7 +16,7 @@
 
 namespace seedumi {
 
-enum class MappingState : std::uint8_t { Candidate, Active, Retired, Rejected };
+enum class MappingState : std::uint8_t { Candidate = 0, Active, Retired, Rejected };
 // "candidate", "active", "retired", "rejected" (the catalog's words).
 std::string_view mapping_state_name(MappingState state);
 std::optional<MappingState> mapping_state_from_name(std::string_view name);

@@ -44,10 +44,10 @@ struct MarkerOps {
 
 class MarkerCommand final : public QUndoCommand {
  public:
-  enum class Action : std::uint8_t { Add, Remove };
+  enum class Action : std::uint8_t { Add = 0, Remove };
   // Applied: the action is already in the catalog (`marker` is the row it
   // added or removed); the push's redo then writes nothing.
-  enum class Start : std::uint8_t { Applied, NotApplied };
+  enum class Start : std::uint8_t { Applied = 0, NotApplied };
   MarkerCommand(MarkerOps ops, Action action, EpisodeMarker marker, const QString& text,
                 Start start = Start::NotApplied);
   void redo() override;

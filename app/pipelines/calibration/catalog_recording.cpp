@@ -1,11 +1,12 @@
-// CatalogRecording: stage -> row -> commit, shared by paired replay and the babbling stage.
+// CatalogRecording: one episode of paired replay or babbling, through the stage -> row -> commit
+// sequence every episode shares (core/recorder/episode_lifecycle.hpp).
 #include "app/pipelines/calibration/catalog_recording.hpp"
 
 #include <chrono>
 #include <thread>
 
 #include "core/errors.hpp"
-#include "core/recorder/recovery.hpp"
+#include "core/recorder/episode_lifecycle.hpp"
 
 namespace seedumi {
 
@@ -16,23 +17,20 @@ CatalogRecording::CatalogRecording(EpisodeStore& store, Catalog& catalog, Episod
       catalog_(catalog),
       record_(std::move(record)),
       replay_source_uid_(std::move(replay_source_uid)) {
-  // Files first, then the row (as RecordingController): a row never points at nothing.
-  staged_.emplace(store_.stage(record_));
-  try {
-    if (writer == EpisodeWriter::OwnRecorder) {
-      if (!header) throw ConfigError("CatalogRecording: an own recorder needs a header");
+  if (writer == EpisodeWriter::OwnRecorder && !header)
+    throw ConfigError("CatalogRecording: an own recorder needs a header");
+  // The one stage -> row sequence of every episode (core/recorder/episode_lifecycle.hpp).
+  std::function<std::shared_ptr<Recorder>(const std::filesystem::path&)> make_recorder;
+  if (writer == EpisodeWriter::OwnRecorder) {
+    make_recorder = [&header](const std::filesystem::path& dir) {
       RecorderOptions options;
       options.video = VideoMode::Off;
-      recorder_ = std::make_unique<Recorder>(staged_->dir, std::move(*header), options);
-    }
-    catalog_.begin_episode(record_);
-  } catch (...) {
-    recorder_.reset();
-    std::error_code ec;
-    std::filesystem::remove_all(staged_->dir, ec);
-    staged_.reset();
-    throw;
+      return std::make_shared<Recorder>(dir, std::move(*header), options);
+    };
   }
+  StartedEpisode started = start_episode_files(store_, catalog_, record_, make_recorder);
+  staged_.emplace(std::move(started.staged));
+  recorder_ = std::move(started.recorder);
 }
 
 CatalogRecording::~CatalogRecording() {
@@ -60,7 +58,7 @@ void CatalogRecording::wait_for_room(StreamKind kind) {
 std::pair<EpisodeStatus, std::filesystem::path> CatalogRecording::finish(bool whole,
                                                                          TimeNs ended_ns,
                                                                          bool files_closed) {
-  std::unique_ptr<Recorder> recorder = std::move(recorder_);
+  std::shared_ptr<Recorder> recorder = std::move(recorder_);
   StagedEpisode staged = std::move(*staged_);
   staged_.reset();
   std::string error;
@@ -76,23 +74,14 @@ std::pair<EpisodeStatus, std::filesystem::path> CatalogRecording::finish(bool wh
     failed = recorder->failed();
     recorder.reset();
   }
-  if (closed) {
-    const EpisodeStatus status =
-        whole && !failed ? EpisodeStatus::Complete : EpisodeStatus::Recovered;
-    const std::filesystem::path folder =
-        store_.commit(staged, std::string(episode_status_name(status)));
-    catalog_.finish_episode(record_.uid, status, ended_ns,
-                            store_.relative_to_root(folder).string());
-    EpisodeStore::release(staged);
-    return {status, folder};
-  }
-  // The files could not be closed: crash recovery salvages what was flushed and settles the
-  // row, so it never stays 'recording'.
-  staged.lock.release();
-  for (const RecoveryOutcome& r : recover_abandoned(store_, catalog_))
-    if (r.uid == record_.uid && r.error.empty()) return {EpisodeStatus::Recovered, r.folder};
-  throw IoError("episode " + record_.uid + " could not be closed (" + error +
-                ") nor recovered; `seedumi recover` will retry");
+  const SettledEpisode settled = settle_episode_files(
+      store_, catalog_, record_.uid, std::move(staged),
+      closed ? FilesClosed::Cleanly : FilesClosed::NotClosed,
+      whole && !failed ? EpisodeStatus::Complete : EpisodeStatus::Recovered, ended_ns);
+  if (settled.status == EpisodeStatus::Recording)
+    throw IoError("episode " + record_.uid + " could not be closed (" + error + "; " +
+                  settled.error + ") nor recovered; `seedumi recover` will retry");
+  return {settled.status, settled.folder};
 }
 
 }  // namespace seedumi

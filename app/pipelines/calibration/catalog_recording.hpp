@@ -1,6 +1,7 @@
 #pragma once
 // One episode recorded outside the RecordingController (paired replay, motor babbling) on disk
-// and in the catalog, from stage to finish: the files are staged, the row begins as recording,
+// and in the catalog, through the same stage -> row -> commit sequence
+// (core/recorder/episode_lifecycle.hpp): the files are staged, the row begins as recording,
 // and finish() commits the folder and settles the row. An episode never stays 'recording': one
 // abandoned by an exception is settled as recovered, noted and put in the bin (restorable).
 #include <filesystem>
@@ -18,7 +19,7 @@ namespace seedumi {
 
 // Who writes the episode file: the recording's own Recorder, or the caller into staged_dir()
 // (e.g. record_babbling_episode, which makes its own Recorder there).
-enum class EpisodeWriter : std::uint8_t { OwnRecorder, Caller };
+enum class EpisodeWriter : std::uint8_t { OwnRecorder = 0, Caller };
 
 class CatalogRecording {
  public:
@@ -53,7 +54,7 @@ class CatalogRecording {
   EpisodeRecord record_;
   std::string replay_source_uid_;
   std::optional<StagedEpisode> staged_;
-  std::unique_ptr<Recorder> recorder_;
+  std::shared_ptr<Recorder> recorder_;
 };
 
 }  // namespace seedumi

@@ -40,8 +40,8 @@ TimedJointStream read_command_stream(const std::filesystem::path& episode_file,
                                      TimeNs origin_host_ns);
 
 enum class AlignmentRule : std::uint8_t {
-  Previous,  // the last robot row at or before the human sample (causal, the default)
-  Nearest,   // the robot row closest in time (ties: the earlier)
+  Previous = 0,  // the last robot row at or before the human sample (causal, the default)
+  Nearest,       // the robot row closest in time (ties: the earlier)
 };
 
 struct PairingOptions {

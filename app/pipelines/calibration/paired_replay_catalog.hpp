@@ -27,7 +27,7 @@
 
 namespace seedumi {
 
-enum class ReplayMappingKind : std::uint8_t { Learned, Polynomial };
+enum class ReplayMappingKind : std::uint8_t { Learned = 0, Polynomial };
 
 struct ReplayMappingSource {
   ReplayMappingKind kind = ReplayMappingKind::Learned;
@@ -87,9 +87,9 @@ struct PairedReplayOptions {
 };
 
 enum class ReplayEnd : std::uint8_t {
-  Complete,   // the whole source was replayed
-  Cancelled,  // stopped by the cancel flag: recovered, noted, in the bin
-  Failed,     // guard fault or recorder failure: recovered, noted, in the bin
+  Complete = 0,  // the whole source was replayed
+  Cancelled,     // stopped by the cancel flag: recovered, noted, in the bin
+  Failed,        // guard fault or recorder failure: recovered, noted, in the bin
 };
 
 struct ReplayedEpisode {
