@@ -1,6 +1,7 @@
 #pragma once
 // The episode catalog: one SQLite file (catalog.sqlite in the data root) that
-// indexes sessions, episodes, tasks, objects, operators and replay links.
+// indexes sessions, episodes, tasks, objects, operators, replay links, fitted
+// mappings and dataset exports.
 // Several processes (CLI and studio) may open the same file at once: WAL mode
 // and a busy timeout serialise their writes. One Catalog object belongs to one
 // thread at a time. Schema and semantics: docs/CATALOG.md.
@@ -17,9 +18,10 @@
 namespace seedumi {
 
 // The schema version this build writes (PRAGMA user_version).
-// 1: the first schema. 2: episode_markers. 3: mapping_models. Older catalogs
-// are upgraded in place when opened, one version per transaction.
-inline constexpr int kCatalogSchemaVersion = 3;
+// 1: the first schema. 2: episode_markers. 3: mapping_models. 4:
+// dataset_exports and dataset_export_episodes. Older catalogs are upgraded in
+// place when opened, one version per transaction.
+inline constexpr int kCatalogSchemaVersion = 4;
 
 struct CatalogOptions {
   // How long a write waits for another process's write before IoError.
@@ -122,6 +124,36 @@ class Catalog {
   // Records the mapping that drove an episode (robot replays, teleoperation);
   // ConfigError for an unknown episode or mapping.
   void set_episode_mapping(const std::string& episode_uid, const std::string& mapping_uid);
+
+  // Dataset exports (docs/CATALOG.md, schema version 4). begin_export records
+  // a run of an exporter with status writing; the catalog sets status, the
+  // counts, the manifest and finished_ns, and started_ns when it is 0.
+  // ConfigError naming the uid for a duplicate or unsafe uid, an unknown
+  // format or condition, P-/P+ without a mapping or T with one, an unknown
+  // mapping, an empty path or a relative one that leaves the data root.
+  // Appending to a dataset is a new export with the same path.
+  void begin_export(const DatasetExportRecord& dataset_export);
+  // Records that an episode went into the export as the dataset's episode
+  // dataset_episode_index. ConfigError for an unknown export or episode, an
+  // export that is no longer writing, an episode already in it, an index
+  // already taken in it, or a negative index or frame count.
+  void add_exported_episode(const std::string& export_uid, const std::string& episode_uid,
+                            std::int64_t dataset_episode_index, std::int64_t frames);
+  // writing -> complete, failed or cancelled. The counts are what this export
+  // wrote; manifest_sha256 is 64 hex digits or empty. ConfigError for an
+  // unknown export, one not writing, status writing, negative counts, a
+  // malformed digest or finished_ns before started_ns.
+  void finish_export(const std::string& uid, ExportStatus status, std::int64_t episodes,
+                     std::int64_t frames, std::int64_t bytes, const std::string& manifest_sha256,
+                     TimeNs finished_ns);
+  std::optional<DatasetExportRecord> get_export(const std::string& uid) const;
+  // Newest first (started_ns, then uid); nullopt lists every format.
+  std::vector<DatasetExportRecord> exports(std::optional<ExportFormat> format = std::nullopt) const;
+  // The exports the episode went into, newest first, each with the episode's
+  // place there. ConfigError for an unknown episode.
+  std::vector<EpisodeExport> exports_of_episode(const std::string& episode_uid) const;
+  // The export's episodes in dataset order. ConfigError for an unknown export.
+  std::vector<ExportedEpisode> exported_episodes(const std::string& export_uid) const;
 
   std::vector<TaskRecord> tasks() const;
   std::vector<ObjectRecord> objects() const;

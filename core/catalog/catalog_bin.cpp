@@ -71,6 +71,10 @@ std::size_t Catalog::empty_bin(const std::function<void(const EpisodeRecord&)>& 
     delete_files(*episode);
     Statement unlink(db, "DELETE FROM episode_links WHERE human_uid = ? OR replay_uid = ?");
     unlink.bind_text(1, episode->uid).bind_text(2, episode->uid).run();
+    // The datasets keep their copy of it (and their export rows their
+    // counts); only the catalog's note of where it went goes with it.
+    Statement unexport(db, "DELETE FROM dataset_export_episodes WHERE episode_uid = ?");
+    unexport.bind_text(1, episode->uid).run();
     Statement remove(db, "DELETE FROM episodes WHERE uid = ?");
     remove.bind_text(1, episode->uid).run();
     tx.commit();

@@ -121,6 +121,43 @@ CREATE UNIQUE INDEX mapping_models_one_active_per_rig ON mapping_models(rig) WHE
 CREATE INDEX mapping_models_by_rig ON mapping_models(rig, created_ns);
 )sql";
 
+// Datasets written for policy trainers, and which episodes each one holds.
+// A T dataset is built from human demos alone; P- and P+ ones through a
+// mapping, which the CHECK makes them name. Only a finished export has a
+// finished_ns. Appending to a dataset is a new row with the same path.
+constexpr const char* kSchemaV4 = R"sql(
+CREATE TABLE dataset_exports (
+  uid TEXT PRIMARY KEY NOT NULL,
+  format TEXT NOT NULL CHECK (format IN ('lerobot', 'act', 'robomimic', 'zarr')),
+  condition TEXT NOT NULL CHECK (condition IN ('T', 'P-', 'P+')),
+  mapping_uid TEXT REFERENCES mapping_models(uid),
+  path TEXT NOT NULL CHECK (path <> ''),
+  status TEXT NOT NULL CHECK (status IN ('writing', 'complete', 'failed', 'cancelled')),
+  episodes INTEGER NOT NULL DEFAULT 0 CHECK (episodes >= 0),
+  frames INTEGER NOT NULL DEFAULT 0 CHECK (frames >= 0),
+  bytes INTEGER NOT NULL DEFAULT 0 CHECK (bytes >= 0),
+  options_json TEXT NOT NULL DEFAULT '{}',
+  manifest_sha256 TEXT,
+  started_ns INTEGER NOT NULL,
+  finished_ns INTEGER,
+  notes TEXT NOT NULL DEFAULT '',
+  CHECK ((condition = 'T') = (mapping_uid IS NULL)),
+  CHECK ((status = 'writing') = (finished_ns IS NULL))
+);
+CREATE INDEX dataset_exports_by_start ON dataset_exports(started_ns);
+CREATE INDEX dataset_exports_by_path ON dataset_exports(path, started_ns);
+CREATE TABLE dataset_export_episodes (
+  export_uid TEXT NOT NULL REFERENCES dataset_exports(uid) ON DELETE CASCADE,
+  episode_uid TEXT NOT NULL REFERENCES episodes(uid),
+  dataset_episode_index INTEGER NOT NULL CHECK (dataset_episode_index >= 0),
+  frames INTEGER NOT NULL CHECK (frames >= 0),
+  PRIMARY KEY (export_uid, episode_uid)
+);
+CREATE UNIQUE INDEX dataset_export_episodes_by_index
+  ON dataset_export_episodes(export_uid, dataset_episode_index);
+CREATE INDEX dataset_export_episodes_by_episode ON dataset_export_episodes(episode_uid);
+)sql";
+
 // The paper's evaluation tasks (section 5.1).
 const std::array<TaskRecord, 5> kSeedTasks{{
     {"screw_driving", "Screw Driving",
@@ -190,6 +227,10 @@ void migrate_to_v3(Database& db) {
   db.exec(kSchemaV3, "adding the mapping_models table");
 }
 
+void migrate_to_v4(Database& db) {
+  db.exec(kSchemaV4, "adding the dataset_exports and dataset_export_episodes tables");
+}
+
 // Each migration brings the schema from version - 1 to version, in its own
 // transaction with the new user_version (see migrate()): a new catalog runs
 // them all, an older one the missing ones, and a failing step leaves the
@@ -203,6 +244,7 @@ constexpr std::array kMigrations{
     Migration{1, &migrate_to_v1},
     Migration{2, &migrate_to_v2},
     Migration{3, &migrate_to_v3},
+    Migration{4, &migrate_to_v4},
 };
 static_assert(kMigrations.back().version == kCatalogSchemaVersion);
 constexpr bool migrations_are_consecutive() {

@@ -72,6 +72,56 @@ std::optional<MappingStatus> mapping_status_from_name(std::string_view name) {
   return std::nullopt;
 }
 
+namespace {
+
+// The export enums start at 1, so index = value - 1; an out-of-range value
+// (a cast from an int) has no name rather than a wrong one.
+template <typename Enum, std::size_t N>
+std::string_view name_from_one(const std::array<std::string_view, N>& names, Enum value) {
+  const auto index = static_cast<std::size_t>(value);
+  return index >= 1 && index <= N ? names[index - 1] : std::string_view();
+}
+
+template <typename Enum, std::size_t N>
+std::optional<Enum> enum_from_one(const std::array<std::string_view, N>& names,
+                                  std::string_view name) {
+  for (std::size_t i = 0; i < N; ++i) {
+    if (names[i] == name) return static_cast<Enum>(i + 1);
+  }
+  return std::nullopt;
+}
+
+constexpr std::array<std::string_view, 4> kExportFormatNames{"lerobot", "act", "robomimic", "zarr"};
+constexpr std::array<std::string_view, 3> kExportConditionNames{"T", "P-", "P+"};
+constexpr std::array<std::string_view, 4> kExportStatusNames{"writing", "complete", "failed",
+                                                             "cancelled"};
+
+}  // namespace
+
+std::string_view export_format_name(ExportFormat format) {
+  return name_from_one(kExportFormatNames, format);
+}
+
+std::optional<ExportFormat> export_format_from_name(std::string_view name) {
+  return enum_from_one<ExportFormat>(kExportFormatNames, name);
+}
+
+std::string_view export_condition_name(ExportCondition condition) {
+  return name_from_one(kExportConditionNames, condition);
+}
+
+std::optional<ExportCondition> export_condition_from_name(std::string_view name) {
+  return enum_from_one<ExportCondition>(kExportConditionNames, name);
+}
+
+std::string_view export_status_name(ExportStatus status) {
+  return name_from_one(kExportStatusNames, status);
+}
+
+std::optional<ExportStatus> export_status_from_name(std::string_view name) {
+  return enum_from_one<ExportStatus>(kExportStatusNames, name);
+}
+
 std::string make_episode_uid(TimeNs realtime_ns, std::uint32_t random) {
   return make_uid("ep", realtime_ns, random);
 }
@@ -82,6 +132,10 @@ std::string make_session_uid(TimeNs realtime_ns, std::uint32_t random) {
 
 std::string make_mapping_uid(TimeNs realtime_ns, std::uint32_t random) {
   return make_uid("map", realtime_ns, random);
+}
+
+std::string make_export_uid(TimeNs realtime_ns, std::uint32_t random) {
+  return make_uid("exp", realtime_ns, random);
 }
 
 namespace catalog_detail {

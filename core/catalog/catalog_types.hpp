@@ -121,6 +121,66 @@ struct MappingRecord {
   std::optional<TimeNs> activated_ns;
 };
 
+// A dataset written for a policy trainer (core/export), one row per run of
+// an exporter. Appending to an existing dataset is a new export with the
+// same path, so a path's exports, oldest first, tell how it grew.
+enum class ExportFormat : std::uint8_t {
+  LeRobot = 1,  // LeRobot v3.0 parquet tables (pi0.5, LeRobot's trainers)
+  Act,          // ACT's per-episode HDF5
+  Robomimic,    // robomimic's single HDF5
+  Zarr,         // Diffusion Policy's zarr replay buffer
+};
+// The training condition of the dataset: P- and P+ are built through a
+// mapping (P- the base fit, P+ the fine-tuned one), which the export must
+// name; T through none.
+enum class ExportCondition : std::uint8_t { T = 1, PMinus, PPlus };
+// writing is transient, like an episode's recording: the exporter is running.
+enum class ExportStatus : std::uint8_t { Writing = 1, Complete, Failed, Cancelled };
+
+// Names as stored in the database: "lerobot", "act", "robomimic", "zarr";
+// "T", "P-", "P+"; "writing", "complete", "failed", "cancelled". A value
+// outside the enum has no name (empty).
+std::string_view export_format_name(ExportFormat format);
+std::optional<ExportFormat> export_format_from_name(std::string_view name);
+std::string_view export_condition_name(ExportCondition condition);
+std::optional<ExportCondition> export_condition_from_name(std::string_view name);
+std::string_view export_status_name(ExportStatus status);
+std::optional<ExportStatus> export_status_from_name(std::string_view name);
+
+struct DatasetExportRecord {
+  std::string uid;  // make_export_uid
+  ExportFormat format = ExportFormat::LeRobot;
+  ExportCondition condition = ExportCondition::T;
+  std::string mapping_uid;  // required for P- and P+, empty for T
+  // The dataset: absolute, or relative to the data root (and inside it).
+  std::string path;
+  ExportStatus status = ExportStatus::Writing;  // set by the catalog
+  // What this export wrote (for an append, what it appended), set by
+  // finish_export.
+  std::int64_t episodes = 0;
+  std::int64_t frames = 0;
+  std::int64_t bytes = 0;
+  std::string options_json = "{}";  // the exporter's settings, for a rerun
+  std::string manifest_sha256;      // 64 lowercase hex digits, empty: none
+  TimeNs started_ns = 0;            // realtime; 0: the catalog's clock
+  std::optional<TimeNs> finished_ns;
+  std::string notes;  // e.g. why it failed
+};
+
+// One catalog episode inside an export: where it landed in the dataset.
+struct ExportedEpisode {
+  std::string export_uid;
+  std::string episode_uid;
+  std::int64_t dataset_episode_index = 0;  // the dataset's own episode number
+  std::int64_t frames = 0;                 // frames of it the dataset holds
+};
+
+// An export an episode went into, with its place there (exports_of_episode).
+struct EpisodeExport {
+  DatasetExportRecord dataset;
+  ExportedEpisode entry;
+};
+
 enum class SuccessFilter : std::uint8_t { Any, Success, Failure, Unlabelled };
 enum class DiscardedEpisodes : std::uint8_t { Exclude, Include };
 enum class EpisodeSortKey : std::uint8_t { StartedAt, Duration, Task, Object, Operator };
@@ -150,5 +210,6 @@ struct EpisodeFilter {
 std::string make_episode_uid(TimeNs realtime_ns, std::uint32_t random);
 std::string make_session_uid(TimeNs realtime_ns, std::uint32_t random);
 std::string make_mapping_uid(TimeNs realtime_ns, std::uint32_t random);
+std::string make_export_uid(TimeNs realtime_ns, std::uint32_t random);
 
 }  // namespace seedumi

@@ -40,7 +40,7 @@ std::string add_episode(Catalog& c, const std::string& uid) {
 TEST(CatalogMappings, OneActivePerRigAndActivationRetiresThePrevious) {
   TempDir dir;
   Catalog c(dir.path() / "catalog.sqlite");
-  EXPECT_EQ(c.schema_version(), 3);
+  EXPECT_EQ(c.schema_version(), kCatalogSchemaVersion);  // 3 added mapping_models
   c.register_mapping(model("map-a", "sim"));
   MappingRecord b = model("map-b", "sim");
   b.parent_uid = "map-a";

@@ -64,8 +64,8 @@ std::string table_count(const fs::path& file, const std::string& name) {
   return raw_value(file, "SELECT count(*) FROM sqlite_schema WHERE name = '" + name + "'");
 }
 
-// A catalog exactly as version 1 left it: the version 2 table and index gone,
-// user_version 1. `uid` is one finished 10 s episode in it.
+// A catalog exactly as version 1 left it: the tables and indexes of versions
+// 2 to 4 gone, user_version 1. `uid` is one finished 10 s episode in it.
 fs::path make_v1_catalog(const TempDir& dir, std::string& uid) {
   const fs::path file = dir.path() / "catalog.sqlite";
   {
@@ -76,6 +76,7 @@ fs::path make_v1_catalog(const TempDir& dir, std::string& uid) {
   }
   raw_exec(file,
            "BEGIN; DROP INDEX episode_markers_by_episode; DROP TABLE episode_markers; "
+           "DROP TABLE dataset_export_episodes; DROP TABLE dataset_exports; "
            "DROP TABLE mapping_models; PRAGMA user_version = 1; COMMIT;");
   return file;
 }
@@ -205,6 +206,7 @@ TEST(CatalogMigration, AVersion1CatalogIsUpgradedInPlace) {
   const fs::path file = make_v1_catalog(dir, uid);
   ASSERT_EQ(raw_value(file, "PRAGMA user_version"), "1");
   ASSERT_EQ(table_count(file, "episode_markers"), "0");
+  ASSERT_EQ(table_count(file, "dataset_exports"), "0");
   {
     Catalog c(file);
     EXPECT_EQ(c.schema_version(), kCatalogSchemaVersion);
@@ -215,10 +217,15 @@ TEST(CatalogMigration, AVersion1CatalogIsUpgradedInPlace) {
     EXPECT_EQ(c.tasks().size(), 5u);  // seeds are not written again
     EXPECT_TRUE(c.markers_of(uid).empty());
     c.add_marker(uid, 3 * kNsPerSecond, "after the upgrade");
+    EXPECT_TRUE(c.exports_of_episode(uid).empty());
   }
   EXPECT_EQ(raw_value(file, "PRAGMA user_version"), std::to_string(kCatalogSchemaVersion));
   EXPECT_EQ(table_count(file, "episode_markers"), "1");
   EXPECT_EQ(table_count(file, "episode_markers_by_episode"), "1");
+  // Every later step ran too (versions 3 and 4).
+  EXPECT_EQ(table_count(file, "mapping_models"), "1");
+  EXPECT_EQ(table_count(file, "dataset_exports"), "1");
+  EXPECT_EQ(table_count(file, "dataset_export_episodes"), "1");
   EXPECT_EQ(raw_value(file, "SELECT count(*) FROM episodes"), "1");
   EXPECT_EQ(raw_value(file, "SELECT count(*) FROM tasks"), "5");
   // Opening again migrates nothing more.
