@@ -199,8 +199,7 @@ EpisodeSampler EpisodeSampler::open(const std::filesystem::path& folder, Sampler
   };
 
   // State encoders; error flags make a channel NaN (as the mapping pipeline reads them).
-  const std::string enc =
-      config.state_source == EncoderSide::Robot ? "robot_encoders" : "human_encoders";
+  const std::string enc(stream_name(stream_of(config.state_source)));
   const StreamInfo& enc_info = needed_stream(r, enc, "the observation's encoder vector e_t");
   obs_streams.push_back(range(enc_info));
   m->encoders = std::make_unique<StreamWindow>(

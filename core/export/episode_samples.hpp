@@ -34,15 +34,10 @@
 #include "core/export/sample_contract.hpp"
 #include "core/hand/hand_layout.hpp"
 #include "core/review/trim.hpp"
+#include "core/stream/sample_sink.hpp"  // EncoderSide: where e_t comes from
 #include "core/time/clock.hpp"
 
 namespace seedumi {
-
-// Where e_t (observation.state) comes from.
-enum class EncoderSide : std::uint8_t {
-  Human = 1,  // human_encoders: human demos (P-, P+)
-  Robot,      // robot_encoders: teleoperation and replays (T)
-};
 
 // Where the action's hand command comes from.
 enum class CommandSource : std::uint8_t {
@@ -62,6 +57,8 @@ struct SamplerConfig {
   // Episode-relative [begin, end): ReviewEpisode::trimmed_span(), or
   // effective_span(trim, duration). nullopt: the whole episode.
   std::optional<TimeSpan> span;
+  // Where e_t (observation.state) comes from: Human, human_encoders (human
+  // demos, P-/P+); Robot, robot_encoders (teleoperation and replays, T).
   EncoderSide state_source = EncoderSide::Human;
   CommandSource command_source = CommandSource::RecordedRobotCommands;
   CommandStream external_commands;  // CommandSource::External only
@@ -105,6 +102,7 @@ class EpisodeSampler {
 
   const std::filesystem::path& episode_file() const;
   const std::string& uid() const;
+  // As given, except external_commands.position_rad: moved into the sampler.
   const SamplerConfig& config() const;
   // [t0, t_last + 1): where the ticks lie, episode-relative.
   TimeSpan sampled_span() const;

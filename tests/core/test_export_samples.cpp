@@ -19,9 +19,11 @@
 #include "core/export/image_resize.hpp"
 #include "core/export/resample.hpp"
 #include "core/export/sample_contract.hpp"
+#include "core/review/review_episode.hpp"
 #include "core/samples/stream_schema.hpp"
 #include "core/storage/episode_store.hpp"
 #include "core/video/video_writer.hpp"
+#include "tests/core/review_test_episode.hpp"
 #include "tests/core/temp_dir.hpp"
 
 using namespace seedumi;
@@ -677,6 +679,50 @@ TEST_F(ExportEpisodeSamples, MissingStreamsAndEmptySpansAreNamed) {
   bad.command_source = CommandSource::External;  // without commands
   EXPECT_THROW(EpisodeSampler::open(full(), bad), ConfigError);
   EXPECT_THROW(EpisodeSampler::open(dir_->path() / "absent", SamplerConfig{}), IoError);
+}
+
+// An episode recorded through the real recorder (paced feed, flat frames of
+// level frame_level(i)), sampled over the trim ReviewEpisode reports: the
+// sampler agrees with the review's frames and the file's rows.
+TEST(ExportRecordedEpisode, SamplesTheReviewTrimOfARecording) {
+  test::TempDir dir("seedumi-samples-rec");
+  test::ReviewDataRoot root(dir.path());
+  const std::string uid = root.record(1.5);
+  ReviewEpisode review = ReviewEpisode::open(root.folder(uid));
+  review.set_trim(TrimSpan{400 * kMs, 1200 * kMs});
+  const TimeSpan span = review.trimmed_span();
+
+  SamplerConfig config;
+  config.span = span;
+  config.command_source = CommandSource::RecordedRobotCommands;
+  EpisodeSampler sampler = EpisodeSampler::open(root.folder(uid), config);
+  EXPECT_EQ(sampler.sampled_span().begin_ns, span.begin_ns);  // the trim start
+  EXPECT_EQ(sampler.sample_count(), 24u);                     // 400 + 33.3 k < 1200
+  const JointTrack* human = review.track(ReviewTrack::HumanEncoders);
+  ASSERT_NE(human, nullptr);
+  EpisodeSample s;
+  while (sampler.next(s)) {
+    SCOPED_TRACE("k = " + std::to_string(s.frame_index));
+    EXPECT_TRUE(span.contains(s.t_ns));
+    const auto frame = review.frame_at(s.t_ns);
+    ASSERT_TRUE(frame.has_value());
+    EXPECT_EQ(s.fisheye_row, *frame);
+    EXPECT_EQ(s.video_pts_us, review.frames()[*frame].video_pts_us);
+    // The same picture the review decodes (flat frames: the means agree), and
+    // the frame's known level within the codec's error (levels are 8 apart).
+    const double mean = test::mean_level(s.observation.image_rgb);
+    EXPECT_NEAR(mean, test::mean_level(review.decode_frame(*frame).bgr), 0.5);
+    EXPECT_NEAR(mean, test::frame_level(review.frames()[*frame].frame_index), 3.9);
+    // e_t lies between the two recorded rows around the tick (float track: 1e-6).
+    const std::size_t lo = *human->row_at_or_before(s.t_ns);
+    const JointVector a = human->row(lo);
+    const JointVector b = human->row(std::min(lo + 1, human->rows() - 1));
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      EXPECT_GE(s.observation.encoders_rad[j], std::min(a[j], b[j]) - 1e-6) << j;
+      EXPECT_LE(s.observation.encoders_rad[j], std::max(a[j], b[j]) + 1e-6) << j;
+    }
+  }
+  EXPECT_EQ(sampler.stats().samples, 24u);
 }
 
 }  // namespace
