@@ -248,22 +248,22 @@ TEST(ExportImage, AreaAverageAndChannelOrder) {
   EXPECT_THROW(resize_to_rgb({bgr.data(), 4, 2, 0, PixelOrder::Bgr}, 0, 2, rgb), ConfigError);
 }
 
-TEST(ExportImage, FisheyeToPolicySizeIsFast) {
+// Speed is a benchmark's business (machines here are shared): bench/, not a unit test.
+TEST(ExportImage, FisheyeToPolicySizeKeepsAFlatImageFlat) {
   std::vector<std::uint8_t> bgr(800 * 800 * 3);
-  for (std::size_t i = 0; i < bgr.size(); ++i) bgr[i] = static_cast<std::uint8_t>(i * 7 % 251);
-  std::vector<std::uint8_t> rgb;
-  double best_ms = 1e9;
-  for (int run = 0; run < 5; ++run) {
-    const auto t0 = std::chrono::steady_clock::now();
-    resize_to_rgb({bgr.data(), 800, 800, 0, PixelOrder::Bgr}, 224, 224, rgb);
-    best_ms = std::min(
-        best_ms,
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  for (std::size_t i = 0; i < bgr.size(); i += 3) {
+    bgr[i] = 10;      // B
+    bgr[i + 1] = 20;  // G
+    bgr[i + 2] = 30;  // R
   }
-  EXPECT_EQ(rgb.size(), 224u * 224u * 3u);
-  std::cout << "800x800 -> 224x224: " << best_ms << " ms\n";
-  // Budget 5 ms on the target; loose here so debug and sanitizer builds pass.
-  EXPECT_LT(best_ms, 50.0);
+  std::vector<std::uint8_t> rgb;
+  resize_to_rgb({bgr.data(), 800, 800, 0, PixelOrder::Bgr}, 224, 224, rgb);
+  ASSERT_EQ(rgb.size(), 224u * 224u * 3u);
+  for (std::size_t i = 0; i < rgb.size(); i += 3) {
+    ASSERT_EQ(rgb[i], 30);
+    ASSERT_EQ(rgb[i + 1], 20);
+    ASSERT_EQ(rgb[i + 2], 10);
+  }
 }
 
 // --- contract -------------------------------------------------------------
