@@ -4,6 +4,7 @@
 #include "app/cli/cli_context.hpp"
 #include "app/cli/cmd_calibrate.hpp"
 #include "app/cli/cmd_encoders.hpp"
+#include "app/cli/cmd_export.hpp"
 #include "app/cli/cmd_mapping.hpp"
 #include "app/cli/cmd_rig.hpp"
 #include "core/errors.hpp"
@@ -26,6 +27,7 @@ int main(int argc, char** argv) {
   add_rig_command(app, run);
   add_mapping_command(app, run);
   add_calibrate_command(app, run);
+  add_export_commands(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -14,7 +14,10 @@ add_library(seedumi_pipelines STATIC
   calibration/mapping_store.cpp
   calibration/paired_dataset.cpp
   calibration/paired_replay_catalog.cpp
-  calibration/sim_robot_check.cpp)
+  calibration/sim_robot_check.cpp
+  # Dataset export (M.3): catalog episodes -> LeRobot, ACT, robomimic or zarr.
+  export/dataset_export.cpp
+  export/export_sinks.cpp)
 seedumi_layer(seedumi_pipelines pipelines)
 target_link_libraries(seedumi_pipelines PUBLIC seedumi_calibration_types seedumi_drivers_sim
                                                seedumi_drivers seedumi_learn seedumi_core)

@@ -6,6 +6,7 @@
 // the test with an install hint; nothing is skipped.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -42,8 +43,10 @@ constexpr const char* kNodeHint =
 constexpr const char* kPythonHint = "install python3 (Debian: apt-get install python3)";
 constexpr const char* kFfmpegHint = "install ffprobe/ffmpeg (Debian: apt-get install ffmpeg)";
 
+// Per process: ctest runs each test of a suite as its own process, in parallel.
 fs::path scratch_dir(const std::string& name) {
-  const fs::path dir = fs::path(SEEDUMI_BINARY_DIR) / "test_scratch" / "lerobot" / name;
+  const fs::path dir = fs::path(SEEDUMI_BINARY_DIR) / "test_scratch" / "lerobot" /
+                       (name + "-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir.parent_path());
   return dir;
@@ -203,7 +206,10 @@ class LeRobotDataset : public ::testing::Test {
     root_ = new fs::path(scratch_dir("three_episodes"));
     write_dataset(*root_);
   }
-  static void TearDownTestSuite() { delete root_; }
+  static void TearDownTestSuite() {
+    fs::remove_all(*root_);
+    delete root_;
+  }
   static fs::path* root_;
 };
 fs::path* LeRobotDataset::root_ = nullptr;

@@ -1,0 +1,404 @@
+// Dataset export (dataset_export.hpp): select -> plan (every episode opened once, so a missing
+// stream is refused by name before anything is written) -> write through one format sink ->
+// manifest -> rename into place -> catalog.
+#include "app/pipelines/export/dataset_export.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <limits>
+#include <random>
+
+#include "app/pipelines/calibration/mapping_store.hpp"
+#include "app/pipelines/calibration/paired_dataset.hpp"
+#include "app/pipelines/calibration/paired_replay_catalog.hpp"
+#include "app/pipelines/export/export_sinks.hpp"
+#include "core/build_info.hpp"
+#include "core/episode/episode_reader.hpp"
+#include "core/errors.hpp"
+#include "core/storage/episode_store.hpp"
+#include "core/storage/sha256.hpp"
+#include "core/storage/staged_output.hpp"
+#include "core/time/clock.hpp"
+
+namespace seedumi {
+namespace {
+
+using export_detail::DatasetSink;
+using export_detail::EpisodeMeta;
+using export_detail::SinkLayout;
+
+constexpr const char* kManifestFileName = "manifest.json";
+// An episode without a trim out point runs to its end; the sampler stops where its streams do.
+constexpr TimeNs kOpenEndNs = std::numeric_limits<TimeNs>::max() / 4;
+
+struct Planned {
+  EpisodeRecord record;
+  std::filesystem::path folder;
+  TimeSpan span;
+  std::size_t frames = 0;  // samples the episode gives at the export's fps
+};
+
+struct MappingChoice {
+  StoredMapping stored;
+  std::string sha256;  // of the mapping folder's files
+};
+
+EpisodeKind kind_for(ExportCondition c) {
+  return c == ExportCondition::T ? EpisodeKind::Teleoperation : EpisodeKind::HumanDemo;
+}
+
+std::optional<MappingChoice> check_mapping(const DataRoot& root, const Catalog& catalog,
+                                           const DatasetExportOptions& o) {
+  if (o.condition == ExportCondition::T) {
+    if (!o.mapping_uid.empty())
+      throw ConfigError(
+          "export: condition T uses the robot commands that were recorded; "
+          "drop --mapping " +
+          o.mapping_uid);
+    return std::nullopt;
+  }
+  const std::string condition(export_condition_name(o.condition));
+  if (o.mapping_uid.empty())
+    throw ConfigError("export: condition " + condition +
+                      " needs --mapping UID (see `seedumi mapping list`)");
+  MappingChoice m{find_stored_mapping(root, catalog, o.mapping_uid), {}};
+  const std::string want = o.condition == ExportCondition::PMinus ? "p_minus" : "p_plus";
+  if (m.stored.record.kind != want)
+    throw ConfigError("export: condition " + condition + " needs a " + want + " mapping; " +
+                      o.mapping_uid + " is " + m.stored.record.kind);
+  if (m.stored.record.validation != MappingValidation::Passed)
+    throw ConfigError("export: mapping " + o.mapping_uid + " failed validation (" +
+                      m.stored.record.notes + "); it is never used to build a dataset");
+  m.sha256 = sha256_of_folder(m.stored.folder);
+  return m;
+}
+
+std::vector<EpisodeRecord> select_episodes(const Catalog& catalog, const DatasetExportOptions& o) {
+  EpisodeFilter f = o.selection.filter;
+  f.kind = kind_for(o.condition);
+  f.discarded = DiscardedEpisodes::Exclude;  // the bin never goes into a dataset
+  std::vector<EpisodeRecord> out;
+  for (EpisodeRecord& r : catalog.list_episodes(f)) {
+    if (r.status != EpisodeStatus::Complete && r.status != EpisodeStatus::Recovered) continue;
+    if (o.selection.operator_name && r.operator_name != *o.selection.operator_name) continue;
+    if (!o.selection.uids.empty() && std::find(o.selection.uids.begin(), o.selection.uids.end(),
+                                               r.uid) == o.selection.uids.end())
+      continue;
+    out.push_back(std::move(r));
+  }
+  for (const std::string& uid : o.selection.uids) {
+    const bool found = std::any_of(out.begin(), out.end(),
+                                   [&uid](const EpisodeRecord& r) { return r.uid == uid; });
+    if (!found)
+      throw ConfigError("export: episode '" + uid + "' is not a finished, kept " +
+                        std::string(episode_kind_name(kind_for(o.condition))) +
+                        " episode matching the selection");
+  }
+  if (out.empty())
+    throw ConfigError("export: no " + std::string(episode_kind_name(kind_for(o.condition))) +
+                      " episodes match the selection (condition " +
+                      std::string(export_condition_name(o.condition)) + ")");
+  return out;
+}
+
+// P-/P+: the mapping over the human encoders and their history, one command per reading, on the
+// episode's clock (host time since its start anchor), exactly as paired replay streams it.
+CommandStream mapped_commands(const std::filesystem::path& episode_file, ReplayMapping& mapping) {
+  TimeNs origin = 0;
+  {
+    const EpisodeReader r = EpisodeReader::open(episode_file);
+    origin = r.header().header.start_anchor.monotonic_ns;
+  }
+  const TimedJointStream human = read_encoder_stream(episode_file, "human_encoders", origin);
+  mapping.reset();
+  CommandStream out;
+  std::optional<JointVector> last;
+  for (std::size_t i = 0; i < human.t_rel_ns.size(); ++i) {
+    const auto q =
+        mapping.command({static_cast<double>(human.t_rel_ns[i]) * 1e-9, human.value_rad[i]});
+    if (q) last = q;
+    if (!last) continue;  // nothing valid yet: the first command starts the stream
+    out.t_ns.push_back(human.t_rel_ns[i]);
+    out.position_rad.push_back(*last);
+  }
+  if (out.t_ns.empty())
+    throw FormatError(episode_file.string() +
+                      ": the mapping gives no command for any "
+                      "human_encoders sample");
+  return out;
+}
+
+SamplerConfig sampler_config(const DatasetExportOptions& o, const Planned& p,
+                             ReplayMapping* mapping) {
+  SamplerConfig c;
+  c.sample = o.sample;
+  c.span = p.span;
+  if (o.condition == ExportCondition::T) {
+    c.state_source = EncoderSide::Robot;
+    c.command_source = CommandSource::RecordedRobotCommands;
+  } else {
+    c.state_source = EncoderSide::Human;
+    c.command_source = CommandSource::External;
+    c.external_commands = mapped_commands(p.folder / kEpisodeFile, *mapping);
+  }
+  return c;
+}
+
+TimeSpan span_of(const EpisodeRecord& r) {
+  TimeNs duration = kOpenEndNs;
+  if (r.ended_ns) duration = std::max<TimeNs>(*r.ended_ns - r.started_ns, 1);
+  return effective_span({r.trim_in_ns, r.trim_out_ns}, duration);
+}
+
+// Opens every episode once: a missing stream is refused (or skipped) by name before anything is
+// written, and the frame counts give the progress its total.
+std::vector<Planned> plan(const DataRoot& root, const std::vector<EpisodeRecord>& episodes,
+                          const DatasetExportOptions& o, ReplayMapping* mapping,
+                          std::vector<SkippedEpisodeReport>& skipped, const CancelToken& cancel) {
+  std::vector<Planned> out;
+  for (const EpisodeRecord& r : episodes) {
+    if (cancel.cancelled()) break;
+    Planned p{r, root.path() / r.relative_path, span_of(r), 0};
+    try {
+      const EpisodeSampler s = EpisodeSampler::open(p.folder, sampler_config(o, p, mapping));
+      p.frames = s.sample_count();
+    } catch (const FormatError& e) {
+      if (o.incomplete == IncompleteEpisodes::Refuse)
+        throw ConfigError("export: episode " + r.uid + " cannot be sampled: " + e.what() +
+                          " (--skip-incomplete leaves such episodes out)");
+      skipped.push_back({r.uid, e.what()});
+      continue;
+    }
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+// ACT's equal-length option: the frames each episode contributes.
+std::size_t frames_for(const DatasetExportOptions& o, const std::vector<Planned>& all,
+                       const Planned& p) {
+  if (o.format != ExportFormat::Act || o.act_equal_length == ActEqualLength::Keep) return p.frames;
+  std::size_t lo = p.frames, hi = p.frames;
+  for (const Planned& q : all) {
+    lo = std::min(lo, q.frames);
+    hi = std::max(hi, q.frames);
+  }
+  return o.act_equal_length == ActEqualLength::Crop ? lo : hi;
+}
+
+nlohmann::json options_json(const DatasetExportOptions& o) {
+  const SampleOptions& s = o.sample;
+  return {{"format", export_format_name(o.format)},
+          {"condition", export_condition_name(o.condition)},
+          {"mapping_uid", o.mapping_uid},
+          {"fps", s.fps},
+          {"image_size", {s.image_width, s.image_height}},
+          {"wrist_rotation", s.wrist_rotation == WristRotation::AxisAngle ? "axis_angle" : "rot6d"},
+          {"wrist_frame", s.wrist_frame == WristFrame::Absolute ? "absolute" : "relative_to_first"},
+          {"wrist_in_observation", s.wrist_in_observation == WristInObservation::Included},
+          {"action_timing", s.action_timing == ActionTiming::SameTick ? "same_tick" : "next_tick"},
+          {"skip_incomplete", o.incomplete == IncompleteEpisodes::Skip},
+          {"act_equal_length", o.act_equal_length == ActEqualLength::Keep  ? "keep"
+                               : o.act_equal_length == ActEqualLength::Pad ? "pad"
+                                                                           : "crop"},
+          {"valid_fraction", o.valid_fraction},
+          {"seed", o.seed}};
+}
+
+std::uint64_t folder_bytes(const std::filesystem::path& folder) {
+  std::uint64_t total = 0;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(folder, ec))
+    if (e.is_regular_file(ec)) total += e.file_size(ec);
+  return total;
+}
+
+// Writes one episode's samples (cropped or padded to `frames`); false when cancelled.
+bool write_episode(DatasetSink& sink, const Planned& p, const SamplerConfig& config,
+                   std::size_t frames, const CancelToken& cancel,
+                   const std::function<void(std::size_t)>& on_frame) {
+  EpisodeSampler sampler = EpisodeSampler::open(p.folder, config);
+  sink.begin_episode({p.record.uid, p.record.task, p.record.success});
+  EpisodeSample sample;
+  std::size_t written = 0;
+  while (written < frames && sampler.next(sample)) {
+    if (cancel.cancelled()) return false;
+    sink.append(sample);
+    on_frame(++written);
+  }
+  // Pad: the last frame held, with frame_index and timestamp running on.
+  while (written < frames) {
+    if (cancel.cancelled()) return false;
+    ++sample.frame_index;
+    sample.timestamp_s = static_cast<double>(sample.frame_index) / config.sample.fps;
+    sink.append(sample);
+    on_frame(++written);
+  }
+  sink.end_episode();
+  return true;
+}
+
+}  // namespace
+
+DatasetExportReport export_dataset(const DataRoot& root, Catalog& catalog,
+                                   const DatasetExportOptions& o, const ExportProgressFn& progress,
+                                   const CancelToken& cancel) {
+  const auto t0 = std::chrono::steady_clock::now();
+  validate(o.sample);
+  if (o.out.empty()) throw ConfigError("export: --out DIR is required");
+  if (!(o.valid_fraction >= 0.0 && o.valid_fraction < 1.0))
+    throw ConfigError("export: --valid-fraction must be in [0, 1)");
+  const std::optional<MappingChoice> mapping_choice = check_mapping(root, catalog, o);
+  std::optional<ReplayMapping> mapping;
+  if (mapping_choice)
+    mapping.emplace(ReplayMapping::load({ReplayMappingKind::Learned, mapping_choice->stored.folder},
+                                        stored_history_length(mapping_choice->stored.folder),
+                                        o.mapping_uid));
+  const std::vector<EpisodeRecord> selected = select_episodes(catalog, o);
+
+  DatasetExportReport report;
+  report.path = std::filesystem::absolute(o.out);
+  const std::vector<Planned> planned =
+      plan(root, selected, o, mapping ? &*mapping : nullptr, report.skipped, cancel);
+  if (cancel.cancelled()) {
+    report.status = ExportStatus::Cancelled;
+    return report;
+  }
+  if (planned.empty())
+    throw ConfigError("export: every selected episode was skipped as incomplete");
+
+  StagedOutput staged(report.path);  // ConfigError when the destination exists
+  DatasetExportRecord row;
+  row.uid = make_export_uid(realtime_now_ns(), std::random_device{}());
+  row.format = o.format;
+  row.condition = o.condition;
+  row.mapping_uid = o.mapping_uid;
+  row.path = report.path.string();
+  row.options_json = options_json(o).dump();
+  catalog.begin_export(row);
+  report.export_uid = row.uid;
+
+  SinkLayout layout;
+  layout.sample = o.sample;
+  layout.state_names = state_names(o.sample);
+  layout.action_names = action_names(o.sample);
+  layout.valid_fraction = o.valid_fraction;
+  layout.seed = o.seed;
+
+  ExportProgress pg;
+  pg.episodes_total = planned.size();
+  for (const Planned& p : planned) pg.frames_total += frames_for(o, planned, p);
+  nlohmann::json sources = nlohmann::json::array();
+  try {
+    std::unique_ptr<DatasetSink> sink =
+        export_detail::make_sink(o.format, staged.staging_path(), layout);
+    for (std::size_t i = 0; i < planned.size(); ++i) {
+      const Planned& p = planned[i];
+      const std::size_t frames = frames_for(o, planned, p);
+      pg.episode_uid = p.record.uid;
+      const std::size_t before = pg.frames_done;
+      const bool whole = write_episode(
+          *sink, p, sampler_config(o, p, mapping ? &*mapping : nullptr), frames, cancel,
+          [&](std::size_t done) {
+            pg.frames_done = before + done;
+            const double elapsed =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            pg.eta_s = pg.frames_done > 0
+                           ? elapsed / static_cast<double>(pg.frames_done) *
+                                 static_cast<double>(pg.frames_total - pg.frames_done)
+                           : 0.0;
+            if (progress && (done % 30 == 0 || done == frames)) progress(pg);
+          });
+      if (!whole) {
+        catalog.finish_export(row.uid, ExportStatus::Cancelled, 0, 0, 0, {}, realtime_now_ns());
+        report.status = ExportStatus::Cancelled;
+        return report;  // the staging folder goes with `staged`
+      }
+      catalog.add_exported_episode(row.uid, p.record.uid, static_cast<std::int64_t>(i),
+                                   static_cast<std::int64_t>(frames));
+      report.episodes.push_back({p.record.uid, i, frames});
+      sources.push_back({{"uid", p.record.uid},
+                         {"dataset_index", i},
+                         {"source_path", p.folder.string()},
+                         {"task", p.record.task},
+                         {"object", p.record.object},
+                         {"operator", p.record.operator_name},
+                         {"success", p.record.success ? nlohmann::json(*p.record.success)
+                                                      : nlohmann::json(nullptr)},
+                         {"span_ns", {p.span.begin_ns, p.span.end_ns}},
+                         {"frames", frames}});
+      report.frames += frames;
+      ++pg.episodes_done;
+      if (progress) progress(pg);
+    }
+    sink->close();
+    sink.reset();
+
+    report.manifest = {
+        {"export_uid", row.uid},
+        {"format", export_format_name(o.format)},
+        {"condition", export_condition_name(o.condition)},
+        {"mapping", mapping_choice
+                        ? nlohmann::json{{"uid", o.mapping_uid},
+                                         {"kind", mapping_choice->stored.record.kind},
+                                         {"folder", mapping_choice->stored.folder.string()},
+                                         {"sha256", mapping_choice->sha256}}
+                        : nlohmann::json(nullptr)},
+        {"options", options_json(o)},
+        {"state_names", layout.state_names},
+        {"action_names", layout.action_names},
+        {"state_source", o.condition == ExportCondition::T ? "robot_encoders" : "human_encoders"},
+        {"hand_command_source",
+         o.condition == ExportCondition::T ? "robot_commands" : "mapping over human_encoders"},
+        {"episodes", sources},
+        {"skipped", nlohmann::json::array()},
+        {"studio_version", studio_version()},
+        {"git_revision", git_revision()},
+        {"created_utc", format_utc(realtime_now_ns())}};
+    for (const auto& s : report.skipped)
+      report.manifest["skipped"].push_back({{"uid", s.uid}, {"reason", s.reason}});
+    {
+      std::ofstream out(staged.staging_path() / kManifestFileName);
+      out << report.manifest.dump(2) << '\n';
+      out.flush();
+      if (!out)
+        throw IoError("export: cannot write " +
+                      (staged.staging_path() / kManifestFileName).string());
+    }
+    report.bytes = folder_bytes(staged.staging_path());
+    const std::string manifest_sha = sha256_of_file(staged.staging_path() / kManifestFileName);
+    staged.commit();
+    catalog.finish_export(row.uid, ExportStatus::Complete,
+                          static_cast<std::int64_t>(report.episodes.size()),
+                          static_cast<std::int64_t>(report.frames),
+                          static_cast<std::int64_t>(report.bytes), manifest_sha, realtime_now_ns());
+    report.status = ExportStatus::Complete;
+  } catch (...) {
+    try {
+      catalog.finish_export(row.uid, ExportStatus::Failed, 0, 0, 0, {}, realtime_now_ns());
+    } catch (...) {
+    }
+    throw;
+  }
+  report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return report;
+}
+
+nlohmann::json to_json(const DatasetExportReport& r) {
+  nlohmann::json episodes = nlohmann::json::array();
+  for (const auto& e : r.episodes)
+    episodes.push_back({{"uid", e.uid}, {"dataset_index", e.dataset_index}, {"frames", e.frames}});
+  nlohmann::json skipped = nlohmann::json::array();
+  for (const auto& s : r.skipped) skipped.push_back({{"uid", s.uid}, {"reason", s.reason}});
+  return {{"export_uid", r.export_uid},
+          {"path", r.path.string()},
+          {"status", export_status_name(r.status)},
+          {"episodes", episodes},
+          {"skipped", skipped},
+          {"frames", r.frames},
+          {"bytes", r.bytes},
+          {"wall_s", r.wall_s}};
+}
+
+}  // namespace seedumi

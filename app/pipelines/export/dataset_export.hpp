@@ -1,0 +1,101 @@
+#pragma once
+// Dataset export (paper M.3): catalog episodes -> a dataset that ACT, Diffusion Policy or
+// pi0.5 trainers load unmodified (docs/EXPORT.md). One sample contract for every format
+// (core/export/sample_contract.hpp, the one the live policy client uses), read from each
+// episode by core/export/episode_samples.hpp at the export's fps:
+//   condition T   robot-side encoders and the robot commands that were recorded
+//                 (teleoperation episodes)
+//   P- / P+       human-side encoders; hand commands from the chosen mapping (catalog kind
+//                 p_minus / p_plus, validation passed) run over the human encoders and their
+//                 history with the same feature code it was trained with (ReplayMapping)
+// The dataset is written into a staging folder beside the destination and renamed when whole,
+// so a crash, Ctrl-C or a full disk never leaves a half dataset under the final name; the catalog
+// records the export (dataset_exports) and which episode went where; manifest.json in the
+// dataset names every source, the mapping and a hash of its files, the condition, the options,
+// and the studio's version and git revision.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/catalog/catalog.hpp"
+#include "core/export/sample_contract.hpp"
+#include "core/jobs/cancel_token.hpp"
+#include "core/storage/data_root.hpp"
+
+namespace seedumi {
+
+// Which catalog episodes go in. Discarded episodes never; trims always.
+struct ExportSelection {
+  EpisodeFilter filter;  // kind is set by the condition
+  std::optional<std::string> operator_name;
+  std::vector<std::string> uids;  // non-empty: only these (each must match the rest)
+};
+
+// Plain ACT stacks every episode to compute its normalisation statistics and needs equal
+// lengths; act-plus-plus reads any length.
+enum class ActEqualLength : std::uint8_t { Keep = 1, Pad, Crop };
+// An episode that lacks a stream the samples need.
+enum class IncompleteEpisodes : std::uint8_t { Refuse = 1, Skip };
+
+struct DatasetExportOptions {
+  ExportFormat format = ExportFormat::LeRobot;
+  ExportCondition condition = ExportCondition::PPlus;
+  std::string mapping_uid;  // required for P- and P+
+  ExportSelection selection;
+  SampleOptions sample;
+  std::filesystem::path out;  // the dataset folder (must not exist)
+  IncompleteEpisodes incomplete = IncompleteEpisodes::Refuse;
+  ActEqualLength act_equal_length = ActEqualLength::Keep;
+  double valid_fraction = 0.1;  // robomimic mask/valid
+  std::uint64_t seed = 1;       // the train / valid split
+};
+
+struct ExportProgress {
+  std::size_t episodes_done = 0;
+  std::size_t episodes_total = 0;
+  std::size_t frames_done = 0;
+  std::size_t frames_total = 0;
+  double eta_s = 0.0;
+  std::string episode_uid;  // the one being written
+};
+using ExportProgressFn = std::function<void(const ExportProgress&)>;
+
+struct ExportedEpisodeReport {
+  std::string uid;
+  std::size_t dataset_index = 0;
+  std::size_t frames = 0;
+};
+struct SkippedEpisodeReport {
+  std::string uid;
+  std::string reason;
+};
+
+struct DatasetExportReport {
+  std::string export_uid;
+  std::filesystem::path path;
+  ExportStatus status = ExportStatus::Writing;
+  std::vector<ExportedEpisodeReport> episodes;
+  std::vector<SkippedEpisodeReport> skipped;
+  std::size_t frames = 0;
+  std::uint64_t bytes = 0;
+  double wall_s = 0.0;
+  nlohmann::json manifest;
+};
+
+// Throws ConfigError before anything is written for bad options (a mapping of the wrong kind,
+// one that failed validation, T with a mapping), no matching episodes, or an episode missing a
+// stream (named) without IncompleteEpisodes::Skip. A cancelled export returns with status
+// Cancelled and leaves nothing under options.out; a failure (full disk, a frame that does not
+// decode) is recorded as failed in the catalog, removes the staging folder and rethrows.
+DatasetExportReport export_dataset(const DataRoot& root, Catalog& catalog,
+                                   const DatasetExportOptions& options,
+                                   const ExportProgressFn& progress = {},
+                                   const CancelToken& cancel = {});
+
+nlohmann::json to_json(const DatasetExportReport& report);
+
+}  // namespace seedumi
