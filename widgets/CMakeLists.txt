@@ -12,7 +12,7 @@ endif()
 # Feature panels, each its own library in its own folder so one panel's build
 # never depends on another's: exo (3D view), browser (episode browser),
 # review (timeline, trimming), mapping (mapping panel, calibration wizard).
-foreach(feature exo browser review mapping)
+foreach(feature exo browser review mapping export)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${feature}/CMakeLists.txt)
     add_subdirectory(${feature})
   endif()

@@ -1,5 +1,7 @@
 #include "app/studio/main_window.hpp"
 
+#include "widgets/export/export_dialog.hpp"
+
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
@@ -177,6 +179,10 @@ void MainWindow::buildMenus() {
   QAction* open =
       file->addAction(tr("&Open episode\u2026"), this, &MainWindow::chooseEpisodeForReview);
   open->setShortcut(QKeySequence::Open);
+  export_action_ =
+      file->addAction(tr("&Export dataset\u2026"), this, [this] { openExportDialog(); });
+  export_action_->setShortcut(QKeySequence(tr("Ctrl+E")));
+  export_action_->setEnabled(false);
   file->addSeparator();
   QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
@@ -232,6 +238,21 @@ void MainWindow::addMappingDock(MappingRegistry& registry, const std::string& ri
   // Before the separator and Reset layout, after the docks built with the window.
   const QList<QAction*> view_actions = view_menu_->actions();
   view_menu_->insertAction(view_actions.value(view_actions.size() - 2), dock->toggleViewAction());
+}
+
+void MainWindow::setExportBackend(ExportBackend* backend) {
+  export_backend_ = backend;
+  if (export_action_ != nullptr) export_action_->setEnabled(backend != nullptr);
+}
+
+QDialog* MainWindow::openExportDialog() {
+  if (export_backend_ == nullptr) return nullptr;
+  std::vector<std::string> uids;
+  if (browser_ != nullptr) uids = browser_->selectedUids();
+  auto* dialog = new ExportDialog(*export_backend_, std::move(uids), this);
+  dialog->setAttribute(Qt::WA_DeleteOnClose);
+  dialog->show();
+  return dialog;
 }
 
 void MainWindow::setReviewCatalog(ReviewCatalog* catalog) {

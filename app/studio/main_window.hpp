@@ -17,6 +17,8 @@
 class QDockWidget;
 class QLabel;
 class QMenu;
+class QAction;
+class QDialog;
 class QTimer;
 
 namespace seedumi {
@@ -28,6 +30,7 @@ class HealthPanel;
 class ReviewCatalog;
 class MappingPanel;
 class CalibrationBackend;
+class ExportBackend;
 class MappingRegistry;
 class ReviewPanel;
 class SessionBackend;
@@ -68,6 +71,11 @@ class MainWindow : public QMainWindow {
   void addMappingDock(MappingRegistry& registry, const std::string& rig,
                       CalibrationBackend* calibration);
   MappingPanel* mappingPanel() const { return mapping_; }  // nullptr before addMappingDock
+  // File > Export…: a dataset from the browser's selected episodes (or every episode). The
+  // backend must outlive the window; nullptr disables the action.
+  void setExportBackend(ExportBackend* backend);
+  // Opens the Export dialog over the browser's selection; nullptr without a backend.
+  QDialog* openExportDialog();
   // Raises the Review dock and opens the episode (the browser's openRequested lands here).
   void openEpisodeForReview(const QString& uid);
   // File > Open episode…: pick one from the catalog.
@@ -106,7 +114,9 @@ class MainWindow : public QMainWindow {
   FisheyeView* fisheye_ = nullptr;
   ExoPanel* exo_ = nullptr;
   QDockWidget* exo_dock_ = nullptr;
-  QMenu* view_menu_ = nullptr;  // View: one toggle per dock, then Reset layout
+  QMenu* view_menu_ = nullptr;
+  QAction* export_action_ = nullptr;
+  ExportBackend* export_backend_ = nullptr;  // View: one toggle per dock, then Reset layout
   HealthPanel* health_ = nullptr;
   SessionPanel* session_panel_ = nullptr;
   EpisodeBrowser* browser_ = nullptr;

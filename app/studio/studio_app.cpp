@@ -17,6 +17,7 @@
 #include "app/studio/recorder_session.hpp"
 #include "app/studio/replay_launcher.hpp"
 #include "app/studio/studio_calibration_backend.hpp"
+#include "app/studio/studio_export_backend.hpp"
 #include "app/studio/studio_options.hpp"
 #include "app/studio/studio_rig.hpp"
 #include "core/errors.hpp"
@@ -158,7 +159,11 @@ int run_studio(int argc, char** argv) {
   // Paired replay on the offline sim robot (the only robot it drives for now). Built before the
   // window so it outlives it: its destructor cancels a batch in progress and waits for the tick.
   StudioReplayLauncher replay_launcher(session->root(), session->catalog(), "sim", std::nullopt);
+  // File > Export…: datasets from this data root (outlives the window; its destructor stops an
+  // export in progress).
+  StudioExportBackend exporter(session->root(), session->catalog());
   MainWindow window(rig.hub(), *session, layout, &episodes);
+  window.setExportBackend(&exporter);
   if (window.episodeBrowser() != nullptr)
     window.episodeBrowser()->setReplayLauncher(&replay_launcher);
   window.setReviewCatalog(&review_catalog);

@@ -19,6 +19,6 @@ seedumi_add_tests(widgets KIND qttest NAMES ${studio_tests} LIBS seedumi_studio_
                   DEFINITIONS SEEDUMI_STUDIO="$<TARGET_FILE:seedumi-studio>"
                   DEPENDS seedumi-studio)
 
-foreach(feature exo browser review mapping)
+foreach(feature exo browser review mapping export)
   add_subdirectory(${feature})
 endforeach()

@@ -239,7 +239,41 @@ bool write_episode(DatasetSink& sink, const Planned& p, const SamplerConfig& con
   return true;
 }
 
+// Bytes per frame as stored: raw RGB in HDF5, zstd-compressed RGB in zarr (about a third of a
+// rendered frame), H.264 in LeRobot (about a fiftieth at crf 26); plus the float vectors.
+std::uint64_t bytes_per_frame(const DatasetExportOptions& o) {
+  const double image = 3.0 * o.sample.image_width * o.sample.image_height;
+  const double vectors = 4.0 * static_cast<double>(state_width(o.sample) + action_width(o.sample));
+  double stored = image;
+  if (o.format == ExportFormat::Zarr) stored = image / 3.0;
+  if (o.format == ExportFormat::LeRobot) stored = image / 50.0;
+  if (o.format == ExportFormat::Robomimic) stored = 2.0 * image;  // obs and next_obs
+  return static_cast<std::uint64_t>(stored + vectors);
+}
+
 }  // namespace
+
+ExportPlanReport plan_export(const DataRoot& root, const Catalog& catalog,
+                             const DatasetExportOptions& o, const CancelToken& cancel) {
+  validate(o.sample);
+  const std::optional<MappingChoice> mapping_choice = check_mapping(root, catalog, o);
+  std::optional<ReplayMapping> mapping;
+  if (mapping_choice)
+    mapping.emplace(ReplayMapping::load({ReplayMappingKind::Learned, mapping_choice->stored.folder},
+                                        stored_history_length(mapping_choice->stored.folder),
+                                        o.mapping_uid));
+  ExportPlanReport out;
+  const std::vector<Planned> planned = plan(root, select_episodes(catalog, o), o,
+                                            mapping ? &*mapping : nullptr, out.skipped, cancel);
+  for (std::size_t i = 0; i < planned.size(); ++i) {
+    const std::size_t frames = frames_for(o, planned, planned[i]);
+    out.episodes.push_back({planned[i].record.uid, i, frames});
+    out.frames += frames;
+  }
+  out.duration_s = static_cast<double>(out.frames) / o.sample.fps;
+  out.estimated_bytes = out.frames * bytes_per_frame(o);
+  return out;
+}
 
 DatasetExportReport export_dataset(const DataRoot& root, Catalog& catalog,
                                    const DatasetExportOptions& o, const ExportProgressFn& progress,

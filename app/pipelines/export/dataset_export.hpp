@@ -86,6 +86,19 @@ struct DatasetExportReport {
   nlohmann::json manifest;
 };
 
+// What an export would write, without writing: the summary the studio shows before it starts.
+struct ExportPlanReport {
+  std::vector<ExportedEpisodeReport> episodes;  // in dataset order, with their frame counts
+  std::vector<SkippedEpisodeReport> skipped;
+  std::size_t frames = 0;
+  double duration_s = 0.0;           // frames / fps
+  std::uint64_t estimated_bytes = 0;  // from the image size and the format's storage
+};
+// The same checks as export_dataset (ConfigError for bad options, no matching episodes, an
+// incomplete episode without Skip); every selected episode is opened once.
+ExportPlanReport plan_export(const DataRoot& root, const Catalog& catalog,
+                             const DatasetExportOptions& options, const CancelToken& cancel = {});
+
 // Throws ConfigError before anything is written for bad options (a mapping of the wrong kind,
 // one that failed validation, T with a mapping), no matching episodes, or an episode missing a
 // stream (named) without IncompleteEpisodes::Skip. A cancelled export returns with status
