@@ -91,7 +91,7 @@ struct ExportPlanReport {
   std::vector<ExportedEpisodeReport> episodes;  // in dataset order, with their frame counts
   std::vector<SkippedEpisodeReport> skipped;
   std::size_t frames = 0;
-  double duration_s = 0.0;           // frames / fps
+  double duration_s = 0.0;            // frames / fps
   std::uint64_t estimated_bytes = 0;  // from the image size and the format's storage
 };
 // The same checks as export_dataset (ConfigError for bad options, no matching episodes, an
