@@ -40,3 +40,10 @@ if(TARGET seedumi_widgets_review)
   target_link_libraries(bench_review_panel PRIVATE seedumi_widgets_review seedumi_core)
   seedumi_warnings(bench_review_panel)
 endif()
+
+# Dataset export speed and peak RSS per format (the export pipeline: its own block, the glob
+# above links only core and drivers).
+add_executable(bench_export export_bench.cpp)
+seedumi_layer(bench_export bench)
+target_link_libraries(bench_export PRIVATE seedumi_pipelines seedumi_core)
+seedumi_warnings(bench_export)
