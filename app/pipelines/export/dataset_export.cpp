@@ -253,18 +253,39 @@ std::uint64_t bytes_per_frame(const DatasetExportOptions& o) {
 
 }  // namespace
 
+namespace {
+
+// What both the summary and the export start from: the checked mapping (loaded once) and every
+// selected episode opened once.
+struct Prepared {
+  std::optional<MappingChoice> choice;
+  std::optional<ReplayMapping> mapping;
+  std::vector<Planned> planned;
+  std::vector<SkippedEpisodeReport> skipped;
+  ReplayMapping* mapping_ptr() { return mapping ? &*mapping : nullptr; }
+};
+
+Prepared prepare(const DataRoot& root, const Catalog& catalog, const DatasetExportOptions& o,
+                 const CancelToken& cancel) {
+  validate(o.sample);
+  Prepared p;
+  p.choice = check_mapping(root, catalog, o);
+  if (p.choice)
+    p.mapping.emplace(ReplayMapping::load({ReplayMappingKind::Learned, p.choice->stored.folder},
+                                          stored_history_length(p.choice->stored.folder),
+                                          o.mapping_uid));
+  p.planned = plan(root, select_episodes(catalog, o), o, p.mapping_ptr(), p.skipped, cancel);
+  return p;
+}
+
+}  // namespace
+
 ExportPlanReport plan_export(const DataRoot& root, const Catalog& catalog,
                              const DatasetExportOptions& o, const CancelToken& cancel) {
-  validate(o.sample);
-  const std::optional<MappingChoice> mapping_choice = check_mapping(root, catalog, o);
-  std::optional<ReplayMapping> mapping;
-  if (mapping_choice)
-    mapping.emplace(ReplayMapping::load({ReplayMappingKind::Learned, mapping_choice->stored.folder},
-                                        stored_history_length(mapping_choice->stored.folder),
-                                        o.mapping_uid));
+  Prepared prepared = prepare(root, catalog, o, cancel);
+  const std::vector<Planned>& planned = prepared.planned;
   ExportPlanReport out;
-  const std::vector<Planned> planned = plan(root, select_episodes(catalog, o), o,
-                                            mapping ? &*mapping : nullptr, out.skipped, cancel);
+  out.skipped = std::move(prepared.skipped);
   for (std::size_t i = 0; i < planned.size(); ++i) {
     const std::size_t frames = frames_for(o, planned, planned[i]);
     out.episodes.push_back({planned[i].record.uid, i, frames});
@@ -279,22 +300,16 @@ DatasetExportReport export_dataset(const DataRoot& root, Catalog& catalog,
                                    const DatasetExportOptions& o, const ExportProgressFn& progress,
                                    const CancelToken& cancel) {
   const auto t0 = std::chrono::steady_clock::now();
-  validate(o.sample);
   if (o.out.empty()) throw ConfigError("export: --out DIR is required");
   if (!(o.valid_fraction >= 0.0 && o.valid_fraction < 1.0))
     throw ConfigError("export: --valid-fraction must be in [0, 1)");
-  const std::optional<MappingChoice> mapping_choice = check_mapping(root, catalog, o);
-  std::optional<ReplayMapping> mapping;
-  if (mapping_choice)
-    mapping.emplace(ReplayMapping::load({ReplayMappingKind::Learned, mapping_choice->stored.folder},
-                                        stored_history_length(mapping_choice->stored.folder),
-                                        o.mapping_uid));
-  const std::vector<EpisodeRecord> selected = select_episodes(catalog, o);
+  Prepared prepared = prepare(root, catalog, o, cancel);
+  const std::vector<Planned>& planned = prepared.planned;
+  const std::optional<MappingChoice>& mapping_choice = prepared.choice;
 
   DatasetExportReport report;
   report.path = std::filesystem::absolute(o.out);
-  const std::vector<Planned> planned =
-      plan(root, selected, o, mapping ? &*mapping : nullptr, report.skipped, cancel);
+  report.skipped = std::move(prepared.skipped);
   if (cancel.cancelled()) {
     report.status = ExportStatus::Cancelled;
     return report;
@@ -333,7 +348,7 @@ DatasetExportReport export_dataset(const DataRoot& root, Catalog& catalog,
       pg.episode_uid = p.record.uid;
       const std::size_t before = pg.frames_done;
       const bool whole = write_episode(
-          *sink, p, sampler_config(o, p, mapping ? &*mapping : nullptr), frames, cancel,
+          *sink, p, sampler_config(o, p, prepared.mapping_ptr()), frames, cancel,
           [&](std::size_t done) {
             pg.frames_done = before + done;
             const double elapsed =
