@@ -14,6 +14,10 @@ target_link_libraries(seedumi_core
   PRIVATE HDF5::HDF5 SQLite::SQLite3 PkgConfig::FFMPEG ZLIB::ZLIB PkgConfig::ZSTD
           urdfdom::urdfdom_model assimp::assimp Eigen3::Eigen)
 seedumi_warnings(seedumi_core)
+# The policy-image resize is the export's hot loop (bench_export). GCC 12's -O2 cost model
+# leaves its row loops scalar; the dynamic model vectorises them (2x faster, same pixels).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/export/image_resize.cpp PROPERTIES
+  COMPILE_OPTIONS -fvect-cost-model=dynamic)
 
 # Which build wrote a file (core/build_info.hpp): the version and the git revision at configure
 # time, on one source file so a new revision recompiles only that file.

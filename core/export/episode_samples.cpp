@@ -152,7 +152,8 @@ struct EpisodeSampler::Impl {
   Pose first_pose;
   SamplerStats stats;
   std::optional<std::size_t> last_frame_row;
-  DecodedFrame frame;  // the frame decoded last; reused while ticks stay on it
+  // The frame decoded last, in the video reader's buffer; reused while ticks stay on it.
+  const DecodedFrame* frame = nullptr;
 
   std::span<const TimeNs> command_times() const {
     return commands ? commands->times() : std::span<const TimeNs>(config.external_commands.t_ns);
@@ -358,9 +359,9 @@ bool EpisodeSampler::next(EpisodeSample& out) {
   } else {
     if (m.last_frame_row && frame_row > *m.last_frame_row + 1)
       m.stats.skipped_frames += frame_row - *m.last_frame_row - 1;
-    m.frame = m.video->decode_at(pts_us);
+    m.frame = &m.video->frame_at(pts_us);
     // A recovered episode can list frames its video lost: never substitute another frame.
-    if (m.frame.pts_us != pts_us)
+    if (m.frame->pts_us != pts_us)
       throw FormatError(m.video->path().string() + ": fisheye row " + std::to_string(frame_row) +
                         " (pts " + std::to_string(pts_us) + " us) is not in the video");
     m.last_frame_row = frame_row;
@@ -372,7 +373,7 @@ bool EpisodeSampler::next(EpisodeSample& out) {
   m.poses->advance_to(t);
   in.wrist_pose = pose_at(*m.poses, t);
   in.first_wrist_pose = m.first_pose;
-  in.frame = {m.frame.bgr.data(), m.frame.width, m.frame.height, 0, PixelOrder::Bgr};
+  in.frame = {m.frame->bgr.data(), m.frame->width, m.frame->height, 0, PixelOrder::Bgr};
   build_observation(in, o, out.observation);
 
   ActionInputs act;

@@ -121,6 +121,11 @@ GrowingDataset::GrowingDataset(hid_t parent, const std::string& name, Spec spec)
     const std::uint64_t zero = 0;  // converted to the file type, any width up to 8 bytes
     h5::check_status(H5Pset_fill_value(dcpl.get(), H5T_NATIVE_UINT64, &zero), what);
     h5::check_status(H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_ALLOC), what);
+  } else {
+    // Every row inside the extent is written before the file is kept, so no
+    // chunk needs pre-filling: HDF5's default zero-fills each new image chunk
+    // first (3 % of an ACT export, bench_export).
+    h5::check_status(H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_NEVER), what);
   }
   if (spec_.deflate_level >= 0) {
     h5::check_status(H5Pset_deflate(dcpl.get(), static_cast<unsigned>(spec_.deflate_level)), what);

@@ -83,38 +83,36 @@ void resize_to_rgb(const ImageView& src, int width, int height, std::vector<std:
   const std::size_t map[3] = {src.order == PixelOrder::Bgr ? 2u : 0u, 1u,
                               src.order == PixelOrder::Bgr ? 0u : 2u};
 
-  // Horizontal pass over every source row, then vertical: separable, so the
-  // cost is (src_h * dst_w + dst_h * dst_w) * taps instead of their product.
-  std::vector<float> rows(src_h * dst_w * 3);
-  for (std::size_t y = 0; y < src_h; ++y) {
-    const std::uint8_t* in = src.pixels + y * stride;
-    float* out = rows.data() + y * dst_w * 3;
-    for (std::size_t x = 0; x < dst_w; ++x) {
-      float acc[3] = {0.0f, 0.0f, 0.0f};
-      const std::uint8_t* p = in + tx.first[x] * 3;
-      const float* w = tx.weights.data() + tx.offset[x];
-      for (std::size_t t = 0; t < tx.count[x]; ++t, p += 3) {
-        acc[0] += w[t] * static_cast<float>(p[map[0]]);
-        acc[1] += w[t] * static_cast<float>(p[map[1]]);
-        acc[2] += w[t] * static_cast<float>(p[map[2]]);
-      }
-      out[x * 3 + 0] = acc[0];
-      out[x * 3 + 1] = acc[1];
-      out[x * 3 + 2] = acc[2];
-    }
-  }
+  // Vertical pass first, one output row at a time: the taps run over whole
+  // source rows (contiguous bytes, which the compiler vectorises) into one
+  // row-sized accumulator, then the horizontal taps run over that row only.
+  // Horizontal-first over every source row cost twice as much (profiled in
+  // bench_export) and needed a src_h x dst_w float buffer per frame.
+  const std::size_t row_values = src_w * 3;
+  std::vector<float> column(row_values);
   rgb.resize(dst_w * dst_h * 3);
-  std::vector<float> acc(dst_w * 3);
   for (std::size_t y = 0; y < dst_h; ++y) {
-    std::fill(acc.begin(), acc.end(), 0.0f);
-    const float* w = ty.weights.data() + ty.offset[y];
+    std::fill(column.begin(), column.end(), 0.0f);
+    const float* wy = ty.weights.data() + ty.offset[y];
     for (std::size_t t = 0; t < ty.count[y]; ++t) {
-      const float* row = rows.data() + (ty.first[y] + t) * dst_w * 3;
-      for (std::size_t i = 0; i < dst_w * 3; ++i) acc[i] += w[t] * row[i];
+      const std::uint8_t* in = src.pixels + (ty.first[y] + t) * stride;
+      const float w = wy[t];
+      float* acc = column.data();
+      for (std::size_t i = 0; i < row_values; ++i) acc[i] += w * static_cast<float>(in[i]);
     }
     std::uint8_t* out = rgb.data() + y * dst_w * 3;
-    for (std::size_t i = 0; i < dst_w * 3; ++i)
-      out[i] = static_cast<std::uint8_t>(std::clamp(acc[i] + 0.5f, 0.0f, 255.0f));
+    for (std::size_t x = 0; x < dst_w; ++x) {
+      float acc[3] = {0.0f, 0.0f, 0.0f};
+      const float* p = column.data() + tx.first[x] * 3;
+      const float* wx = tx.weights.data() + tx.offset[x];
+      for (std::size_t t = 0; t < tx.count[x]; ++t, p += 3) {
+        acc[0] += wx[t] * p[0];
+        acc[1] += wx[t] * p[1];
+        acc[2] += wx[t] * p[2];
+      }
+      for (std::size_t c = 0; c < 3; ++c)
+        out[x * 3 + c] = static_cast<std::uint8_t>(std::clamp(acc[map[c]] + 0.5f, 0.0f, 255.0f));
+    }
   }
 }
 

@@ -5,7 +5,7 @@
 // result does not depend on the FFmpeg version or its CPU-specific paths, and
 // the exporter and the live policy client run this same code on the same
 // frame, so they get the same pixels. FFmpeg also stays private to core/video.
-// 800x800 -> 224x224 takes about a millisecond (timed in the tests).
+// 800x800 -> 224x224 takes about 0.7 ms on the CI machine (vertical taps vectorised).
 #include <cstddef>
 #include <cstdint>
 #include <vector>

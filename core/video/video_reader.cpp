@@ -142,7 +142,8 @@ struct VideoReader::Impl {
   bool have_cached = false;
 
   void seek_to_keyframe_before(std::int64_t index);
-  DecodedFrame convert(const AVFrame* decoded, std::int64_t index);
+  // Converts into `out`, reusing its pixel buffer.
+  void convert(const AVFrame* decoded, std::int64_t index, DecodedFrame& out);
   std::int64_t exact_index(std::int64_t pts_us) const;
   bool feed_one_packet();
 };
@@ -198,8 +199,7 @@ bool VideoReader::Impl::feed_one_packet() {
   }
 }
 
-DecodedFrame VideoReader::Impl::convert(const AVFrame* decoded, std::int64_t index) {
-  DecodedFrame out;
+void VideoReader::Impl::convert(const AVFrame* decoded, std::int64_t index, DecodedFrame& out) {
   out.index = index;
   out.pts_us = pts_list_us[std::size_t(index)];
   out.width = decoded->width;
@@ -212,7 +212,6 @@ DecodedFrame VideoReader::Impl::convert(const AVFrame* decoded, std::int64_t ind
   std::uint8_t* dst[1] = {out.bgr.data()};
   const int dst_stride[1] = {3 * out.width};
   sws_scale(converter.get(), decoded->data, decoded->linesize, 0, decoded->height, dst, dst_stride);
-  return out;
 }
 
 VideoReader::VideoReader(const std::filesystem::path& path) : impl_(std::make_unique<Impl>()) {
@@ -284,6 +283,10 @@ std::int64_t VideoReader::index_at(std::int64_t pts_us) const {
 }
 
 DecodedFrame VideoReader::decode_at(std::int64_t pts_us) {
+  return frame_at(pts_us);
+}
+
+const DecodedFrame& VideoReader::frame_at(std::int64_t pts_us) {
   Impl& m = *impl_;
   const std::int64_t index = index_at(pts_us);
   if (m.have_cached && m.cached.index == index) return m.cached;
@@ -305,7 +308,8 @@ DecodedFrame VideoReader::decode_at(std::int64_t pts_us) {
       const std::int64_t got = m.exact_index(frame_pts_us);
       if (got >= 0) m.last_output_index = got;
       if (got >= index) {
-        m.cached = m.convert(m.frame.get(), got);
+        m.have_cached = false;  // until the conversion succeeded
+        m.convert(m.frame.get(), got, m.cached);
         m.have_cached = true;
         av_frame_unref(m.frame.get());
         return m.cached;

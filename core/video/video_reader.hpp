@@ -60,6 +60,10 @@ class VideoReader {
   // keyframe at or before it and decodes forward; reading forward frame by
   // frame decodes each frame once. FormatError if the data does not decode.
   DecodedFrame decode_at(std::int64_t pts_us);
+  // The same frame without the copy: a reference to the reader's own buffer,
+  // valid until the next decode_at / frame_at call or the reader's end. The
+  // exporter reads every frame once; two 800x800 copies per frame cost it 6 %.
+  const DecodedFrame& frame_at(std::int64_t pts_us);
 
   // What a killed writer left: needs only a readable header (ftyp + moov).
   // FormatError when even that is missing (e.g. killed before the header was

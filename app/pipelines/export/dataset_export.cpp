@@ -16,6 +16,7 @@
 #include "core/build_info.hpp"
 #include "core/episode/episode_reader.hpp"
 #include "core/errors.hpp"
+#include "core/jobs/prefetcher.hpp"
 #include "core/storage/episode_store.hpp"
 #include "core/storage/sha256.hpp"
 #include "core/storage/staged_output.hpp"
@@ -31,6 +32,8 @@ using export_detail::SinkLayout;
 constexpr const char* kManifestFileName = "manifest.json";
 // An episode without a trim out point runs to its end; the sampler stops where its streams do.
 constexpr TimeNs kOpenEndNs = std::numeric_limits<TimeNs>::max() / 4;
+// Samples the sampler thread may run ahead of the sink (each about 150 kB at 224x224).
+constexpr std::size_t kSamplesAhead = 4;
 
 struct Planned {
   EpisodeRecord record;
@@ -214,16 +217,23 @@ std::uint64_t folder_bytes(const std::filesystem::path& folder) {
   return total;
 }
 
-// Writes one episode's samples (cropped or padded to `frames`); false when cancelled.
+// Writes one episode's samples (cropped or padded to `frames`); false when cancelled. The
+// sampler (decode, resize, mapping) runs a few frames ahead on its own thread while the sink
+// writes: the two halves take about the same time, so an export uses both cores.
 bool write_episode(DatasetSink& sink, const Planned& p, const SamplerConfig& config,
                    std::size_t frames, const CancelToken& cancel,
                    const std::function<void(std::size_t)>& on_frame) {
   EpisodeSampler sampler = EpisodeSampler::open(p.folder, config);
   sink.begin_episode({p.record.uid, p.record.task, p.record.success});
+  Prefetcher<EpisodeSample> ahead(kSamplesAhead,
+                                  [&sampler](EpisodeSample& s) { return sampler.next(s); });
   EpisodeSample sample;
   std::size_t written = 0;
-  while (written < frames && sampler.next(sample)) {
+  while (written < frames) {
     if (cancel.cancelled()) return false;
+    EpisodeSample* next = ahead.next();
+    if (next == nullptr) break;
+    std::swap(sample, *next);  // the slot gets this sample's buffers back: no copy, no allocation
     sink.append(sample);
     on_frame(++written);
   }
