@@ -1,0 +1,124 @@
+// `seedumi export` across conditions and ACT's equal-length option, through the real CLI: two
+// human demos of different lengths, a P- mapping from babbling and a P+ fine-tuned on paired
+// replays of those demos, then ACT datasets compared with h5py (tests/app/export/compare_act.py):
+// P- and P+ give the same observations and wrist actions but different hand actions, and
+// --act-equal-length pad / crop give every episode the longest / shortest length.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "tests/app/support/cli_run.hpp"
+
+namespace fs = std::filesystem;
+using namespace seedumi::cli_test;
+
+namespace {
+
+fs::path data_dir() {
+  static const fs::path dir =
+      fs::temp_directory_path() / ("seedumi-export-cond-" + std::to_string(::getpid()));
+  return dir;
+}
+
+RunResult cli(const std::string& args) {
+  return run_cli(data_dir(), args);
+}
+
+fs::path dataset(const std::string& name) {
+  return data_dir() / "datasets" / name;
+}
+
+struct Made {
+  std::vector<std::string> demos;  // 3 s and 4 s long
+  std::string p_minus;
+  std::string p_plus;
+};
+
+Made record_and_calibrate() {
+  fs::remove_all(data_dir());
+  fs::create_directories(data_dir() / "datasets");
+  Made m;
+  for (const auto& [object, seconds] :
+       std::vector<std::pair<std::string, int>>{{"rubber_ball", 3}, {"rigid_block", 4}}) {
+    const auto rec = json_of(cli("--json record --rig '" + sim_grasp_rig(object) +
+                                 "' --kind human_demo --object " + object + " --seconds " +
+                                 std::to_string(seconds)));
+    m.demos.push_back(rec["episodes"][0]["uid"]);
+  }
+  const std::string babbling = json_of(cli("calibrate babble --rig sim --json"))["episode_uid"];
+  m.p_minus = json_of(cli("calibrate fit --babbling " + babbling + " --epochs 2 --json"))["uid"];
+  json_of(
+      cli("calibrate replay --json --mapping " + m.p_minus + " " + m.demos[0] + " " + m.demos[1]));
+  m.p_plus = json_of(cli("calibrate finetune --mapping " + m.p_minus + " --babbling " + babbling +
+                         " --epochs 1 --g-epochs 3 --json"))["uid"];
+  return m;
+}
+
+nlohmann::json export_act(const Made& m, const std::string& condition, const std::string& name,
+                          const std::string& extra = "") {
+  const std::string mapping = condition == "P+" ? m.p_plus : m.p_minus;
+  // Only the two human demos: the paired replays are robot-side episodes of their own kind.
+  return json_of(cli("export --json --format act --condition " + condition + " --mapping " +
+                     mapping + " --episodes " + m.demos[0] + " " + m.demos[1] + " --out '" +
+                     dataset(name).string() + "' " + extra));
+}
+
+}  // namespace
+
+TEST(CliExportConditions, PPlusChangesOnlyTheHandActionsAndEqualLengthPadsOrCrops) {
+  const Made m = record_and_calibrate();
+  ASSERT_FALSE(m.p_plus.empty());
+  for (const auto& [condition, name, extra] :
+       std::vector<std::array<std::string, 3>>{{"P-", "pminus", ""},
+                                               {"P+", "pplus", ""},
+                                               {"P-", "pad", "--act-equal-length pad"},
+                                               {"P-", "crop", "--act-equal-length crop"}}) {
+    const auto report = export_act(m, condition, name, extra);
+    ASSERT_EQ(report["status"], "complete") << name << report.dump();
+    ASSERT_EQ(report["episodes"].size(), 2U) << name;
+  }
+  const auto c =
+      python_json("compare_act.py",
+                  "'" + dataset("pminus").string() + "' '" + dataset("pplus").string() + "' '" +
+                      dataset("pad").string() + "' '" + dataset("crop").string() + "'",
+                  data_dir().string() + ".py.stderr");
+  ASSERT_TRUE(c.contains("base")) << c.dump();
+  const auto& lengths = c["base"]["lengths"];
+  ASSERT_EQ(lengths.size(), 2U);
+  const std::size_t short_len = lengths[0], long_len = lengths[1];
+  // A live recording's span starts at its first fisheye frame, which a loaded machine delays:
+  // the lengths are not exactly 90 and 120, but the 4 s demo is the longer one.
+  EXPECT_GT(short_len, 30U);
+  EXPECT_GT(long_len, short_len);
+
+  // P+ against P-: the same frames, encoders and wrist, a different hand through the mapping.
+  const auto& pplus = c["others"][0];
+  EXPECT_EQ(pplus["lengths"], lengths);
+  for (const auto& e : pplus["vs_base"]) {
+    EXPECT_EQ(e["image_max"], 0);
+    EXPECT_EQ(e["qpos_max"].get<double>(), 0.0);
+    EXPECT_LT(e["wrist_max"].get<double>(), 1e-7);
+    // Fine-tuning on paired replays moves the mapping's output: by more than float noise.
+    EXPECT_GT(e["hand_mean"].get<double>(), 1e-4) << e.dump();
+  }
+
+  // pad: both as long as the longer, the shorter one's last action held for the extra frames.
+  const auto& pad = c["others"][1];
+  EXPECT_EQ(pad["lengths"], nlohmann::json::array({long_len, long_len}));
+  EXPECT_GE(pad["trailing_repeats"][0].get<std::size_t>(), long_len - short_len);
+  for (const auto& e : pad["vs_base"]) EXPECT_EQ(e["hand_max"].get<double>(), 0.0);
+  // crop: both as long as the shorter, the longer one's first frames unchanged.
+  const auto& crop = c["others"][2];
+  EXPECT_EQ(crop["lengths"], nlohmann::json::array({short_len, short_len}));
+  for (const auto& e : crop["vs_base"]) {
+    EXPECT_EQ(e["frames"], short_len);
+    EXPECT_EQ(e["hand_max"].get<double>(), 0.0);
+    EXPECT_EQ(e["image_max"], 0);
+  }
+  fs::remove_all(data_dir());
+  for (const char* suffix : {".stderr", ".py.stderr"}) fs::remove(data_dir().string() + suffix);
+}
