@@ -326,7 +326,7 @@ LeRobotWriter::LeRobotWriter(fs::path root, LeRobotLayout layout)
     m.episodes_row_bytes += bytes;
   };
   episode_column("episode_index", ColumnType::Int64, 8);
-  episode_column("tasks", ColumnType::String, 64);
+  episode_column("tasks", ColumnType::ListString, 64);
   episode_column("length", ColumnType::Int64, 8);
   episode_column("data/chunk_index", ColumnType::Int64, 8);
   episode_column("data/file_index", ColumnType::Int64, 8);
@@ -501,7 +501,7 @@ void LeRobotWriter::append_frame(std::span<const float> state, std::span<const f
 std::vector<Value> LeRobotWriter::Impl::episode_row() {
   std::vector<Value> row;
   row.emplace_back(*episode_index);
-  row.emplace_back(tasks[static_cast<std::size_t>(episode_task)]);
+  row.emplace_back(std::vector<std::string>{tasks[static_cast<std::size_t>(episode_task)]});
   row.emplace_back(episode_frames);
   row.emplace_back(std::int64_t{episode_data_chunk});
   row.emplace_back(std::int64_t{episode_data_file});

@@ -26,10 +26,9 @@
 // to_timestamp (float64 s inside that mp4: frame k of the episode is at
 // from_timestamp + k / fps exactly), stats/<feature>/<stat> for the vector and
 // scalar features, meta/episodes/chunk_index, meta/episodes/file_index.
-// "tasks" is a string column (LeRobot writes list<string>): the Parquet writer
-// has no list-of-strings type yet; LeRobot's loader drops nothing it needs.
-// Per-episode image stats (nested (3,1,1) lists) are left out for the same
-// reason; meta/stats.json has them.
+// "tasks" is list<string> (one task per episode here), as LeRobot writes it.
+// Per-episode image stats (nested (3,1,1) lists) are left out: the Parquet
+// writer has no nested-list type; meta/stats.json has them.
 //
 // Statistics (core/export/feature_stats.hpp): mean/std exact (Welford/Chan),
 // min/max exact, quantiles from LeRobot's histogram scheme (5000 bins per

@@ -58,9 +58,9 @@ std::size_t alternative_of(ColumnType type) {
   return static_cast<std::size_t>(type);
 }
 
-constexpr const char* kAlternativeNames[] = {"int32",         "int64",         "float32",
-                                             "float64",       "bool",          "string",
-                                             "list<float32>", "list<float64>", "list<int64>"};
+constexpr const char* kAlternativeNames[] = {
+    "int32",  "int64",         "float32",       "float64",     "bool",
+    "string", "list<float32>", "list<float64>", "list<int64>", "list<string>"};
 
 LeafValues empty_leaf(ColumnType type) {
   switch (type) {
@@ -78,6 +78,7 @@ LeafValues empty_leaf(ColumnType type) {
     case ColumnType::Bool:
       return std::vector<bool>{};
     case ColumnType::String:
+    case ColumnType::ListString:
       return std::vector<std::string>{};
   }
   return std::vector<std::int64_t>{};
@@ -99,6 +100,7 @@ pq::PhysicalType physical_type(ColumnType type) {
     case ColumnType::Bool:
       return pq::BOOLEAN;
     case ColumnType::String:
+    case ColumnType::ListString:
       return pq::BYTE_ARRAY;
   }
   return pq::INT64;
@@ -120,6 +122,14 @@ std::size_t plain_bytes(const T& value) {
   } else {
     return sizeof(T);
   }
+}
+
+// A list's PLAIN bytes plus its 4-byte length (as buffered, for sizing).
+template <typename T>
+std::size_t list_bytes(const std::vector<T>& list) {
+  std::size_t bytes = 4;
+  for (const auto& v : list) bytes += plain_bytes(v);
+  return bytes;
 }
 
 // Definition and repetition levels as the RLE / bit-packed hybrid (the only
@@ -278,7 +288,7 @@ const char* column_type_name(ColumnType type) {
 
 bool is_list(ColumnType type) {
   return type == ColumnType::ListFloat32 || type == ColumnType::ListFloat64 ||
-         type == ColumnType::ListInt64;
+         type == ColumnType::ListInt64 || type == ColumnType::ListString;
 }
 
 struct ParquetWriter::Impl {
@@ -332,7 +342,7 @@ struct ParquetWriter::Impl {
             } else if constexpr (std::is_arithmetic_v<Row>) {
               bytes += sizeof(Row);
             } else {
-              bytes += 4 + values[row].size() * sizeof(typename Row::value_type);
+              bytes += list_bytes(values[row]);
             }
           },
           column);
@@ -347,7 +357,7 @@ struct ParquetWriter::Impl {
           if constexpr (std::is_same_v<V, std::string> || std::is_arithmetic_v<V>) {
             return plain_bytes(v);
           } else {
-            return 4 + v.size() * sizeof(typename V::value_type);
+            return list_bytes(v);
           }
         },
         value);
@@ -497,6 +507,15 @@ struct ParquetWriter::Impl {
     return static_cast<std::int64_t>(levels);
   }
 
+  // ConvertedType UTF8 and LogicalType STRING, as pyarrow annotates string leaves.
+  static void write_string_annotation(CompactWriter& out) {
+    out.field_i32(6, pq::UTF8);
+    out.field_struct_begin(10);  // LogicalType union: STRING
+    out.field_struct_begin(1);
+    out.struct_end();
+    out.struct_end();
+  }
+
   void write_schema_element(CompactWriter& out, const Column& column) const {
     const ColumnSpec& spec = column.spec;
     const pq::Repetition repetition = spec.required ? pq::REQUIRED : pq::OPTIONAL;
@@ -505,13 +524,7 @@ struct ParquetWriter::Impl {
       out.field_i32(1, physical_type(spec.type));
       out.field_i32(3, repetition);
       out.field_binary(4, spec.name);
-      if (spec.type == ColumnType::String) {
-        out.field_i32(6, pq::UTF8);
-        out.field_struct_begin(10);  // LogicalType union: STRING
-        out.field_struct_begin(1);
-        out.struct_end();
-        out.struct_end();
-      }
+      if (spec.type == ColumnType::String) write_string_annotation(out);
       out.struct_end();
       return;
     }
@@ -537,6 +550,7 @@ struct ParquetWriter::Impl {
     out.field_i32(1, physical_type(spec.type));
     out.field_i32(3, repetition);
     out.field_binary(4, "element");
+    if (spec.type == ColumnType::ListString) write_string_annotation(out);
     out.struct_end();
   }
 

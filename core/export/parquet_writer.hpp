@@ -5,7 +5,7 @@
 // PLAIN values, data pages v1, RLE/bit-packed levels, no compression, column
 // chunk statistics in min_value/max_value, and the schema pyarrow writes for
 // the same Arrow types, so pyarrow / HF datasets read back the types LeRobot
-// expects (int64, float32, string, list<float32>, ...).
+// expects (int64, float32, string, list<float32>, list<string>, ...).
 //
 // Every column chunk carries min_value/max_value (NaN left out, strings by
 // unsigned bytes and stored whole) and null_count, which, as in Arrow and
@@ -42,6 +42,7 @@ enum class ColumnType {
   ListFloat32,  // LIST of FLOAT, the standard 3-level list
   ListFloat64,  // LIST of DOUBLE
   ListInt64,    // LIST of INT64
+  ListString,   // LIST of BYTE_ARRAY STRING (Arrow list<string>, LeRobot's episodes "tasks")
 };
 const char* column_type_name(ColumnType type);
 bool is_list(ColumnType type);
@@ -76,13 +77,14 @@ using ColumnValues =
     std::variant<std::vector<std::int32_t>, std::vector<std::int64_t>, std::vector<float>,
                  std::vector<double>, std::vector<bool>, std::vector<std::string>,
                  std::vector<std::vector<float>>, std::vector<std::vector<double>>,
-                 std::vector<std::vector<std::int64_t>>>;
+                 std::vector<std::vector<std::int64_t>>, std::vector<std::vector<std::string>>>;
 
 // One value of one row, for append_row(). The alternative must match the
 // column's type exactly (an int literal is int32_t: write INT64 values as
 // std::int64_t{5}).
-using Value = std::variant<std::int32_t, std::int64_t, float, double, bool, std::string,
-                           std::vector<float>, std::vector<double>, std::vector<std::int64_t>>;
+using Value =
+    std::variant<std::int32_t, std::int64_t, float, double, bool, std::string, std::vector<float>,
+                 std::vector<double>, std::vector<std::int64_t>, std::vector<std::string>>;
 
 class ParquetWriter {
  public:

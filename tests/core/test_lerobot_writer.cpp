@@ -261,6 +261,7 @@ TEST_F(LeRobotDataset, EpisodesParquetLocatesEveryEpisode) {
   const std::string v = std::string("videos/") + kCamera + "/";
   EXPECT_EQ(column_type(t, "episode_index"), "BIGINT");
   EXPECT_EQ(column_type(t, "length"), "BIGINT");
+  EXPECT_EQ(column_type(t, "tasks"), "VARCHAR[]");  // list<string>, as LeRobot writes it
   EXPECT_EQ(column_type(t, "dataset_from_index"), "BIGINT");
   EXPECT_EQ(column_type(t, v + "from_timestamp"), "DOUBLE");
   EXPECT_EQ(column_type(t, "stats/observation.state/mean"), "DOUBLE[]");
@@ -270,7 +271,7 @@ TEST_F(LeRobotDataset, EpisodesParquetLocatesEveryEpisode) {
   for (std::size_t e = 0; e < kLengths.size(); ++e) {
     const json& row = t["rows"][e];
     EXPECT_EQ(integer(row[column(t, "episode_index")]), static_cast<std::int64_t>(e));
-    EXPECT_EQ(row[column(t, "tasks")], kTasks[e]);
+    EXPECT_EQ(row[column(t, "tasks")], json::array({kTasks[e]}));  // list<string>
     EXPECT_EQ(integer(row[column(t, "length")]), kLengths[e]);
     EXPECT_EQ(integer(row[column(t, "data/chunk_index")]), 0);
     EXPECT_EQ(integer(row[column(t, "data/file_index")]), 0);

@@ -161,6 +161,7 @@ struct Table {
   std::vector<std::vector<float>> state;
   std::vector<std::vector<double>> action;
   std::vector<std::vector<std::int64_t>> ids;
+  std::vector<std::vector<std::string>> tags;  // list<string>, as LeRobot's episodes "tasks"
 
   std::size_t rows() const { return index.size(); }
 };
@@ -174,7 +175,8 @@ std::vector<ColumnSpec> table_schema() {
           {"task", ColumnType::String, /*required=*/true},
           {"observation.state", ColumnType::ListFloat32},
           {"action", ColumnType::ListFloat64},
-          {"ids", ColumnType::ListInt64, /*required=*/true}};
+          {"ids", ColumnType::ListInt64, /*required=*/true},
+          {"tags", ColumnType::ListString}};
 }
 
 Table make_table(std::size_t rows) {
@@ -216,6 +218,9 @@ Table make_table(std::size_t rows) {
     for (std::size_t j = 0; j < d.size(); ++j) d[j] = k * 1000 + static_cast<std::int64_t>(j);
     if (i == 18) d = {kInt64Min, 0, kInt64Max};
     t.ids.push_back(d);
+    std::vector<std::string> g(i % 4);  // 0..3 strings, empty ones and long ones included
+    for (std::size_t j = 0; j < g.size(); ++j) g[j] = tasks[(i + j) % tasks.size()];
+    t.tags.push_back(g);
   }
   return t;
 }
@@ -231,14 +236,15 @@ void append_table(ParquetWriter& writer, const Table& t, std::size_t batch_rows,
                   std::size_t batch) {
   for (std::size_t begin = 0; begin < batch_rows; begin += batch) {
     const std::size_t end = std::min(batch_rows, begin + batch);
-    writer.append_columns(
-        {slice(t.index, begin, end), slice(t.frame, begin, end), slice(t.timestamp_s, begin, end),
-         slice(t.value, begin, end), slice(t.flag, begin, end), slice(t.task, begin, end),
-         slice(t.state, begin, end), slice(t.action, begin, end), slice(t.ids, begin, end)});
+    writer.append_columns({slice(t.index, begin, end), slice(t.frame, begin, end),
+                           slice(t.timestamp_s, begin, end), slice(t.value, begin, end),
+                           slice(t.flag, begin, end), slice(t.task, begin, end),
+                           slice(t.state, begin, end), slice(t.action, begin, end),
+                           slice(t.ids, begin, end), slice(t.tags, begin, end)});
   }
   for (std::size_t i = batch_rows; i < t.rows(); ++i) {
     writer.append_row({t.index[i], t.frame[i], t.timestamp_s[i], t.value[i], bool(t.flag[i]),
-                       t.task[i], t.state[i], t.action[i], t.ids[i]});
+                       t.task[i], t.state[i], t.action[i], t.ids[i], t.tags[i]});
   }
 }
 
@@ -246,7 +252,7 @@ void expect_rows(const json& read, const Table& t) {
   ASSERT_EQ(read["rows"].size(), t.rows());
   for (std::size_t i = 0; i < t.rows(); ++i) {
     const json& row = read["rows"][i];
-    ASSERT_EQ(row.size(), 9u);
+    ASSERT_EQ(row.size(), 10u);
     EXPECT_TRUE(same_value(row[0], t.index[i])) << "index, row " << i;
     EXPECT_TRUE(same_value(row[1], t.frame[i])) << "frame, row " << i;
     EXPECT_TRUE(same_value(row[2], t.timestamp_s[i])) << "timestamp, row " << i;
@@ -256,6 +262,7 @@ void expect_rows(const json& read, const Table& t) {
     EXPECT_TRUE(same_list(row[6], t.state[i])) << "observation.state, row " << i;
     EXPECT_TRUE(same_list(row[7], t.action[i])) << "action, row " << i;
     EXPECT_TRUE(same_list(row[8], t.ids[i])) << "ids, row " << i;
+    EXPECT_TRUE(same_list(row[9], t.tags[i])) << "tags, row " << i;
   }
 }
 
@@ -305,7 +312,8 @@ TEST(ParquetWriter, EveryTypeRoundTripsThroughDuckDB) {
       {"task", "VARCHAR"},
       {"observation.state", "FLOAT[]"},
       {"action", "DOUBLE[]"},
-      {"ids", "BIGINT[]"}};
+      {"ids", "BIGINT[]"},
+      {"tags", "VARCHAR[]"}};
   ASSERT_EQ(read["columns"].size(), columns.size());
   for (std::size_t c = 0; c < columns.size(); ++c) {
     EXPECT_EQ(read["columns"][c]["name"], columns[c].first);
@@ -353,6 +361,28 @@ TEST(ParquetWriter, EveryTypeRoundTripsThroughDuckDB) {
   ASSERT_NE(ids_element, nullptr);
   EXPECT_EQ((*ids_element)["type"], "INT64");
   EXPECT_EQ((*ids_element)["repetition_type"], "REQUIRED");
+  // list<string>: a LIST of UTF8 BYTE_ARRAY elements, as pyarrow writes list<string>.
+  const json* tags = schema_element(read, "tags");
+  ASSERT_NE(tags, nullptr);
+  EXPECT_EQ((*tags)["repetition_type"], "OPTIONAL");
+  EXPECT_EQ((*tags)["converted_type"], "LIST");
+  EXPECT_EQ((*tags)["logical_type"], "ListType()");
+  const json* tags_element = schema_element(read, "element", 3);
+  ASSERT_NE(tags_element, nullptr);
+  EXPECT_EQ((*tags_element)["type"], "BYTE_ARRAY");
+  EXPECT_EQ((*tags_element)["repetition_type"], "OPTIONAL");
+  EXPECT_EQ((*tags_element)["converted_type"], "UTF8");
+  EXPECT_EQ((*tags_element)["logical_type"], "StringType()");
+  const auto tags_chunks = chunks_of(read, "tags, list, element");
+  ASSERT_EQ(tags_chunks.size(), 3u);
+  std::size_t tag_levels = 0, empty_tag_lists = 0;
+  for (std::size_t i = 0; i < 1000; ++i) {
+    tag_levels += std::max<std::size_t>(1, t.tags[i].size());
+    empty_tag_lists += t.tags[i].empty() ? 1 : 0;
+  }
+  EXPECT_EQ(tags_chunks[0]["num_values"], std::to_string(tag_levels));
+  EXPECT_EQ(tags_chunks[0]["stats_null_count"], std::to_string(empty_tag_lists));
+  EXPECT_EQ(tags_chunks[0]["stats_min_value"], "");
   const json* index = schema_element(read, "index");
   ASSERT_NE(index, nullptr);
   EXPECT_EQ((*index)["type"], "INT64");
@@ -481,7 +511,7 @@ TEST(ParquetWriter, EmptyFileHasSchemaAndNoRowGroups) {
   writer.close();
   const json read = read_back(file);
   EXPECT_EQ(read["rows"].size(), 0u);
-  EXPECT_EQ(read["columns"].size(), 9u);
+  EXPECT_EQ(read["columns"].size(), 10u);
   EXPECT_EQ(read["file"][0]["num_row_groups"], "0");
 }
 
