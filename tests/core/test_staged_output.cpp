@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "core/errors.hpp"
+#include "core/storage/file_util.hpp"
 #include "core/storage/staged_output.hpp"
 #include "tests/core/temp_dir.hpp"
 
@@ -56,6 +57,38 @@ TEST(StagedOutput, ACrashedWritersStagingFolderIsCleared) {
   const auto removed = remove_stale_partials(out);
   ASSERT_EQ(removed.size(), 1U);
   EXPECT_FALSE(fs::exists(stale));
+}
+
+// Appending: the staging folder starts as a linked copy; replacing a file there (a new file renamed
+// over the name) and adding files leave the original as it was until commit() swaps the folders.
+TEST(StagedOutput, CopyOfExistingLeavesTheOriginalUntilTheSwap) {
+  test::TempDir dir;
+  const fs::path out = dir.path() / "dataset";
+  fs::create_directories(out / "data");
+  write_file_atomically(out / "meta.json", "old");
+  write_file_atomically(out / "data" / "file-000.bin", "frames");
+  {
+    StagedOutput staged(out, StagingStart::CopyOfExisting);
+    EXPECT_EQ(read_small_file(staged.staging_path() / "data" / "file-000.bin"), "frames");
+    write_file_atomically(staged.staging_path() / "meta.json", "new");
+    write_file_atomically(staged.staging_path() / "data" / "file-001.bin", "more");
+    // Abandoned: the original is untouched and no staging folder is left.
+  }
+  EXPECT_EQ(read_small_file(out / "meta.json"), "old");
+  EXPECT_FALSE(fs::exists(out / "data" / "file-001.bin"));
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), fs::directory_iterator()), 1);
+  {
+    StagedOutput staged(out, StagingStart::CopyOfExisting);
+    write_file_atomically(staged.staging_path() / "meta.json", "new");
+    write_file_atomically(staged.staging_path() / "data" / "file-001.bin", "more");
+    EXPECT_EQ(read_small_file(out / "meta.json"), "old");
+    staged.commit();
+    EXPECT_FALSE(fs::exists(staged.staging_path()));  // the old tree is gone
+  }
+  EXPECT_EQ(read_small_file(out / "meta.json"), "new");
+  EXPECT_EQ(read_small_file(out / "data" / "file-000.bin"), "frames");
+  EXPECT_EQ(read_small_file(out / "data" / "file-001.bin"), "more");
+  EXPECT_THROW(StagedOutput(dir.path() / "missing", StagingStart::CopyOfExisting), ConfigError);
 }
 
 }  // namespace
