@@ -3,7 +3,7 @@
 //                [--since ISO] [--until ISO] [--episodes UID...] [--fps F] [--image-size WxH]
 //                [--wrist-rotation axis-angle|rot6d] [--wrist-frame relative|absolute]
 //                [--wrist-in-state] [--skip-incomplete] [--act-equal-length keep|pad|crop]
-//                [--valid-fraction X] --out DIR [--json]
+//                [--valid-fraction X] --out DIR [--append] [--json]
 // seedumi exports [--json]
 #include "app/cli/cmd_export.hpp"
 
@@ -37,6 +37,7 @@ struct ExportFlags {
   double valid_fraction = 0.1;
   std::uint64_t seed = 1;
   std::string out;
+  bool append = false;
   bool json = false;
 };
 
@@ -108,13 +109,16 @@ DatasetExportOptions options_from(const ExportFlags& f) {
   o.seed = f.seed;
   if (f.out.empty()) throw ConfigError("--out DIR is required");
   o.out = f.out;
+  o.destination = f.append ? ExportDestination::AppendToExisting : ExportDestination::NewDataset;
   return o;
 }
 
 int run_export(const GlobalOptions& g, const ExportFlags& f) {
   const DatasetExportOptions options = options_from(f);  // bad flags: refused before anything
   CliContext ctx(g);
-  CancelWatch watch("export: interrupted, stopping; nothing is left under the destination");
+  CancelWatch watch(options.destination == ExportDestination::AppendToExisting
+                        ? "export: interrupted, stopping; the dataset is left as it was"
+                        : "export: interrupted, stopping; nothing is left under the destination");
   const DatasetExportReport report = export_dataset(
       ctx.root(), ctx.catalog(), options,
       [](const ExportProgress& p) {
@@ -127,9 +131,11 @@ int run_export(const GlobalOptions& g, const ExportFlags& f) {
   if (g.json || f.json) {
     std::cout << j.dump(2) << std::endl;
   } else if (report.status == ExportStatus::Complete) {
-    std::printf("exported %zu episodes, %zu frames (%.1f MB) to %s in %.1f s\n",
-                report.episodes.size(), report.frames, static_cast<double>(report.bytes) / 1e6,
-                report.path.string().c_str(), report.wall_s);
+    const bool appended = report.destination == ExportDestination::AppendToExisting;
+    std::printf("%s %zu episodes, %zu frames (%.1f MB) to %s in %.1f s (%zu episodes there now)\n",
+                appended ? "appended" : "exported", report.episodes.size(), report.frames,
+                static_cast<double>(report.bytes) / 1e6, report.path.string().c_str(),
+                report.wall_s, report.dataset_episodes);
     for (const auto& s : report.skipped)
       std::printf("skipped %s: %s\n", s.uid.c_str(), s.reason.c_str());
   }
@@ -202,7 +208,11 @@ void add_export_commands(CLI::App& app, Runner& run) {
                   "keep (act-plus-plus), pad or crop (plain ACT stacks equal lengths)");
   cmd->add_option("--valid-fraction", f->valid_fraction, "robomimic mask/valid share (0.1)");
   cmd->add_option("--seed", f->seed, "the train / valid split's seed");
-  cmd->add_option("--out", f->out, "the dataset folder to create")->required();
+  cmd->add_option("--out", f->out, "the dataset folder to create (with --append: to extend)")
+      ->required();
+  cmd->add_flag("--append", f->append,
+                "add the episodes to the existing lerobot or zarr dataset at --out, exported "
+                "with the same settings; episodes already in it are skipped");
   cmd->add_flag("--json", f->json, "machine-readable output");
   cmd->callback([f, &run] { run = [f](const GlobalOptions& g) { return run_export(g, *f); }; });
 

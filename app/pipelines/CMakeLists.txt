@@ -16,6 +16,7 @@ add_library(seedumi_pipelines STATIC
   calibration/paired_replay_catalog.cpp
   calibration/sim_robot_check.cpp
   # Dataset export (M.3): catalog episodes -> LeRobot, ACT, robomimic or zarr.
+  export/dataset_append.cpp
   export/dataset_export.cpp
   export/export_sinks.cpp)
 seedumi_layer(seedumi_pipelines pipelines)

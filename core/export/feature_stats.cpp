@@ -65,6 +65,41 @@ StatsSummary exact_vector_stats(std::span<const double> values, std::size_t dims
   return s;
 }
 
+StatsSummary merge_stats(const StatsSummary& a, const StatsSummary& b) {
+  const std::size_t dims = a.mean.size();
+  const auto same = [dims](const std::vector<double>& v) { return v.size() == dims; };
+  bool ok = b.mean.size() == dims && same(a.min) && same(a.max) && same(a.std) && same(b.min) &&
+            same(b.max) && same(b.std);
+  for (std::size_t q = 0; q < kQuantileCount; ++q)
+    ok = ok && same(a.quantiles[q]) && same(b.quantiles[q]);
+  if (!ok)
+    throw ConfigError("statistics of " + std::to_string(dims) + " and " +
+                      std::to_string(b.mean.size()) + " dimensions cannot be merged");
+  if (b.count <= 0) return a;
+  if (a.count <= 0) return b;
+  StatsSummary s = empty_summary(dims);
+  s.count = a.count + b.count;
+  const double n_a = static_cast<double>(a.count);
+  const double n_b = static_cast<double>(b.count);
+  const double n = n_a + n_b;
+  for (std::size_t d = 0; d < dims; ++d) {
+    s.mean[d] = (a.mean[d] * n_a + b.mean[d] * n_b) / n;
+    const double da = a.mean[d] - s.mean[d];
+    const double db = b.mean[d] - s.mean[d];
+    const double var =
+        ((a.std[d] * a.std[d] + da * da) * n_a + (b.std[d] * b.std[d] + db * db) * n_b) / n;
+    s.std[d] = std::sqrt(std::max(0.0, var));
+    s.min[d] = std::fmin(a.min[d], b.min[d]);  // NaN (no finite value) on one side is ignored
+    s.max[d] = std::fmax(a.max[d], b.max[d]);
+    for (std::size_t q = 0; q < kQuantileCount; ++q) {
+      const double qa = a.quantiles[q][d];
+      const double qb = b.quantiles[q][d];
+      s.quantiles[q][d] = std::isnan(qa) ? qb : std::isnan(qb) ? qa : (qa * n_a + qb * n_b) / n;
+    }
+  }
+  return s;
+}
+
 RunningVectorStats::RunningVectorStats(std::size_t dims, std::size_t histogram_bins)
     : dims_(dims),
       bins_(histogram_bins),

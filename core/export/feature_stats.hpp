@@ -35,6 +35,13 @@ struct StatsSummary {
   std::int64_t count = 0;  // frames (vectors) or sampled images, as LeRobot counts
 };
 
+// Two summaries of one feature over disjoint frames (an existing dataset's meta/stats.json and
+// the episodes appended to it), merged as LeRobot's aggregate_feature_stats does: count the sum,
+// mean and std exact (count-weighted mean, parallel variance), min/max exact, each quantile the
+// count-weighted mean of the two (an approximation: the values themselves are gone).
+// ConfigError when the dimensions differ; a summary with count 0 is ignored.
+StatsSummary merge_stats(const StatsSummary& a, const StatsSummary& b);
+
 // Exact statistics of `rows` vectors of `dims` values stored row-major.
 // ConfigError when rows == 0 or the size does not match.
 StatsSummary exact_vector_stats(std::span<const double> values, std::size_t dims);

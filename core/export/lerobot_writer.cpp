@@ -12,6 +12,7 @@
 
 #include "core/errors.hpp"
 #include "core/export/feature_stats.hpp"
+#include "core/export/lerobot_existing.hpp"
 #include "core/export/parquet_writer.hpp"
 
 namespace seedumi::lerobot {
@@ -156,7 +157,13 @@ struct LeRobotWriter::Impl {
   std::int64_t total_frames = 0;
   bool closed = false;
 
+  // Append: what the dataset held before, and its meta/stats.json.
+  std::int64_t existing_episodes = 0;
+  std::map<std::string, StatsSummary> prior_stats;
+
   void validate_layout();
+  void continue_existing();
+  StatsSummary with_prior(const std::string& key, const StatsSummary& added) const;
   ordered_json features_json() const;
   std::string huggingface_metadata() const;
   void open_data_file();
@@ -297,16 +304,17 @@ void LeRobotWriter::Impl::flush_stats_batch() {
   stats_batch_frames = 0;
 }
 
-LeRobotWriter::LeRobotWriter(fs::path root, LeRobotLayout layout)
+LeRobotWriter::LeRobotWriter(fs::path root, LeRobotLayout layout, LeRobotOpenMode mode)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.root = std::move(root);
   m.layout = std::move(layout);
   m.validate_layout();
   std::error_code ec;
-  if (fs::exists(m.root, ec) && !(fs::is_directory(m.root, ec) && fs::is_empty(m.root, ec))) {
+  if (mode == LeRobotOpenMode::Create && fs::exists(m.root, ec) &&
+      !(fs::is_directory(m.root, ec) && fs::is_empty(m.root, ec))) {
     throw ConfigError("LeRobot dataset folder " + quoted(m.root) +
-                      " already exists and is not empty (appending is not supported)");
+                      " already exists and is not empty (open it in Append mode to add episodes)");
   }
   make_dirs(m.root / "meta");
   for (const auto& task : m.layout.tasks) m.intern_task(task);
@@ -367,9 +375,57 @@ LeRobotWriter::LeRobotWriter(fs::path root, LeRobotLayout layout)
     state.feature = v;
     m.videos.push_back(std::move(state));
   }
+  if (mode == LeRobotOpenMode::Append) m.continue_existing();
   m.open_data_file();
   m.open_episodes_file();
   for (auto& v : m.videos) m.open_video_file(v);
+}
+
+void LeRobotWriter::Impl::continue_existing() {
+  const ExistingLeRobotDataset e = read_existing_lerobot(root);
+  const std::string where = "cannot append to LeRobot dataset " + quoted(root) + ": ";
+  if (e.fps != layout.fps)
+    throw ConfigError(where + "it is " + std::to_string(e.fps) + " fps, the new episodes " +
+                      std::to_string(layout.fps) + " fps");
+  const ordered_json features = features_json();
+  for (const auto& [key, feature] : features.items()) {
+    if (!e.features.contains(key)) throw ConfigError(where + "it has no feature '" + key + "'");
+    if (e.features.at(key) != feature)
+      throw ConfigError(where + "feature '" + key + "' is " + e.features.at(key).dump() +
+                        " there, " + feature.dump() + " here");
+  }
+  for (const auto& [key, feature] : e.features.items())
+    if (!features.contains(key))
+      throw ConfigError(where + "its feature '" + key + "' is not in the new episodes");
+  if (e.total_tasks != static_cast<std::int64_t>(tasks.size()))
+    throw ConfigError(where + "it has " + std::to_string(e.total_tasks) + " tasks, " +
+                      std::to_string(tasks.size()) + " were given as its task list");
+  layout.chunks_size = e.chunks_size;
+  layout.data_files_size_in_mb = e.data_files_size_in_mb;
+  layout.video_files_size_in_mb = e.video_files_size_in_mb;
+  existing_episodes = total_episodes = e.total_episodes;
+  total_frames = e.total_frames;
+  prior_stats = e.stats;
+  const ChunkFileIndex data_next = next_chunk_file(e.last_data, layout.chunks_size);
+  data_chunk = data_next.chunk_index;
+  data_file = data_next.file_index;
+  const ChunkFileIndex episodes_next = next_chunk_file(e.last_episodes, layout.chunks_size);
+  episodes_chunk = episodes_next.chunk_index;
+  episodes_file = episodes_next.file_index;
+  for (auto& v : videos) {
+    const auto last = e.last_video.find(v.feature.key);
+    const ChunkFileIndex next =
+        next_chunk_file(last == e.last_video.end() ? std::nullopt : std::optional(last->second),
+                        layout.chunks_size);
+    v.chunk_index = next.chunk_index;
+    v.file_index = next.file_index;
+  }
+}
+
+StatsSummary LeRobotWriter::Impl::with_prior(const std::string& key,
+                                             const StatsSummary& added) const {
+  const auto prior = prior_stats.find(key);
+  return prior == prior_stats.end() ? added : merge_stats(prior->second, added);
 }
 
 LeRobotWriter::~LeRobotWriter() = default;
@@ -578,22 +634,33 @@ void LeRobotWriter::Impl::write_tasks() {
                                {"creator", {{"library", "pyarrow"}, {"version", "14.0.0"}}},
                                {"pandas_version", "2.1.0"}};
   options.key_value_metadata = {{"pandas", pandas.dump()}};
-  ParquetWriter writer(root / "meta" / "tasks.parquet",
-                       {{"task_index", ColumnType::Int64}, {"task", ColumnType::String}}, options);
+  // A new file renamed over the old name: an appended dataset's old tasks.parquet is never
+  // written into.
+  const fs::path path = root / "meta" / "tasks.parquet";
+  const fs::path staging = path.string() + ".partial";
+  ParquetWriter writer(staging, {{"task_index", ColumnType::Int64}, {"task", ColumnType::String}},
+                       options);
   for (std::size_t i = 0; i < tasks.size(); ++i) {
     writer.append_row({static_cast<std::int64_t>(i), tasks[i]});
   }
   writer.close();
+  std::error_code ec;
+  fs::rename(staging, path, ec);
+  if (ec)
+    throw IoError("cannot rename " + quoted(staging) + " to " + quoted(path) + ": " + ec.message());
 }
 
 void LeRobotWriter::Impl::write_stats() {
   ordered_json stats = ordered_json::object();
   for (std::size_t i = 0; i < layout.vectors.size(); ++i) {
-    stats[layout.vectors[i].key] = stats_json(dataset_stats[i].summary(), false);
+    const std::string& key = layout.vectors[i].key;
+    stats[key] = stats_json(with_prior(key, dataset_stats[i].summary()), false);
   }
-  for (const auto& v : videos) stats[v.feature.key] = stats_json(v.dataset_stats.summary(), true);
+  for (const auto& v : videos)
+    stats[v.feature.key] = stats_json(with_prior(v.feature.key, v.dataset_stats.summary()), true);
   for (std::size_t i = 0; i < kScalarCount; ++i) {
-    stats[kScalarKeys[i]] = stats_json(dataset_stats[layout.vectors.size() + i].summary(), false);
+    stats[kScalarKeys[i]] = stats_json(
+        with_prior(kScalarKeys[i], dataset_stats[layout.vectors.size() + i].summary()), false);
   }
   write_text_file(root / "meta" / "stats.json", stats.dump(4));
 }
@@ -624,8 +691,10 @@ void LeRobotWriter::close() {
     throw ConfigError("LeRobot dataset " + quoted(m.root) + ": episode " +
                       std::to_string(*m.episode_index) + " is still open; call end_episode()");
   }
-  if (m.total_episodes == 0) {
-    throw ConfigError("LeRobot dataset " + quoted(m.root) + " has no episodes");
+  if (m.total_episodes == m.existing_episodes) {
+    throw ConfigError(
+        "LeRobot dataset " + quoted(m.root) +
+        (m.existing_episodes == 0 ? " has no episodes" : ": no episode was appended"));
   }
   m.data->close();
   m.episodes->close();

@@ -41,6 +41,16 @@
 // Until close() returns, meta/info.json does not exist (and the Parquet files
 // have no footer), so LeRobot refuses a half-written dataset.
 //
+// Appending (LeRobotOpenMode::Append, core/export/lerobot_existing.hpp): the
+// dataset at root must be a complete v3.0 dataset whose info.json fps and
+// features equal the layout's. Episode indices, global indices and task indices
+// continue; the new episodes go into new data, meta/episodes and video files
+// after the last existing ones (chunks_size and file sizes are taken from the
+// existing info.json); meta/tasks.parquet, stats.json (merged with merge_stats)
+// and info.json are rewritten whole, each by renaming a new file over the old
+// one. No existing file is written into, so a caller that works on a
+// hard-linked copy (StagedOutput's CopyOfExisting) leaves the original intact.
+//
 // Not thread-safe: one thread drives one writer.
 #include <cstddef>
 #include <cstdint>
@@ -98,12 +108,20 @@ struct LeRobotFrame {
   double timestamp_s = 0.0;
 };
 
+enum class LeRobotOpenMode : std::uint8_t {
+  Create = 1,  // root must not exist or be an empty folder
+  Append,      // root holds a complete dataset; layout.tasks must be its tasks in index order
+};
+
 class LeRobotWriter {
  public:
   // Creates the dataset at `root`, which must not exist or be an empty folder.
   // ConfigError for an invalid layout (names the feature) or a non-empty root,
-  // IoError when folders or files cannot be created.
-  LeRobotWriter(std::filesystem::path root, LeRobotLayout layout);
+  // IoError when folders or files cannot be created. Append: FormatError when
+  // root is not a complete v3.0 dataset, ConfigError when its fps, features or
+  // task count differ from the layout's (naming which).
+  LeRobotWriter(std::filesystem::path root, LeRobotLayout layout,
+                LeRobotOpenMode mode = LeRobotOpenMode::Create);
   // Without close(): closes the files; the dataset has no meta/info.json.
   ~LeRobotWriter();
   LeRobotWriter(const LeRobotWriter&) = delete;
@@ -121,12 +139,12 @@ class LeRobotWriter {
   void end_episode();
   // Closes every file and writes meta/tasks.parquet, meta/stats.json and, last,
   // meta/info.json. ConfigError while an episode is open or when no episode was
-  // written. Idempotent once it succeeded.
+  // written (appended). Idempotent once it succeeded.
   void close();
 
   const std::filesystem::path& root() const;
   const LeRobotLayout& layout() const;
-  std::int64_t total_episodes() const;  // ended so far
+  std::int64_t total_episodes() const;  // ended so far, those appended to included
   std::int64_t total_frames() const;    // in ended episodes
   std::int64_t total_tasks() const;
 

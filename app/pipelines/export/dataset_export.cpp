@@ -12,11 +12,13 @@
 #include "app/pipelines/calibration/mapping_store.hpp"
 #include "app/pipelines/calibration/paired_dataset.hpp"
 #include "app/pipelines/calibration/paired_replay_catalog.hpp"
+#include "app/pipelines/export/dataset_append.hpp"
 #include "app/pipelines/export/export_sinks.hpp"
 #include "core/build_info.hpp"
 #include "core/episode/episode_reader.hpp"
 #include "core/errors.hpp"
 #include "core/storage/episode_store.hpp"
+#include "core/storage/file_util.hpp"
 #include "core/storage/sha256.hpp"
 #include "core/storage/staged_output.hpp"
 #include "core/time/clock.hpp"
@@ -24,6 +26,7 @@
 namespace seedumi {
 namespace {
 
+using export_detail::AppendTarget;
 using export_detail::DatasetSink;
 using export_detail::EpisodeMeta;
 using export_detail::SinkLayout;
@@ -206,6 +209,25 @@ nlohmann::json options_json(const DatasetExportOptions& o) {
           {"seed", o.seed}};
 }
 
+// The manifest fields that say how every sample was made (what an append must match).
+nlohmann::json manifest_header(const DatasetExportOptions& o,
+                               const std::optional<MappingChoice>& mapping) {
+  nlohmann::json h = {
+      {"format", export_format_name(o.format)},
+      {"condition", export_condition_name(o.condition)},
+      {"mapping", mapping ? nlohmann::json{{"uid", o.mapping_uid},
+                                           {"kind", mapping->stored.record.kind},
+                                           {"folder", mapping->stored.folder.string()},
+                                           {"sha256", mapping->sha256}}
+                          : nlohmann::json(nullptr)},
+      {"options", options_json(o)},
+      {"state_names", state_names(o.sample)},
+      {"action_names", action_names(o.sample)}};
+  // Lets a later append tell this layout from the one before the list<string> tasks column.
+  if (o.format == ExportFormat::LeRobot) h["layout"] = {{"lerobot_episodes_tasks", "list<string>"}};
+  return h;
+}
+
 std::uint64_t folder_bytes(const std::filesystem::path& folder) {
   std::uint64_t total = 0;
   std::error_code ec;
@@ -262,8 +284,31 @@ struct Prepared {
   std::optional<ReplayMapping> mapping;
   std::vector<Planned> planned;
   std::vector<SkippedEpisodeReport> skipped;
+  std::optional<AppendTarget> target;  // appending: the dataset's manifest, checked
   ReplayMapping* mapping_ptr() { return mapping ? &*mapping : nullptr; }
 };
+
+// Appending: episodes the dataset holds already are skipped by name; none left is an error.
+std::vector<EpisodeRecord> not_in_dataset(std::vector<EpisodeRecord> selected,
+                                          const AppendTarget& target, const std::string& out,
+                                          std::vector<SkippedEpisodeReport>& skipped) {
+  std::vector<EpisodeRecord> kept;
+  std::string held;
+  for (EpisodeRecord& r : selected) {
+    const auto found = target.episodes.find(r.uid);
+    if (found == target.episodes.end()) {
+      kept.push_back(std::move(r));
+      continue;
+    }
+    skipped.push_back(
+        {r.uid, "already in the dataset as episode " + std::to_string(found->second)});
+    held += (held.empty() ? "" : ", ") + r.uid;
+  }
+  if (kept.empty())
+    throw ConfigError("export --append: every selected episode is in " + out + " already (" + held +
+                      "); nothing to append");
+  return kept;
+}
 
 Prepared prepare(const DataRoot& root, const Catalog& catalog, const DatasetExportOptions& o,
                  const CancelToken& cancel) {
@@ -274,7 +319,12 @@ Prepared prepare(const DataRoot& root, const Catalog& catalog, const DatasetExpo
     p.mapping.emplace(ReplayMapping::load({ReplayMappingKind::Learned, p.choice->stored.folder},
                                           stored_history_length(p.choice->stored.folder),
                                           o.mapping_uid));
-  p.planned = plan(root, select_episodes(catalog, o), o, p.mapping_ptr(), p.skipped, cancel);
+  std::vector<EpisodeRecord> selected = select_episodes(catalog, o);
+  if (o.destination == ExportDestination::AppendToExisting) {
+    p.target = export_detail::open_append_target(o.out, manifest_header(o, p.choice));
+    selected = not_in_dataset(std::move(selected), *p.target, o.out.string(), p.skipped);
+  }
+  p.planned = plan(root, selected, o, p.mapping_ptr(), p.skipped, cancel);
   return p;
 }
 
@@ -317,7 +367,12 @@ DatasetExportReport export_dataset(const DataRoot& root, Catalog& catalog,
   if (planned.empty())
     throw ConfigError("export: every selected episode was skipped as incomplete");
 
-  StagedOutput staged(report.path);  // ConfigError when the destination exists
+  const bool append = o.destination == ExportDestination::AppendToExisting;
+  report.destination = o.destination;
+  // New: ConfigError when the destination exists. Append: a linked copy of the dataset.
+  StagedOutput staged(report.path, append ? StagingStart::CopyOfExisting : StagingStart::Empty);
+  const std::size_t first_index = append ? prepared.target->episode_count : 0;
+  const std::uint64_t bytes_before = append ? folder_bytes(report.path) : 0;
   DatasetExportRecord row;
   row.uid = make_export_uid(realtime_now_ns(), std::random_device{}());
   row.format = o.format;
@@ -334,6 +389,10 @@ DatasetExportReport export_dataset(const DataRoot& root, Catalog& catalog,
   layout.action_names = action_names(o.sample);
   layout.valid_fraction = o.valid_fraction;
   layout.seed = o.seed;
+  if (append) {
+    layout.mode = export_detail::SinkMode::Append;
+    layout.tasks = prepared.target->tasks;
+  }
 
   ExportProgress pg;
   pg.episodes_total = planned.size();
@@ -364,11 +423,12 @@ DatasetExportReport export_dataset(const DataRoot& root, Catalog& catalog,
         report.status = ExportStatus::Cancelled;
         return report;  // the staging folder goes with `staged`
       }
-      catalog.add_exported_episode(row.uid, p.record.uid, static_cast<std::int64_t>(i),
+      const std::size_t index = first_index + i;
+      catalog.add_exported_episode(row.uid, p.record.uid, static_cast<std::int64_t>(index),
                                    static_cast<std::int64_t>(frames));
-      report.episodes.push_back({p.record.uid, i, frames});
+      report.episodes.push_back({p.record.uid, index, frames});
       sources.push_back({{"uid", p.record.uid},
-                         {"dataset_index", i},
+                         {"dataset_index", index},
                          {"source_path", p.folder.string()},
                          {"task", p.record.task},
                          {"object", p.record.object},
@@ -384,39 +444,47 @@ DatasetExportReport export_dataset(const DataRoot& root, Catalog& catalog,
     sink->close();
     sink.reset();
 
-    report.manifest = {
-        {"export_uid", row.uid},
-        {"format", export_format_name(o.format)},
-        {"condition", export_condition_name(o.condition)},
-        {"mapping", mapping_choice
-                        ? nlohmann::json{{"uid", o.mapping_uid},
-                                         {"kind", mapping_choice->stored.record.kind},
-                                         {"folder", mapping_choice->stored.folder.string()},
-                                         {"sha256", mapping_choice->sha256}}
-                        : nlohmann::json(nullptr)},
-        {"options", options_json(o)},
-        {"state_names", layout.state_names},
-        {"action_names", layout.action_names},
-        {"state_source", o.condition == ExportCondition::T ? "robot_encoders" : "human_encoders"},
-        {"hand_command_source",
-         o.condition == ExportCondition::T ? "robot_commands" : "mapping over human_encoders"},
-        {"episodes", sources},
-        {"skipped", nlohmann::json::array()},
-        {"studio_version", studio_version()},
-        {"git_revision", git_revision()},
-        {"created_utc", format_utc(realtime_now_ns())}};
-    for (const auto& s : report.skipped)
-      report.manifest["skipped"].push_back({{"uid", s.uid}, {"reason", s.reason}});
-    {
-      std::ofstream out(staged.staging_path() / kManifestFileName);
-      out << report.manifest.dump(2) << '\n';
-      out.flush();
-      if (!out)
-        throw IoError("export: cannot write " +
-                      (staged.staging_path() / kManifestFileName).string());
+    nlohmann::json skipped = nlohmann::json::array();
+    for (const auto& sk : report.skipped)
+      skipped.push_back({{"uid", sk.uid}, {"reason", sk.reason}});
+    if (append) {
+      std::vector<std::string> uids;
+      for (const auto& e : report.episodes) uids.push_back(e.uid);
+      report.manifest =
+          export_detail::appended_manifest(*prepared.target, sources,
+                                           {{"export_uid", row.uid},
+                                            {"appended_utc", format_utc(realtime_now_ns())},
+                                            {"studio_version", studio_version()},
+                                            {"git_revision", git_revision()},
+                                            {"options", options_json(o)},
+                                            {"episodes", uids},
+                                            {"skipped", skipped}});
+    } else {
+      report.manifest = manifest_header(o, mapping_choice);
+      report.manifest["export_uid"] = row.uid;
+      report.manifest["state_source"] =
+          o.condition == ExportCondition::T ? "robot_encoders" : "human_encoders";
+      report.manifest["hand_command_source"] =
+          o.condition == ExportCondition::T ? "robot_commands" : "mapping over human_encoders";
+      report.manifest["episodes"] = sources;
+      report.manifest["skipped"] = skipped;
+      report.manifest["studio_version"] = studio_version();
+      report.manifest["git_revision"] = git_revision();
+      report.manifest["created_utc"] = format_utc(realtime_now_ns());
     }
-    report.bytes = folder_bytes(staged.staging_path());
+    // A new file renamed over the name: an appended dataset's old manifest is never written into.
+    write_file_atomically(staged.staging_path() / kManifestFileName,
+                          report.manifest.dump(2) + "\n");
+    const std::uint64_t bytes_after = folder_bytes(staged.staging_path());
+    report.bytes = bytes_after > bytes_before ? bytes_after - bytes_before : 0;
+    report.dataset_episodes = first_index + report.episodes.size();
     const std::string manifest_sha = sha256_of_file(staged.staging_path() / kManifestFileName);
+    // Two appends at once would each swap in their own copy and lose the other's episodes.
+    if (append &&
+        sha256_of_file(report.path / kManifestFileName) != prepared.target->manifest_sha256)
+      throw IoError("export --append: " + report.path.string() +
+                    " changed while this append ran (another append?); it is left as the other "
+                    "writer made it and this append's episodes are not in it");
     staged.commit();
     catalog.finish_export(row.uid, ExportStatus::Complete,
                           static_cast<std::int64_t>(report.episodes.size()),
@@ -442,6 +510,8 @@ nlohmann::json to_json(const DatasetExportReport& r) {
   for (const auto& s : r.skipped) skipped.push_back({{"uid", s.uid}, {"reason", s.reason}});
   return {{"export_uid", r.export_uid},
           {"path", r.path.string()},
+          {"destination", r.destination == ExportDestination::AppendToExisting ? "append" : "new"},
+          {"dataset_episodes", r.dataset_episodes},
           {"status", export_status_name(r.status)},
           {"episodes", episodes},
           {"skipped", skipped},

@@ -40,6 +40,11 @@ struct ExportSelection {
 enum class ActEqualLength : std::uint8_t { Keep = 1, Pad, Crop };
 // An episode that lacks a stream the samples need.
 enum class IncompleteEpisodes : std::uint8_t { Refuse = 1, Skip };
+// NewDataset: options.out must not exist. AppendToExisting (lerobot and zarr): options.out is a
+// dataset the studio exported with the same format, condition, mapping (and its files' hash), fps,
+// image size, wrist representation and frame, action timing and joint order; its episodes stay
+// as they are and the new ones follow. Selected episodes it holds already are skipped by name.
+enum class ExportDestination : std::uint8_t { NewDataset = 1, AppendToExisting };
 
 struct DatasetExportOptions {
   ExportFormat format = ExportFormat::LeRobot;
@@ -47,7 +52,8 @@ struct DatasetExportOptions {
   std::string mapping_uid;  // required for P- and P+
   ExportSelection selection;
   SampleOptions sample;
-  std::filesystem::path out;  // the dataset folder (must not exist)
+  std::filesystem::path out;  // the dataset folder (must not exist, unless appending)
+  ExportDestination destination = ExportDestination::NewDataset;
   IncompleteEpisodes incomplete = IncompleteEpisodes::Refuse;
   ActEqualLength act_equal_length = ActEqualLength::Keep;
   double valid_fraction = 0.1;  // robomimic mask/valid
@@ -81,9 +87,11 @@ struct DatasetExportReport {
   std::vector<ExportedEpisodeReport> episodes;
   std::vector<SkippedEpisodeReport> skipped;
   std::size_t frames = 0;
-  std::uint64_t bytes = 0;
+  std::uint64_t bytes = 0;  // what this export wrote (for an append: what it added)
   double wall_s = 0.0;
   nlohmann::json manifest;
+  ExportDestination destination = ExportDestination::NewDataset;
+  std::size_t dataset_episodes = 0;  // episodes in the dataset afterwards
 };
 
 // What an export would write, without writing: the summary the studio shows before it starts.
@@ -101,9 +109,12 @@ ExportPlanReport plan_export(const DataRoot& root, const Catalog& catalog,
 
 // Throws ConfigError before anything is written for bad options (a mapping of the wrong kind,
 // one that failed validation, T with a mapping), no matching episodes, or an episode missing a
-// stream (named) without IncompleteEpisodes::Skip. A cancelled export returns with status
-// Cancelled and leaves nothing under options.out; a failure (full disk, a frame that does not
-// decode) is recorded as failed in the catalog, removes the staging folder and rethrows.
+// stream (named) without IncompleteEpisodes::Skip; when appending, also for a destination made
+// differently (every mismatching field named) or holding every selected episode already. A
+// cancelled export returns with status Cancelled and leaves nothing under options.out (an
+// appended dataset exactly as it was); a failure (full disk, a frame that does not decode) is
+// recorded as failed in the catalog, removes the staging folder and rethrows. An append works on
+// a linked copy of the dataset swapped in atomically at the end (core/storage/staged_output.hpp).
 DatasetExportReport export_dataset(const DataRoot& root, Catalog& catalog,
                                    const DatasetExportOptions& options,
                                    const ExportProgressFn& progress = {},

@@ -33,7 +33,10 @@ std::span<const std::uint8_t> image_of(const EpisodeSample& s) {
 
 class LeRobotSink final : public DatasetSink {
  public:
-  LeRobotSink(const std::filesystem::path& root, const SinkLayout& l) : writer_(root, layout(l)) {}
+  LeRobotSink(const std::filesystem::path& root, const SinkLayout& l)
+      : writer_(root, layout(l),
+                l.mode == SinkMode::Append ? lerobot::LeRobotOpenMode::Append
+                                           : lerobot::LeRobotOpenMode::Create) {}
   void begin_episode(const EpisodeMeta& e) override { writer_.begin_episode(e.task); }
   void append(const EpisodeSample& s) override {
     const std::vector<float> state = to_float(s.observation.state());
@@ -54,6 +57,7 @@ class LeRobotSink final : public DatasetSink {
     out.robot_type = l.robot_type;
     out.vectors = {{lerobot::kStateKey, l.state_names}, {lerobot::kActionKey, l.action_names}};
     out.videos = {{kLeRobotImageKey, l.sample.image_height, l.sample.image_width}};
+    out.tasks = l.tasks;
     return out;
   }
   lerobot::LeRobotWriter writer_;
@@ -164,8 +168,11 @@ class RobomimicSink final : public DatasetSink {
 
 class ZarrSink final : public DatasetSink {
  public:
+  // Append: the arrays must match the existing ones exactly (the writer refuses otherwise); the
+  // trailing partial chunk of each is read back and rewritten (by rename) as it grows.
   ZarrSink(const std::filesystem::path& root, const SinkLayout& l)
-      : writer_(fresh(root), ZarrStoreKind::Directory) {
+      : writer_(l.mode == SinkMode::Append ? root : fresh(root), ZarrStoreKind::Directory,
+                {l.mode == SinkMode::Append ? ZarrOpenMode::Append : ZarrOpenMode::Create}) {
     const auto h = static_cast<std::uint64_t>(l.sample.image_height);
     const auto w = static_cast<std::uint64_t>(l.sample.image_width);
     // UMI's keys; images one frame per chunk (what ReplayBuffer's image loaders expect),
@@ -205,6 +212,10 @@ class ZarrSink final : public DatasetSink {
 
 std::unique_ptr<DatasetSink> make_sink(ExportFormat format, const std::filesystem::path& root,
                                        const SinkLayout& layout) {
+  if (layout.mode == SinkMode::Append && format != ExportFormat::LeRobot &&
+      format != ExportFormat::Zarr)
+    throw ConfigError("appending is supported for lerobot and zarr datasets, not " +
+                      std::string(export_format_name(format)));
   switch (format) {
     case ExportFormat::LeRobot:
       return std::make_unique<LeRobotSink>(root, layout);

@@ -13,7 +13,15 @@
 
 namespace seedumi::export_detail {
 
+// Create: a new dataset in an empty staging folder. Append: continue the dataset already in the
+// staging folder (a linked copy of the destination; LeRobot and zarr only), replacing files by
+// rename, never writing into one.
+enum class SinkMode : std::uint8_t { Create = 1, Append };
+
 struct SinkLayout {
+  SinkMode mode = SinkMode::Create;
+  // Append to LeRobot: the dataset's tasks in task_index order (new ones are added after).
+  std::vector<std::string> tasks;
   SampleOptions sample;
   std::vector<std::string> state_names;
   std::vector<std::string> action_names;

@@ -54,11 +54,21 @@ def robomimic(path):
 
 
 def zarr_buffer(path):
+    import hashlib
     import zarr
     root = zarr.open(path, mode="r")  # what ReplayBuffer.copy_from_path opens
     ends = [int(x) for x in root["meta"]["episode_ends"][:]]
     data = root["data"]
-    return {"episode_ends": ends,
+    # One digest per episode over every array's rows (what ReplayBuffer.get_episode slices),
+    # without the timestamp: the same source episode gives the same digest in any dataset.
+    digests = []
+    for begin, end in zip([0] + ends[:-1], ends):
+        h = hashlib.sha256()
+        for key in sorted(k for k in data.keys() if k != "timestamp"):
+            h.update(key.encode())
+            h.update(data[key][begin:end].tobytes())
+        digests.append(h.hexdigest())
+    return {"episode_ends": ends, "episode_sha256": digests,
             "arrays": {k: {"shape": list(data[k].shape), "dtype": str(data[k].dtype),
                            "chunks": list(data[k].chunks)} for k in data.keys()},
             "action_first": [float(x) for x in data["action"][0]],
