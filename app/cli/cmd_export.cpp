@@ -3,7 +3,8 @@
 //                [--since ISO] [--until ISO] [--episodes UID...] [--fps F] [--image-size WxH]
 //                [--wrist-rotation axis-angle|rot6d] [--wrist-frame relative|absolute]
 //                [--wrist-in-state] [--skip-incomplete] [--act-equal-length keep|pad|crop]
-//                [--valid-fraction X] --out DIR [--append] [--json]
+//                [--valid-fraction X] [--undistort [--rig RIG] [--undistort-fov-deg D]]
+//                --out DIR [--append] [--json]
 // seedumi exports [--json]
 #include "app/cli/cmd_export.hpp"
 
@@ -15,6 +16,7 @@
 #include "app/cli/cancel_watch.hpp"
 #include "app/pipelines/export/dataset_export.hpp"
 #include "core/errors.hpp"
+#include "drivers/registry/all_drivers.hpp"
 
 namespace seedumi::cli {
 namespace {
@@ -36,6 +38,9 @@ struct ExportFlags {
   std::string act_equal_length = "keep";
   double valid_fraction = 0.1;
   std::uint64_t seed = 1;
+  bool undistort = false;
+  std::string rig = "sim";  // whose camera lens undistorts
+  double undistort_fov_deg = 120.0;
   std::string out;
   bool append = false;
   bool json = false;
@@ -107,6 +112,19 @@ DatasetExportOptions options_from(const ExportFlags& f) {
   }
   o.valid_fraction = f.valid_fraction;
   o.seed = f.seed;
+  if (f.undistort) {
+    const RigConfig rig = rig_config_for(f.rig);
+    const CameraIntrinsics k = camera_intrinsics_of(rig);
+    o.sample.projection = ImageProjection::Pinhole;
+    o.sample.lens = {k.width, k.height, k.fx, k.fy, k.cx, k.cy, k.k, k.fov_deg};
+    o.sample.pinhole_fov_deg = f.undistort_fov_deg;
+    try {
+      validate(o.sample);  // a bad lens or fov is refused before anything is opened
+    } catch (const ConfigError& e) {
+      throw ConfigError("--undistort with rig '" + rig.name + "' (" + rig.source.string() +
+                        "): " + e.what());
+    }
+  }
   if (f.out.empty()) throw ConfigError("--out DIR is required");
   o.out = f.out;
   o.destination = f.append ? ExportDestination::AppendToExisting : ExportDestination::NewDataset;
@@ -208,6 +226,11 @@ void add_export_commands(CLI::App& app, Runner& run) {
                   "keep (act-plus-plus), pad or crop (plain ACT stacks equal lengths)");
   cmd->add_option("--valid-fraction", f->valid_fraction, "robomimic mask/valid share (0.1)");
   cmd->add_option("--seed", f->seed, "the train / valid split's seed");
+  cmd->add_flag("--undistort", f->undistort,
+                "re-project the fisheye to a pinhole view through the rig camera's lens");
+  cmd->add_option("--rig", f->rig, "the rig whose camera lens --undistort uses (default sim)");
+  cmd->add_option("--undistort-fov-deg", f->undistort_fov_deg,
+                  "the pinhole view's span across its wider side (default 120)");
   cmd->add_option("--out", f->out, "the dataset folder to create (with --append: to extend)")
       ->required();
   cmd->add_flag("--append", f->append,

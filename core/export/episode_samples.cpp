@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <span>
 #include <system_error>
 
@@ -154,6 +155,7 @@ struct EpisodeSampler::Impl {
   std::optional<std::size_t> last_frame_row;
   // The frame decoded last, in the video reader's buffer; reused while ticks stay on it.
   const DecodedFrame* frame = nullptr;
+  std::optional<ObservationBuilder> builder;  // keeps the undistort table and image buffers
 
   std::span<const TimeNs> command_times() const {
     return commands ? commands->times() : std::span<const TimeNs>(config.external_commands.t_ns);
@@ -269,6 +271,14 @@ EpisodeSampler EpisodeSampler::open(const std::filesystem::path& folder, Sampler
   if (!std::filesystem::exists(video_file, ec))
     throw FormatError(video_file.string() + ": no video file (needed for the observation image)");
   m->video = std::make_unique<VideoReader>(video_file);
+  const SampleOptions& so = config.sample;
+  if (so.projection == ImageProjection::Pinhole &&
+      (m->video->width() != so.lens.width || m->video->height() != so.lens.height))
+    throw ConfigError("episode " + m->uid + ": its fisheye video is " +
+                      std::to_string(m->video->width()) + "x" + std::to_string(m->video->height()) +
+                      " but the undistort lens describes " + std::to_string(so.lens.width) + "x" +
+                      std::to_string(so.lens.height) + " frames (a lens from another rig?)");
+  m->builder.emplace(so);
   m->frames = std::make_unique<StreamWindow>(
       frame_info.rows, 1,
       [&r, origin](std::size_t b, std::size_t e, std::vector<TimeNs>& t, std::vector<double>& v) {
@@ -374,7 +384,7 @@ bool EpisodeSampler::next(EpisodeSample& out) {
   in.wrist_pose = pose_at(*m.poses, t);
   in.first_wrist_pose = m.first_pose;
   in.frame = {m.frame->bgr.data(), m.frame->width, m.frame->height, 0, PixelOrder::Bgr};
-  build_observation(in, o, out.observation);
+  m.builder->build(in, out.observation);
 
   ActionInputs act;
   m.poses->advance_to(t_act);

@@ -24,6 +24,8 @@ void validate(const SampleOptions& o) {
   if (bad_size(o.image_width) || bad_size(o.image_height))
     throw ConfigError("sample options: image size " + std::to_string(o.image_width) + "x" +
                       std::to_string(o.image_height) + " is not in [1, 4096]");
+  if (o.projection == ImageProjection::Pinhole)
+    FisheyeUndistorter(o.lens, 1, 1, o.pinhole_fov_deg);  // throws what it refuses
 }
 
 std::size_t rotation_width(WristRotation rotation) {
@@ -99,10 +101,26 @@ std::vector<double> ObservationSample::state() const {
   return s;
 }
 
-void build_observation(const ObservationInputs& in, const SampleOptions& o,
-                       ObservationSample& out) {
-  validate(o);
-  resize_to_rgb(in.frame, o.image_width, o.image_height, out.image_rgb);
+// The undistorted view is rendered at twice the policy size, then area-averaged down, so its
+// bilinear lookups do not alias the fisheye's fine detail.
+constexpr int kPinholeOversample = 2;
+
+ObservationBuilder::ObservationBuilder(const SampleOptions& options) : options_(options) {
+  validate(options_);
+  if (options_.projection == ImageProjection::Pinhole)
+    undistort_.emplace(options_.lens, kPinholeOversample * options_.image_width,
+                       kPinholeOversample * options_.image_height, options_.pinhole_fov_deg);
+}
+
+void ObservationBuilder::build(const ObservationInputs& in, ObservationSample& out) {
+  const SampleOptions& o = options_;
+  if (undistort_) {
+    undistort_->apply(in.frame, pinhole_);
+    resize_to_rgb({pinhole_.data(), undistort_->width(), undistort_->height(), 0, in.frame.order},
+                  o.image_width, o.image_height, out.image_rgb);
+  } else {
+    resize_to_rgb(in.frame, o.image_width, o.image_height, out.image_rgb);
+  }
   out.image_width = o.image_width;
   out.image_height = o.image_height;
   out.encoders_rad = in.encoders_rad;
@@ -112,6 +130,11 @@ void build_observation(const ObservationInputs& in, const SampleOptions& o,
       throw ConfigError("observation: the options include the wrist pose, but none was given");
     out.wrist_pose = wrist_features(*in.wrist_pose, in.first_wrist_pose, o);
   }
+}
+
+void build_observation(const ObservationInputs& in, const SampleOptions& o,
+                       ObservationSample& out) {
+  ObservationBuilder(o).build(in, out);
 }
 
 ObservationSample build_observation(const ObservationInputs& in, const SampleOptions& o) {

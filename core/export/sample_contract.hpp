@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "core/export/fisheye_undistort.hpp"
 #include "core/export/image_resize.hpp"
 #include "core/export/resample.hpp"
 #include "core/hand/hand_layout.hpp"
@@ -54,6 +55,14 @@ enum class ActionTiming : std::uint8_t {
   NextTick,
 };
 
+enum class ImageProjection : std::uint8_t {
+  Fisheye = 1,  // the frame as recorded: the 150 degree view the paper's policies see (M.3)
+  // Undistorted through `lens` to a pinhole view spanning pinhole_fov_deg (the
+  // rim of the fisheye, beyond it, is left out): for backbones pretrained on
+  // perspective images.
+  Pinhole,
+};
+
 struct SampleOptions {
   double fps = 30.0;  // ticks per second: the camera's nominal rate
   int image_width = 224;
@@ -66,9 +75,13 @@ struct SampleOptions {
   WristFrame wrist_frame = WristFrame::RelativeToFirst;
   WristInObservation wrist_in_observation = WristInObservation::Excluded;
   ActionTiming action_timing = ActionTiming::SameTick;
+  ImageProjection projection = ImageProjection::Fisheye;
+  FisheyeLens lens;                // the rig camera's; used by Pinhole only
+  double pinhole_fov_deg = 120.0;  // Pinhole: the view's span across its wider side
 };
 
-// ConfigError naming the setting: fps not in (0, 1000], image size not in [1, 4096].
+// ConfigError naming the setting: fps not in (0, 1000], image size not in [1, 4096],
+// and for Pinhole a lens or fov FisheyeUndistorter refuses.
 void validate(const SampleOptions& options);
 
 std::size_t rotation_width(WristRotation rotation);      // 3 or 6
@@ -120,9 +133,24 @@ struct ActionSample {
   std::vector<double> values;  // action_width values, as action_names() lists them
 };
 
-// The one builder of observations: resizes the frame to the options' size
-// (RGB), copies e_t, adds the wrist pose if asked. Writes into `out` so a
-// caller reuses its buffers frame after frame. ConfigError for missing inputs.
+// The one builder of observations: undistorts the frame if asked, resizes it
+// to the options' size (RGB), copies e_t, adds the wrist pose if asked. One
+// builder serves a whole episode or rollout: it keeps the undistort table and
+// its buffers. ConfigError for bad options (at construction) or missing inputs.
+class ObservationBuilder {
+ public:
+  explicit ObservationBuilder(const SampleOptions& options);
+  void build(const ObservationInputs& in, ObservationSample& out);
+  const SampleOptions& options() const { return options_; }
+
+ private:
+  SampleOptions options_;
+  std::optional<FisheyeUndistorter> undistort_;
+  std::vector<std::uint8_t> pinhole_;  // the undistorted frame, before the resize
+};
+
+// One-off builds (each makes its own ObservationBuilder: for Fisheye that is
+// free, for Pinhole it rebuilds the table, so loops keep a builder instead).
 void build_observation(const ObservationInputs& in, const SampleOptions& options,
                        ObservationSample& out);
 ObservationSample build_observation(const ObservationInputs& in, const SampleOptions& options);

@@ -4,6 +4,7 @@
 // path of a rig file (resources/rigs/*.json).
 #include <string>
 
+#include "drivers/interfaces/device.hpp"
 #include "drivers/rig/rig_factory.hpp"
 
 namespace seedumi {
@@ -12,5 +13,10 @@ void register_all_drivers(RigFactory& factory);
 
 // ConfigError naming the file, role and field for a bad rig file.
 RigConfig rig_config_for(const std::string& rig_argument);
+
+// The lens of the rig's camera without opening it: the sim camera's own, or
+// the "intrinsics" object of any other camera driver. ConfigError naming the
+// rig when it has no camera or its camera's lens is not written down.
+CameraIntrinsics camera_intrinsics_of(const RigConfig& rig);
 
 }  // namespace seedumi

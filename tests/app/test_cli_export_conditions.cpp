@@ -2,7 +2,8 @@
 // human demos of different lengths, a P- mapping from babbling and a P+ fine-tuned on paired
 // replays of those demos, then ACT datasets compared with h5py (tests/app/export/compare_act.py):
 // P- and P+ give the same observations and wrist actions but different hand actions, and
-// --act-equal-length pad / crop give every episode the longest / shortest length.
+// --act-equal-length pad / crop give every episode the longest / shortest length, and --undistort
+// changes the images only.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -72,11 +73,12 @@ nlohmann::json export_act(const Made& m, const std::string& condition, const std
 TEST(CliExportConditions, PPlusChangesOnlyTheHandActionsAndEqualLengthPadsOrCrops) {
   const Made m = record_and_calibrate();
   ASSERT_FALSE(m.p_plus.empty());
-  for (const auto& [condition, name, extra] :
-       std::vector<std::array<std::string, 3>>{{"P-", "pminus", ""},
-                                               {"P+", "pplus", ""},
-                                               {"P-", "pad", "--act-equal-length pad"},
-                                               {"P-", "crop", "--act-equal-length crop"}}) {
+  for (const auto& [condition, name, extra] : std::vector<std::array<std::string, 3>>{
+           {"P-", "pminus", ""},
+           {"P+", "pplus", ""},
+           {"P-", "pad", "--act-equal-length pad"},
+           {"P-", "crop", "--act-equal-length crop"},
+           {"P-", "pinhole", "--undistort --undistort-fov-deg 100"}}) {
     const auto report = export_act(m, condition, name, extra);
     ASSERT_EQ(report["status"], "complete") << name << report.dump();
     ASSERT_EQ(report["episodes"].size(), 2U) << name;
@@ -84,7 +86,8 @@ TEST(CliExportConditions, PPlusChangesOnlyTheHandActionsAndEqualLengthPadsOrCrop
   const auto c =
       python_json("compare_act.py",
                   "'" + dataset("pminus").string() + "' '" + dataset("pplus").string() + "' '" +
-                      dataset("pad").string() + "' '" + dataset("crop").string() + "'",
+                      dataset("pad").string() + "' '" + dataset("crop").string() + "' '" +
+                      dataset("pinhole").string() + "'",
                   data_dir().string() + ".py.stderr");
   ASSERT_TRUE(c.contains("base")) << c.dump();
   const auto& lengths = c["base"]["lengths"];
@@ -119,6 +122,37 @@ TEST(CliExportConditions, PPlusChangesOnlyTheHandActionsAndEqualLengthPadsOrCrop
     EXPECT_EQ(e["hand_max"].get<double>(), 0.0);
     EXPECT_EQ(e["image_max"], 0);
   }
+  // --undistort: the same samples with a re-projected image, the lens in the manifest.
+  const auto& pinhole = c["others"][3];
+  EXPECT_EQ(pinhole["lengths"], lengths);
+  for (const auto& e : pinhole["vs_base"]) {
+    EXPECT_GT(e["image_max"].get<int>(), 50);
+    EXPECT_EQ(e["qpos_max"].get<double>(), 0.0);
+    EXPECT_EQ(e["hand_max"].get<double>(), 0.0);
+  }
+  const auto manifest =
+      nlohmann::json::parse(read_all(dataset("pinhole") / "manifest.json"))["options"];
+  EXPECT_EQ(manifest["image_projection"]["kind"], "pinhole");
+  EXPECT_EQ(manifest["image_projection"]["fov_deg"], 100.0);
+  EXPECT_EQ(manifest["image_projection"]["lens"]["width"], 800);
+  EXPECT_EQ(nlohmann::json::parse(read_all(dataset("pminus") /
+                                           "manifest.json"))["options"]["image_projection"]["kind"],
+            "fisheye");
+  // A view as wide as the lens, or a rig whose lens is incomplete: refused by name.
+  auto bad = cli("export --format act --condition P- --mapping " + m.p_minus +
+                 " --undistort --undistort-fov-deg 150 --out '" + dataset("wide").string() + "'");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("narrower than the lens"), std::string::npos) << bad.err;
+  bad = cli("export --format act --condition P- --mapping " + m.p_minus + " --undistort --rig '" +
+            std::string(SEEDUMI_SOURCE_DIR) + "/resources/rigs/replay.json' --out '" +
+            dataset("norig").string() + "'");
+  EXPECT_EQ(bad.exit_code, 2);
+  // replay.json's lens has no width and height.
+  EXPECT_NE(bad.err.find("rig 'replay'"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("size 0x0 is not positive"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dataset("wide")));
+  EXPECT_FALSE(fs::exists(dataset("norig")));
+
   fs::remove_all(data_dir());
   for (const char* suffix : {".stderr", ".py.stderr"}) fs::remove(data_dir().string() + suffix);
 }

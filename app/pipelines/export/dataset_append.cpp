@@ -79,11 +79,15 @@ AppendTarget open_append_target(const fs::path& dataset, const json& wanted) {
       {"wrist frame", "/options/wrist_frame"},
       {"wrist in observation", "/options/wrist_in_observation"},
       {"action timing", "/options/action_timing"},
+      {"image projection", "/options/image_projection"},
       {"state names (joint order)", "/state_names"},
       {"action names (joint order)", "/action_names"}};
   std::vector<std::string> mismatches;
   for (const auto& [field, pointer] : fields) {
-    const json had = at(t.manifest, pointer);
+    json had = at(t.manifest, pointer);
+    // Manifests written before undistortion existed hold the fisheye as recorded.
+    if (had.is_null() && std::string_view(pointer) == "/options/image_projection")
+      had = {{"kind", "fisheye"}};
     const json given = at(wanted, pointer);
     const bool name_list = std::string(pointer).ends_with("_names");
     if (had != given) mismatches.push_back(difference(field, had, given, name_list));

@@ -193,6 +193,24 @@ std::size_t frames_for(const DatasetExportOptions& o, const std::vector<Planned>
   return o.act_equal_length == ActEqualLength::Crop ? lo : hi;
 }
 
+// "fisheye" (the frame as recorded), or the pinhole view and the lens it was undistorted with.
+nlohmann::json image_projection_json(const SampleOptions& s) {
+  if (s.projection == ImageProjection::Fisheye) return {{"kind", "fisheye"}};
+  const FisheyeLens& l = s.lens;
+  return {{"kind", "pinhole"},
+          {"fov_deg", s.pinhole_fov_deg},
+          {"lens",
+           {{"model", "kannala_brandt_kb4"},
+            {"width", l.width},
+            {"height", l.height},
+            {"fx", l.fx},
+            {"fy", l.fy},
+            {"cx", l.cx},
+            {"cy", l.cy},
+            {"k", l.k},
+            {"fov_deg", l.fov_deg}}}};
+}
+
 nlohmann::json options_json(const DatasetExportOptions& o) {
   const SampleOptions& s = o.sample;
   return {{"format", export_format_name(o.format)},
@@ -209,7 +227,8 @@ nlohmann::json options_json(const DatasetExportOptions& o) {
                                : o.act_equal_length == ActEqualLength::Pad ? "pad"
                                                                            : "crop"},
           {"valid_fraction", o.valid_fraction},
-          {"seed", o.seed}};
+          {"seed", o.seed},
+          {"image_projection", image_projection_json(s)}};
 }
 
 // The manifest fields that say how every sample was made (what an append must match).
