@@ -17,7 +17,11 @@ add_library(seedumi_pipelines STATIC
   calibration/sim_robot_check.cpp
   # Dataset export (M.3): catalog episodes -> LeRobot, ACT, robomimic or zarr.
   export/dataset_export.cpp
-  export/export_sinks.cpp)
+  export/export_sinks.cpp
+  # Teleoperation (condition T): exoskeleton -> learned mapping -> guard -> hand, measured.
+  teleop/teleop_loop.cpp
+  teleop/teleop_mapper.cpp
+  teleop/teleop_runner.cpp)
 seedumi_layer(seedumi_pipelines pipelines)
 target_link_libraries(seedumi_pipelines PUBLIC seedumi_calibration_types seedumi_drivers_sim
                                                seedumi_drivers seedumi_learn seedumi_core)

@@ -175,6 +175,11 @@ const RigTickOutput& RigEngine::tick() {
     command = guarded_mirror_command(robot_->exo().static_inverse(mirror_pipeline_.front()));
     arm_.set_target(wrist_true_);
   } else {
+    servo_pipeline_.push_back(external_targets_);
+    const auto servo_ticks =
+        static_cast<std::size_t>(std::round(std::max(config_.latency.servo_delay_ms, 0.0)));
+    while (servo_pipeline_.size() > servo_ticks + 1) servo_pipeline_.pop_front();
+    command = servo_pipeline_.front();
     arm_.set_target(external_arm_target_);
   }
   robot_->hand().set_mount_pose(arm_.step(kTickS));

@@ -106,6 +106,8 @@ class RigEngine {
   JointVector external_targets_{};
   WristPose external_arm_target_;
   std::deque<JointVector> mirror_pipeline_;
+  // External targets wait here for the servo delay (SimLatencyParams).
+  std::deque<JointVector> servo_pipeline_;
   // The built-in teleoperation commands the hand too, so it goes through a
   // command guard like every other source (core/safety).
   CommandGuard mirror_guard_;

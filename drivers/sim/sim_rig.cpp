@@ -96,8 +96,12 @@ void SimRig::command_hand(const JointVector& position_rad) {
     ignored_commands_.fetch_add(1);
     return;
   }
+  const auto transport_ns =
+      static_cast<TimeNs>(std::llround(config_.latency.hand_transport_delay_ms * 1e6));
   std::lock_guard lock(mailbox_mutex_);
-  pending_targets_ = position_rad;
+  // A link that stops being drained (the physics thread stopped) keeps only the newest second.
+  if (in_flight_.size() >= 4096) in_flight_.pop_front();
+  in_flight_.push_back({monotonic_now_ns() + transport_ns, position_rad});
 }
 
 void SimRig::command_arm(const PoseSample& target) {
@@ -209,6 +213,12 @@ void SimRig::run() {
       }
       {
         std::lock_guard lock(mailbox_mutex_);
+        // The newest command that has crossed the link by now (older ones are superseded).
+        const TimeNs arrived_ns = monotonic_now_ns();
+        while (!in_flight_.empty() && in_flight_.front().due_ns <= arrived_ns) {
+          pending_targets_ = in_flight_.front().position_rad;
+          in_flight_.pop_front();
+        }
         if (pending_targets_) engine_->set_hand_targets(*pending_targets_);
         if (pending_arm_target_) engine_->set_arm_target(*pending_arm_target_);
         if (pending_servo_mode_) engine_->set_robot_servo_mode(*pending_servo_mode_);

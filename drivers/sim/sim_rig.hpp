@@ -10,6 +10,7 @@
 // Camera: the fisheye is rendered elsewhere (drivers/sim_camera/) from its own
 // copy of scene_path(), posed from snapshot(); nothing here renders.
 #include <atomic>
+#include <deque>
 #include <filesystem>
 #include <memory>
 #include <mutex>
@@ -98,6 +99,12 @@ class SimRig {
   // Inbox (other threads -> physics thread) and outbox (the other way).
   mutable std::mutex mailbox_mutex_;
   std::optional<JointVector> pending_targets_;
+  // set_targets calls in flight on the host -> hand link, due on the monotonic clock.
+  struct InFlight {
+    TimeNs due_ns = 0;
+    JointVector position_rad{};
+  };
+  std::deque<InFlight> in_flight_;
   std::optional<WristPose> pending_arm_target_;
   std::optional<HandSim::ServoMode> pending_servo_mode_;
   std::optional<JointStateSample> latest_state_;

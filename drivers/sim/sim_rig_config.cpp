@@ -141,7 +141,7 @@ SimRigConfig parse_sim_rig_config(std::string_view json_text, const std::filesys
   }
   r.only(root, "the rig config",
          {"rig", "scene", "seed", "human_exo_seed", "robot_exo_seed", "robot_drive",
-          "mirror_latency_ms", "pose_rate_hz", "schedule", "t265", "arm"});
+          "mirror_latency_ms", "pose_rate_hz", "schedule", "t265", "arm", "latency"});
   SimRigConfig c;
   if (root.contains("rig") && r.text(root, "rig", "config") != "sim") {
     r.fail("rig '" + r.text(root, "rig", "config") + "' is not the simulated rig ('sim')");
@@ -194,6 +194,14 @@ SimRigConfig parse_sim_rig_config(std::string_view json_text, const std::filesys
         r.number(a, "time_constant_s", c.arm.time_constant_s, 0.001, 5.0, "arm");
     c.arm.delay_s = r.number(a, "delay_s", c.arm.delay_s, 0.0, 2.0, "arm");
     c.arm.max_speed_m_s = r.number(a, "max_speed_m_s", c.arm.max_speed_m_s, 0.01, 10.0, "arm");
+  }
+  if (root.contains("latency")) {
+    const auto& l = root.at("latency");
+    r.only(l, "latency", {"hand_transport_delay_ms", "servo_delay_ms"});
+    c.latency.hand_transport_delay_ms = r.number(
+        l, "hand_transport_delay_ms", c.latency.hand_transport_delay_ms, 0.0, 1000.0, "latency");
+    c.latency.servo_delay_ms =
+        r.number(l, "servo_delay_ms", c.latency.servo_delay_ms, 0.0, 1000.0, "latency");
   }
   return c;
 }

@@ -11,7 +11,8 @@
 //                   {"object": "rigid_block", "grasp": "tripod_precision", "hold_s": 2.0},
 //                   {"gesture": "finger_wave", "duration_s": 3.0} ],
 //     "t265": {"position_noise_m": 0.0004, "drift_velocity_m_per_s": 0.0002},
-//     "arm": {"time_constant_s": 0.08, "delay_s": 0.02}
+//     "arm": {"time_constant_s": 0.08, "delay_s": 0.02},
+//     "latency": {"hand_transport_delay_ms": 2, "servo_delay_ms": 3}
 //   }
 // Every key is optional; unknown keys and wrong types are errors that name
 // the file and the key.
@@ -40,6 +41,18 @@ struct RigActivity {
   GestureIntent gesture;
 };
 
+// Dead time on the path of external hand commands (RobotDrive::External;
+// docs/TELEOP.md): the host -> hand link (applied by SimRig to each
+// set_targets call, on the wall clock) and the hand controller's own delay
+// before a new set-point acts (applied by RigEngine, in 1 ms ticks). The
+// defaults are this project's assumption for a USB-attached Wuji-like hand,
+// not vendor figures; set both to 0 for the rig's behaviour before latency
+// was modelled.
+struct SimLatencyParams {
+  double hand_transport_delay_ms = 2.0;
+  double servo_delay_ms = 3.0;
+};
+
 struct SimRigConfig {
   std::filesystem::path scene = default_scene_path();
   std::uint64_t seed = 1;
@@ -51,6 +64,7 @@ struct SimRigConfig {
   std::vector<RigActivity> schedule;  // empty: default_schedule()
   T265Params t265;
   ArmParams arm;
+  SimLatencyParams latency;
 };
 
 // A gesture, then each calibration object with its own grasp, then another gesture.

@@ -18,6 +18,12 @@ ParamSpec spec(std::string name, ParamType type, std::string help,
   return p;
 }
 
+ParamSpec bounded(ParamSpec p, double min, double max) {
+  p.min = min;
+  p.max = max;
+  return p;
+}
+
 }  // namespace
 
 // Every role shares one SimRig: the first role built decides its settings,
@@ -33,6 +39,10 @@ std::shared_ptr<SimRig> shared_sim_rig(const DriverBuildContext& ctx) {
       config.drive = ctx.params.string("robot_drive") == "external" ? RobotDrive::External
                                                                     : RobotDrive::MirrorHuman;
     }
+    if (ctx.params.has("hand_transport_delay_ms"))
+      config.latency.hand_transport_delay_ms = ctx.params.number("hand_transport_delay_ms");
+    if (ctx.params.has("servo_delay_ms"))
+      config.latency.servo_delay_ms = ctx.params.number("servo_delay_ms");
     return new SimRig(std::move(config), ctx.sink);
   });
 }
@@ -78,6 +88,13 @@ void register_sim_drivers(RigFactory& factory, DriverBuilder camera) {
       spec("robot_drive", ParamType::String,
            "mirror_human: the robot follows the operator; external: commands come from the studio",
            {"mirror_human", "external"}),
+      bounded(
+          spec("hand_transport_delay_ms", ParamType::Number,
+               "host -> hand link delay of external commands in ms (default 2), docs/TELEOP.md"),
+          0.0, 1000.0),
+      bounded(spec("servo_delay_ms", ParamType::Number,
+                   "hand controller delay before a new set-point acts, ms (default 3)"),
+              0.0, 1000.0),
   };
   d.build = [camera](const DriverBuildContext& ctx) { return build_sim(ctx, camera); };
   factory.add(std::move(d));
