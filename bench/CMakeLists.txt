@@ -47,3 +47,9 @@ add_executable(bench_export export_bench.cpp)
 seedumi_layer(bench_export bench)
 target_link_libraries(bench_export PRIVATE seedumi_pipelines seedumi_core)
 seedumi_warnings(bench_export)
+
+# Teleoperation latency on the live sim rig (the teleop pipeline: its own block, like export).
+add_executable(bench_teleop teleop_bench.cpp)
+seedumi_layer(bench_teleop bench)
+target_link_libraries(bench_teleop PRIVATE seedumi_pipelines seedumi_core)
+seedumi_warnings(bench_teleop)

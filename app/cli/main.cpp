@@ -7,6 +7,7 @@
 #include "app/cli/cmd_export.hpp"
 #include "app/cli/cmd_mapping.hpp"
 #include "app/cli/cmd_rig.hpp"
+#include "app/cli/cmd_teleop.hpp"
 #include "core/errors.hpp"
 
 int main(int argc, char** argv) {
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
   add_mapping_command(app, run);
   add_calibrate_command(app, run);
   add_export_commands(app, run);
+  add_teleop_command(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

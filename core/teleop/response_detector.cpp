@@ -32,13 +32,17 @@ void ResponseDetector::reanchor(Joint& j) {
   j.probing = false;
   j.confirmed = false;
   j.responded = false;
+  j.crossed = false;
   j.anchor_rad = j.last_command_rad;
   j.still_since_ns = j.last_command_ns;
 }
 
 void ResponseDetector::finish(Joint& j) {
-  command_to_response_.add(j.response_ns - j.issued_ns);
-  sample_to_response_.add(j.response_ns - j.origin_ns);
+  // A robot that moved before the command crossed moved for another reason (contact, noise).
+  if (j.response_ns >= j.crossed_ns) {
+    command_to_response_.add(j.response_ns - j.crossed_ns);
+    sample_to_response_.add(j.response_ns - j.origin_ns);
+  }
   reanchor(j);
 }
 
@@ -63,6 +67,11 @@ void ResponseDetector::on_command(const JointVector& command_rad, TimeNs issued_
         reanchor(j);
         continue;
       }
+      if (!j.crossed && moved > config_.response_rad) {
+        j.crossed = true;
+        j.crossed_ns = issued_ns;
+        j.origin_ns = origin_ns;
+      }
       if (moved > config_.onset_rad) {
         j.confirmed = true;
         if (j.responded) finish(j);
@@ -70,6 +79,7 @@ void ResponseDetector::on_command(const JointVector& command_rad, TimeNs issued_
         // Back in the band before it became a motion: mapping noise, not an onset.
         j.probing = false;
         j.responded = false;
+        j.crossed = false;
         --onsets_;
       }
       continue;
@@ -79,9 +89,14 @@ void ResponseDetector::on_command(const JointVector& command_rad, TimeNs issued_
       j.probing = true;
       j.confirmed = false;
       j.responded = false;
+      j.crossed = false;
       j.issued_ns = issued_ns;
-      j.origin_ns = origin_ns;
-      j.baseline_rad = latest_encoder_rad_[i];
+      j.baseline_rad = latest_position_rad_[i];
+      if (moved > config_.response_rad) {  // a jump: the onset is its own crossing
+        j.crossed = true;
+        j.crossed_ns = issued_ns;
+        j.origin_ns = origin_ns;
+      }
       ++onsets_;
     } else {
       j.anchor_rad = c;  // moving: the anchor follows until the command settles
@@ -90,23 +105,28 @@ void ResponseDetector::on_command(const JointVector& command_rad, TimeNs issued_
   }
 }
 
-void ResponseDetector::on_robot_encoder(const JointVector& encoder_rad, TimeNs host_ns) {
+void ResponseDetector::on_robot_position(const JointVector& position_rad, TimeNs host_ns) {
   for (std::size_t i = 0; i < kJointCount; ++i) {
     Joint& j = joints_[i];
     if (!j.probing || j.responded || host_ns <= j.issued_ns) continue;
-    if (!std::isfinite(encoder_rad[i])) continue;
+    if (!std::isfinite(position_rad[i])) continue;
     if (host_ns - j.issued_ns > config_.timeout_ns) {
       ++timeouts_;
       reanchor(j);
       continue;
     }
-    if (std::abs(encoder_rad[i] - j.baseline_rad) > config_.response_rad) {
+    if (std::abs(position_rad[i] - j.baseline_rad) > config_.response_rad) {
+      if (!j.crossed) {  // moved before the command did: not this command's response
+        reanchor(j);
+        --onsets_;
+        continue;
+      }
       j.responded = true;
       j.response_ns = host_ns;
       if (j.confirmed) finish(j);
     }
   }
-  latest_encoder_rad_ = encoder_rad;
+  latest_position_rad_ = position_rad;
   has_encoder_ = true;
 }
 

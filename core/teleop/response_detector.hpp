@@ -7,13 +7,16 @@
 // A continuously moving robot gives no clean "first sample that reflects this
 // command", so only motion onsets count, per joint: the command has stayed
 // within `still_band_rad` of an anchor for `quiet_ns` (the robot has settled
-// there too), then leaves the band (the onset, stamped with the command's issue
-// time and the robot encoder's value then) and goes on to move `onset_rad`
-// (a real motion, not mapping noise). The response is the first robot encoder
-// sample stamped after the onset that is more than `response_rad` from that
-// baseline: before the command arrives and the servo acts, the robot has no
-// reason to move. Onsets with no response within `timeout_ns` (blocked by an
-// object, a limp hand) are counted and dropped. docs/TELEOP.md.
+// there too), then leaves the band (the onset: the robot's measured position
+// then is the baseline) and goes on to move `onset_rad` (a real motion, not
+// mapping noise). The command's crossing is the first command more than
+// `response_rad` from the anchor; the robot's response is the first measured
+// sample more than `response_rad` from the baseline, the first that reflects
+// the command. Latency = response - crossing (both host stamps): a pure delay
+// gives exactly the delay; servo lag adds what it costs at that amplitude.
+// Measurements are in command space (the hand's joint positions), so one
+// threshold serves both sides. Onsets with no response within `timeout_ns`
+// (blocked by an object, a limp hand) are counted and dropped. docs/TELEOP.md.
 #include <array>
 #include <cstdint>
 
@@ -39,8 +42,8 @@ class ResponseDetector {
   // A command issued to the hand at `issued_ns`, made from a human sample
   // received at `origin_ns` (host clock both).
   void on_command(const JointVector& command_rad, TimeNs issued_ns, TimeNs origin_ns);
-  // A robot-worn unit's sample, stamped on the host at `host_ns`.
-  void on_robot_encoder(const JointVector& encoder_rad, TimeNs host_ns);
+  // The robot's measured joint positions (its encoders), stamped on the host at `host_ns`.
+  void on_robot_position(const JointVector& position_rad, TimeNs host_ns);
   void reset();
 
   const LatencyRecorder& command_to_response() const { return command_to_response_; }
@@ -58,8 +61,10 @@ class ResponseDetector {
     bool probing = false;
     bool confirmed = false;
     bool responded = false;
-    TimeNs issued_ns = 0;
-    TimeNs origin_ns = 0;
+    bool crossed = false;
+    TimeNs crossed_ns = 0;  // the command's crossing (issue time)
+    TimeNs origin_ns = 0;   // the human sample behind that command
+    TimeNs issued_ns = 0;   // the onset (band exit)
     TimeNs response_ns = 0;
     double baseline_rad = 0.0;
   };
@@ -69,7 +74,7 @@ class ResponseDetector {
   ResponseDetectorConfig config_;
   std::array<Joint, kJointCount> joints_{};
   bool has_encoder_ = false;
-  JointVector latest_encoder_rad_{};
+  JointVector latest_position_rad_{};
   LatencyRecorder command_to_response_;
   LatencyRecorder sample_to_response_;
   std::uint64_t onsets_ = 0;

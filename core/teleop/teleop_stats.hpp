@@ -78,10 +78,13 @@ struct TeleopStats {
   LatencySummary inference;
   // sample_to_command less inference: what the studio itself adds (inbox, wake-up, guard).
   LatencySummary studio_added;
-  // Command issued -> the first robot encoder sample that reflects it (motion onsets).
+  // Command issued -> the first robot joint-encoder sample that reflects it (motion onsets,
+  // core/teleop/response_detector.hpp).
   LatencySummary command_to_response;
   // Human sample -> robot response, the sum a teleoperator feels.
   LatencySummary sample_to_response;
+  std::uint64_t response_onsets = 0;    // motion onsets the response detector opened
+  std::uint64_t response_timeouts = 0;  // of those, dropped without a response
   GuardStatus guard;
   std::string stop_reason;  // in words, once the loop left Running
 };

@@ -14,7 +14,14 @@ LiveRig::LiveRig(const std::string& rig_argument, SampleSink& sink, CameraUse ca
     has_camera_ = config.camera_enabled;
     return;
   }
-  RigConfig config = rig_config_for(rig_argument);
+  build(rig_config_for(rig_argument), sink, camera);
+}
+
+LiveRig::LiveRig(RigConfig config, SampleSink& sink, CameraUse camera) {
+  build(std::move(config), sink, camera);
+}
+
+void LiveRig::build(RigConfig config, SampleSink& sink, CameraUse camera) {
   if (camera == CameraUse::Off) config.roles.erase(RigRole::Camera);
   RigFactory factory;
   register_all_drivers(factory);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/stream/sample_sink.hpp"
+#include "drivers/rig/rig_config.hpp"
 
 namespace seedumi {
 
@@ -17,6 +18,9 @@ enum class CameraUse : std::uint8_t { On = 0, Off };
 class LiveRig {
  public:
   LiveRig(const std::string& rig_argument, SampleSink& sink, CameraUse camera);
+  // A rig config the caller has already loaded (and perhaps adjusted, e.g. `seedumi teleop`
+  // setting the sim's robot_drive to external).
+  LiveRig(RigConfig config, SampleSink& sink, CameraUse camera);
   ~LiveRig();
   LiveRig(const LiveRig&) = delete;
   LiveRig& operator=(const LiveRig&) = delete;
@@ -27,6 +31,7 @@ class LiveRig {
   Rig* rig() { return rig_.get(); }
 
  private:
+  void build(RigConfig config, SampleSink& sink, CameraUse camera);
   std::string name_;
   bool has_camera_ = false;
   std::unique_ptr<Rig> rig_;

@@ -54,6 +54,12 @@ void TeleopLoop::on_robot(const EncoderSample& sample) {
   ++robot_received_;
 }
 
+void TeleopLoop::on_robot_state(const JointStateSample& sample) {
+  std::lock_guard lock(inbox_mutex_);
+  if (state_in_.size() >= 1000) state_in_.erase(state_in_.begin());
+  state_in_.push_back(sample);
+}
+
 void TeleopLoop::on_pose(const PoseSample& sample) {
   std::lock_guard lock(inbox_mutex_);
   pose_in_ = sample;
@@ -122,14 +128,18 @@ TeleopState TeleopLoop::step(TimeNs now_ns) {
     std::lock_guard lock(inbox_mutex_);
     human_batch_.swap(human_in_);
     robot_batch_.swap(robot_in_);
+    state_batch_.swap(state_in_);
     pose.swap(pose_in_);
     work_.human_samples = human_received_;
     work_.robot_samples = robot_received_;
   }
   human_in_.clear();
   robot_in_.clear();
+  state_in_.clear();
 
-  for (const EncoderSample& r : robot_batch_) detector_.on_robot_encoder(r.angle_rad, r.t.host_ns);
+  for (const JointStateSample& r : state_batch_)
+    detector_.on_robot_position(r.position_rad, r.t.host_ns);
+  state_batch_.clear();
   robot_batch_.clear();
 
   // The operator's resume is honoured only on a live stream, and only from a loss.
@@ -246,6 +256,8 @@ void TeleopLoop::publish_stats(PublishLatency latency) {
   work_.studio_added = studio_added_.summary();
   work_.command_to_response = detector_.command_to_response().summary();
   work_.sample_to_response = detector_.sample_to_response().summary();
+  work_.response_onsets = detector_.onsets();
+  work_.response_timeouts = detector_.timeouts();
   work_.guard = guarded_.status();
   std::lock_guard lock(stats_mutex_);
   published_ = work_;

@@ -58,7 +58,9 @@ class TeleopLoop {
 
   // Inputs, from any thread; cheap (a copy into an inbox).
   void on_human(const EncoderSample& sample);
-  void on_robot(const EncoderSample& sample);
+  void on_robot(const EncoderSample& sample);  // the robot-worn unit (counted)
+  // The hand's measured joint positions: the response the latency measurement looks for.
+  void on_robot_state(const JointStateSample& sample);
   void on_pose(const PoseSample& sample);
 
   // Arms the guard from the hand's measured position (the hand's target is set there before it
@@ -108,6 +110,7 @@ class TeleopLoop {
   std::condition_variable inbox_cv_;
   std::vector<EncoderSample> human_in_;
   std::vector<EncoderSample> robot_in_;
+  std::vector<JointStateSample> state_in_;
   std::optional<PoseSample> pose_in_;
   std::uint64_t human_received_ = 0;
   std::uint64_t robot_received_ = 0;
@@ -115,6 +118,7 @@ class TeleopLoop {
   // Loop thread only.
   std::vector<EncoderSample> human_batch_;
   std::vector<EncoderSample> robot_batch_;
+  std::vector<JointStateSample> state_batch_;
   bool has_tick_ = false;
   TimeNs last_tick_ns_ = 0;
   TimeNs last_human_ns_ = 0;  // host stamp of the newest human sample (or the start time)

@@ -4,24 +4,27 @@
 
 namespace seedumi {
 
-TeleopTap::TeleopTap(TeleopLoop& loop, SampleSink* downstream, HumanInput human)
-    : loop_(loop), downstream_(downstream), human_(human) {}
+TeleopTap::TeleopTap(SampleSink* downstream, HumanInput human)
+    : downstream_(downstream), human_(human) {}
 
 void TeleopTap::on_encoders(EncoderSide side, const EncoderSample& sample) {
-  if (side == EncoderSide::Robot)
-    loop_.on_robot(sample);
-  else if (human_ == HumanInput::FromRig)
-    loop_.on_human(sample);
+  if (TeleopLoop* loop = loop_.load()) {
+    if (side == EncoderSide::Robot)
+      loop->on_robot(sample);
+    else if (human_ == HumanInput::FromRig)
+      loop->on_human(sample);
+  }
   if (downstream_) downstream_->on_encoders(side, sample);
 }
 void TeleopTap::on_command(const JointCommandSample& sample) {
   if (downstream_) downstream_->on_command(sample);
 }
 void TeleopTap::on_joint_state(const JointStateSample& sample) {
+  if (TeleopLoop* loop = loop_.load()) loop->on_robot_state(sample);
   if (downstream_) downstream_->on_joint_state(sample);
 }
 void TeleopTap::on_pose(const PoseSample& sample) {
-  loop_.on_pose(sample);
+  if (TeleopLoop* loop = loop_.load()) loop->on_pose(sample);
   if (downstream_) downstream_->on_pose(sample);
 }
 void TeleopTap::on_frame(const FrameSample& sample) {

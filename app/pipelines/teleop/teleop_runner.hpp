@@ -18,8 +18,11 @@ enum class HumanInput : std::uint8_t { FromRig = 0, External };
 
 class TeleopTap final : public SampleSink {
  public:
-  // `downstream` may be null (nothing passed on). Both must outlive the tap.
-  TeleopTap(TeleopLoop& loop, SampleSink* downstream, HumanInput human = HumanInput::FromRig);
+  // `downstream` may be null (nothing passed on); it must outlive the tap. The rig is usually
+  // built with the tap as its sink before the loop exists (the loop needs the rig's hand):
+  // attach() the loop then; until then samples only pass on.
+  explicit TeleopTap(SampleSink* downstream, HumanInput human = HumanInput::FromRig);
+  void attach(TeleopLoop* loop) { loop_.store(loop); }  // null detaches; the loop must outlive it
   void on_encoders(EncoderSide side, const EncoderSample& sample) override;
   void on_command(const JointCommandSample& sample) override;
   void on_joint_state(const JointStateSample& sample) override;
@@ -28,7 +31,7 @@ class TeleopTap final : public SampleSink {
   void on_event(const EventSample& sample) override;
 
  private:
-  TeleopLoop& loop_;
+  std::atomic<TeleopLoop*> loop_{nullptr};
   SampleSink* downstream_;
   HumanInput human_;
 };

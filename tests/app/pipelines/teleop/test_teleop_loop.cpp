@@ -201,12 +201,12 @@ TEST(ResponseDetector, MeasuresTheDeadTimeOfAStepAfterStillness) {
       enc = in_flight.front().second;
       in_flight.erase(in_flight.begin());
     }
-    d.on_robot_encoder(enc, t);
+    d.on_robot_position(enc, t);
   }
   const LatencySummary s = d.command_to_response().summary();
   ASSERT_EQ(s.count, 1u);
   EXPECT_GE(s.p50_ms, 7.0);
-  EXPECT_LE(s.p50_ms, 11.0);  // + the samples the ramp needs to clear the response threshold
+  EXPECT_LE(s.p50_ms, 7.02);  // a pure delay: the crossing-to-crossing time is the delay
   EXPECT_GT(d.sample_to_response().summary().p50_ms, s.p50_ms);
 }
 

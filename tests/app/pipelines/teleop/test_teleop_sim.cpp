@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <iostream>
 #include <thread>
 
 #include "app/pipelines/teleop/teleop_runner.hpp"
@@ -64,7 +65,8 @@ LiveRun run_live(double transport_ms, double servo_ms, double seconds) {
   auto mapper = sim_ideal_debug_mapper(config.robot_exo_seed);
   TeleopOptions o;
   TeleopLoop loop(*mapper, rig.hand(), &rig.arm(), o);
-  TeleopTap tap(loop, nullptr, HumanInput::External);
+  TeleopTap tap(nullptr, HumanInput::External);
+  tap.attach(&loop);
   forward.to = &tap;
   rig.start();
   const ExoskeletonUnit unit(config.robot_exo_seed);
@@ -102,6 +104,9 @@ LiveRun run_live(double transport_ms, double servo_ms, double seconds) {
   rig.stop();
   out.stats = loop.stats();
   out.samples = seq;
+  std::cerr << "transport " << transport_ms << " ms, servo " << servo_ms
+            << " ms: " << format_teleop_stats(out.stats) << ", onsets " << out.stats.response_onsets
+            << "\n";
   return out;
 }
 
@@ -139,7 +144,8 @@ TEST(TeleopSim, EStopStopsTheRunnerAndLimpsTheHand) {
   SimRig rig(config, forward);
   auto mapper = sim_ideal_debug_mapper(config.robot_exo_seed);
   TeleopLoop loop(*mapper, rig.hand(), &rig.arm());
-  TeleopTap tap(loop, nullptr, HumanInput::FromRig);
+  TeleopTap tap(nullptr, HumanInput::FromRig);
+  tap.attach(&loop);
   forward.to = &tap;
   rig.start();
   TeleopRunner runner(loop);
