@@ -78,6 +78,79 @@ def fmt(*v):
     return " ".join(f"{x + 0.0:.6g}" for x in v)
 
 
+# --- task scenes (resources/sim/task-<name>.xml) ----------------------------
+# Each task scene is the rig scene with the task's bodies in place of the five
+# fixed objects; resources/sim/tasks/<name>.json says how the operator works
+# it, how its start is randomised and how success is judged. Free bodies carry
+# a freejoint; fixed props that are randomised (basket, wipe region) are mocap
+# bodies, so their pose lives in mjData like the free bodies'. Positions here
+# are the centres of the randomisation ranges.
+TASK_COMMENT = ('<!-- Task scene "{}": {} The hand, table and servos are those of\n'
+                '     scene.xml; resources/sim/tasks/ holds the task data file. -->\n')
+TASK_DEFAULTS = (
+    '    <default class="task"><geom contype="1" conaffinity="3" condim="4" friction="0.9 0.01 0.0005" '
+    'solmix="1" solref="0.02 1" solimp="0.6 0.8 0.002 0.5 2" group="0"/></default>\n'
+    '    <default class="task_surface"><geom contype="1" conaffinity="1" condim="3" friction="0.5 0.005 0.0001" '
+    'group="0"/></default>\n'
+    '    <default class="prop"><geom contype="1" conaffinity="1" condim="3" friction="0.6 0.005 0.0001" '
+    'group="0"/></default>\n')
+
+
+def basket_walls(inner, height, wall):
+    x, y = inner
+    g = [f'<geom class="prop" type="box" pos="0 0 {wall / 2:.4g}" size="{x + wall:.4g} {y + wall:.4g} {wall / 2:.4g}" '
+         'rgba="0.45 0.30 0.18 1"/>']
+    for sx in (-1, 1):
+        g.append(f'<geom class="prop" type="box" pos="{sx * (x + wall / 2):.4g} 0 {height / 2:.4g}" '
+                 f'size="{wall / 2:.4g} {y + wall:.4g} {height / 2:.4g}" rgba="0.55 0.38 0.22 1"/>')
+    for sy in (-1, 1):
+        g.append(f'<geom class="prop" type="box" pos="0 {sy * (y + wall / 2):.4g} {height / 2:.4g}" '
+                 f'size="{x:.4g} {wall / 2:.4g} {height / 2:.4g}" rgba="0.55 0.38 0.22 1"/>')
+    return "".join("      " + e + "\n" for e in g)
+
+
+# The spray can stands upright; its actuator is a spring-loaded button on the
+# shoulder, where the thumb lands in the power grasp (measured on the foam
+# cylinder's grasp, the same 60 mm diameter, turned upright), sliding toward
+# the can's axis. 400 N/m with 0.6 N preload: a firm thumb press.
+SPRAY_BUTTON_DIR = (-0.386, 0.922)
+SPRAY_BUTTON_Z = 0.018
+TASKS = {
+    "spray": ("grasp a spray can and press its spring-loaded actuator with the thumb against the\n"
+              "     fingers' support.",
+              '    <body name="spray_can" pos="0.45 0 0.0855">\n'
+              '      <freejoint name="spray_can"/>\n'
+              '      <geom name="spray_can" class="task" type="cylinder" size="0.03 0.085" mass="0.40" friction="1.2 0.02 0.001" '
+              'rgba="0.85 0.87 0.92 1"/>\n'
+              '      <geom class="task" type="cylinder" size="0.02 0.008" pos="0 0 0.093" mass="0.005" '
+              'rgba="0.20 0.60 0.30 1"/>\n'
+              f'      <body name="spray_button" pos="{fmt(0.032 * SPRAY_BUTTON_DIR[0], 0.032 * SPRAY_BUTTON_DIR[1], SPRAY_BUTTON_Z)}">\n'
+              f'        <joint name="spray_actuator" type="slide" axis="{fmt(-SPRAY_BUTTON_DIR[0], -SPRAY_BUTTON_DIR[1], 0)}" '
+              'range="0 0.006" stiffness="400" springref="-0.0005" damping="0.6" armature="0.001"/>\n'
+              f'        <geom name="spray_button" class="task" type="box" size="0.005 0.011 0.013" '
+              f'quat="{fmt(math.cos(math.atan2(SPRAY_BUTTON_DIR[1], SPRAY_BUTTON_DIR[0]) / 2), 0, 0, math.sin(math.atan2(SPRAY_BUTTON_DIR[1], SPRAY_BUTTON_DIR[0]) / 2))}" '
+              'mass="0.003" rgba="0.85 0.15 0.15 1"/>\n'
+              '      </body>\n    </body>\n'),
+    "ball": ("grasp a ball, lift it and release it into the basket.",
+             '    <body name="ball" pos="0.40 0.12 0.0325">\n'
+             '      <freejoint name="ball"/>\n'
+             '      <geom name="ball" class="task" type="sphere" size="0.0325" mass="0.04" solref="0.03 1" friction="1.5 0.02 0.001" '
+             'solimp="0.5 0.7 0.004 0.5 2" rgba="0.85 0.20 0.15 1"/>\n    </body>\n'
+             '    <body name="basket" mocap="true" pos="0.50 -0.12 0">\n'
+             + basket_walls((0.075, 0.075), 0.07, 0.006) +
+             '    </body>\n'),
+    "wipe": ("grasp a soft pad and wipe the marked table region under sustained contact.",
+             '    <body name="wipe_region" mocap="true" pos="0.45 0 0">\n'
+             '      <geom name="wipe_region" class="scenery" type="box" size="0.09 0.07 0.0005" '
+             'rgba="0.30 0.45 0.75 1"/>\n    </body>\n'
+             '    <body name="wipe_pad" pos="0.40 -0.16 0.02">\n'
+             '      <freejoint name="wipe_pad"/>\n'
+             '      <geom name="wipe_pad" class="task" type="box" size="0.03 0.045 0.02" mass="0.03" '
+             'solref="0.05 1" solimp="0.3 0.5 0.012 0.5 2" friction="1.0 0.01 0.0005" rgba="0.95 0.80 0.25 1"/>\n'
+             '    </body>\n'),
+}
+
+
 def joint_names(finger):
     if finger == "thumb":
         return ["thumb_cmc_flex", "thumb_cmc_abd", "thumb_mcp", "thumb_ip"]
@@ -314,13 +387,16 @@ def object_half_height(shape, size):
     return size[2] if shape == "box" else size[0]
 
 
-def scene_xml():
+def scene_xml(task=None):
+    """The calibration scene, or (task given) a task scene: the same hand,
+    table and servos with the task's bodies instead of the five fixed objects."""
     px, py, pz = PALM_HALF
-    s = ['<!-- Generated by scripts/gen_hand_model.py: do not edit by hand. -->\n',
-         '<!-- The simulated rig: a table with the five calibration objects, each fixed at one pose, and the\n'
-         '     20-DoF hand (wearing the exoskeleton) on a mocap mount that the wrist pose moves. Each\n'
-         '     object carries a site grasp_<name>: where the palm centre goes for its grasp. -->\n',
-         '<mujoco model="seedumi_rig">\n',
+    head = (TASK_COMMENT.format(task, TASKS[task][0]) if task else
+            '<!-- The simulated rig: a table with the five calibration objects, each fixed at one pose, and the\n'
+            '     20-DoF hand (wearing the exoskeleton) on a mocap mount that the wrist pose moves. Each\n'
+            '     object carries a site grasp_<name>: where the palm centre goes for its grasp. -->\n')
+    s = ['<!-- Generated by scripts/gen_hand_model.py: do not edit by hand. -->\n', head,
+         f'<mujoco model="{"seedumi_task_" + task if task else "seedumi_rig"}">\n',
          '  <compiler angle="radian" meshdir="../hand/meshes" autolimits="true"/>\n',
          '  <option timestep="0.001" integrator="Euler" cone="pyramidal" solver="Newton" iterations="20" '
          'tolerance="1e-8"/>\n',
@@ -335,8 +411,10 @@ def scene_xml():
          'rgba="0.20 0.22 0.25 1"/></default>\n',
          '    <default class="object"><geom contype="0" conaffinity="2" condim="3" friction="0.9 0.005 0.0001" '
          'solmix="1" group="0"/></default>\n',
-         '    <default class="scenery"><geom contype="0" conaffinity="0" group="0"/></default>\n',
-         '    <position forcelimited="true" ctrllimited="true"/>\n',
+         '    <default class="scenery"><geom contype="0" conaffinity="0" group="0"/></default>\n']
+    if task:
+        s.append(TASK_DEFAULTS)
+    s += ['    <position forcelimited="true" ctrllimited="true"/>\n',
          '  </default>\n  <asset>\n',
          '    <texture name="grid" type="2d" builtin="checker" rgb1="0.55 0.55 0.58" rgb2="0.5 0.5 0.53" '
          'width="256" height="256"/>\n',
@@ -345,9 +423,17 @@ def scene_xml():
         s.append(f'    <mesh name="exo_{body}" file="{fname}"/>\n')
     s.append('  </asset>\n  <worldbody>\n')
     s.append('    <light pos="0.4 0 1.2" dir="0 0 -1" diffuse="0.8 0.8 0.8"/>\n')
-    s.append('    <geom name="table" class="scenery" type="box" pos="0.5 0 -0.01" size="0.35 0.5 0.01" '
-             'material="table"/>\n')
-    for name, (x, y), shape, size, quat, in_palm, solref, solimp, rgba in OBJECTS:
+    if task:
+        # The task's free bodies rest on the table and knock against each other; the hand
+        # (contype 2, conaffinity 0) still passes through the table and the scenery.
+        s.append('    <geom name="table" class="task_surface" type="box" pos="0.5 0 -0.01" '
+                 'size="0.35 0.5 0.01" material="table"/>\n')
+        s.append(TASKS[task][1])
+        s.append(f'    <site name="grasp_free" pos="{fmt(*FREE_SITE)}" size="0.003"/>\n')
+    else:
+        s.append('    <geom name="table" class="scenery" type="box" pos="0.5 0 -0.01" size="0.35 0.5 0.01" '
+                 'material="table"/>\n')
+    for name, (x, y), shape, size, quat, in_palm, solref, solimp, rgba in ([] if task else OBJECTS):
         z = object_half_height(shape, size) + OBJECT_STAND_Z.get(name, 0.0)
         grasp = tuple(-c for c in in_palm)
         s.append(f'    <body name="{name}" pos="{fmt(x, y, z)}">\n')
@@ -357,7 +443,8 @@ def scene_xml():
             s.append(f'      <geom class="scenery" type="cylinder" size="0.004 {h / 2:.4g}" '
                      f'pos="0 0 {-h / 2 - size[0]:.4g}" rgba="0.3 0.3 0.3 1"/>\n')
         s.append(f'      <site name="grasp_{name}" pos="{fmt(*grasp)}" size="0.003"/>\n    </body>\n')
-    s.append(f'    <site name="grasp_free" pos="{fmt(*FREE_SITE)}" size="0.003"/>\n')
+    if not task:
+        s.append(f'    <site name="grasp_free" pos="{fmt(*FREE_SITE)}" size="0.003"/>\n')
     g = OBJECTS[0]
     home = (g[1][0] - g[5][0], g[1][1] - g[5][1], object_half_height(g[2], g[3]) - g[5][2])
     s.append(f'    <body name="hand_mount" mocap="true" pos="{fmt(*home)}">\n')
@@ -394,7 +481,8 @@ def main():
     write_meshes(os.path.join(hand_dir, "meshes"))
     for path, text in ((os.path.join(hand_dir, "seedumi_hand.urdf"), hand_urdf()),
                        (os.path.join(hand_dir, "seedumi_exo.urdf"), exo_urdf()),
-                       (os.path.join(sim_dir, "scene.xml"), scene_xml())):
+                       (os.path.join(sim_dir, "scene.xml"), scene_xml())) + tuple(
+                           (os.path.join(sim_dir, f"task-{t}.xml"), scene_xml(t)) for t in TASKS):
         with open(path, "w") as f:
             f.write(text)
         print("wrote", os.path.relpath(path, ROOT))

@@ -1,7 +1,8 @@
 # seedumi_drivers_sim: the simulated shared-exoskeleton rig on MuJoCo 2.2.2
 # (robot hand, virtual human operator, both exoskeleton units, wrist pose,
 # arm). Links core/exo for the encoder model.
-file(GLOB sim_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+file(GLOB sim_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/tasks/*.cpp)
 add_library(seedumi_drivers_sim STATIC ${sim_sources})
 seedumi_layer(seedumi_drivers_sim drivers)
 target_link_libraries(seedumi_drivers_sim PUBLIC seedumi_drivers seedumi_core PRIVATE mujoco::mujoco)

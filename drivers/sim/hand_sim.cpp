@@ -2,6 +2,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/errors.hpp"
@@ -47,6 +48,7 @@ MountPose HandSim::grasp_pose(SimObject object) const {
 void HandSim::apply_object_affinity() {
   mjModel& m = *scene_.model;
   for (std::size_t o = 1; o < kObjectCount; ++o) {
+    if (scene_.index.object_geom[o] < 0) continue;  // a task scene
     m.geom_conaffinity[scene_.index.object_geom[o]] =
         (o == object_index(object_)) ? kObjectAffinity : 0;
   }
@@ -141,14 +143,22 @@ void HandSim::update_contacts() {
   const mjModel& m = *scene_.model;
   mjData& d = *scene_.data;
   contacts_ = ContactState{};
-  if (object_ == SimObject::FreeSpace || d.ncon == 0) return;
-  const int object_geom = scene_.index.object_geom[object_index(object_)];
+  const bool task_objects = !contact_bodies_.empty();
+  if ((object_ == SimObject::FreeSpace && !task_objects) || d.ncon == 0) return;
+  const int object_geom = task_objects ? -1 : scene_.index.object_geom[object_index(object_)];
+  const auto is_object = [&](int geom) {
+    if (!task_objects) return geom == object_geom;
+    const int body = m.geom_bodyid[geom];
+    return std::find(contact_bodies_.begin(), contact_bodies_.end(), body) != contact_bodies_.end();
+  };
   for (int i = 0; i < d.ncon; ++i) {
     const mjContact& c = d.contact[i];
     int hand_geom = -1;
-    if (c.geom1 == object_geom) hand_geom = c.geom2;
-    if (c.geom2 == object_geom) hand_geom = c.geom1;
+    if (is_object(c.geom1)) hand_geom = c.geom2;
+    if (is_object(c.geom2)) hand_geom = c.geom1;
     if (hand_geom < 0) continue;
+    // Task objects also touch the table and each other: only the hand counts.
+    if (task_objects && !is_hand_body(m.geom_bodyid[hand_geom])) continue;
     ++contacts_.contact_count;
     mjtNum force[6];
     mj_contactForce(&m, &d, i, force);
@@ -180,6 +190,19 @@ void HandSim::update_contacts() {
     contacts_.external_torque_nm[j] =
         qfrc_contact_[static_cast<std::size_t>(scene_.index.dof_adr[j])];
   }
+}
+
+void HandSim::set_contact_bodies(std::vector<int> body_ids) {
+  contact_bodies_ = std::move(body_ids);
+}
+
+bool HandSim::is_hand_body(int body) const {
+  // Bodies under the mount: the palm and every phalanx (MuJoCo orders parents first).
+  const mjModel& m = *scene_.model;
+  for (int b = body; b > 0; b = m.body_parentid[b]) {
+    if (m.body_mocapid[b] == scene_.index.mocap) return true;
+  }
+  return false;
 }
 
 double HandSim::time_s() const {

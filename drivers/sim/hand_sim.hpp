@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <vector>
 
 #include "core/hand/hand_layout.hpp"
 #include "drivers/sim/mujoco_model.hpp"
@@ -41,6 +42,9 @@ class HandSim {
   // rig moving on to the next object without a jump).
   void switch_object(SimObject object);
   SimObject object() const { return object_; }
+  // Task scenes: contacts of the hand with any geom of these bodies are the
+  // object contacts (empty: the selected calibration object's, as before).
+  void set_contact_bodies(std::vector<int> body_ids);
   // Limp: the servos stop pulling (a disabled hand); only damping and friction remain.
   enum class ServoMode : std::uint8_t { Active = 0, Limp };
   void set_servo_mode(ServoMode mode);
@@ -68,12 +72,15 @@ class HandSim {
 
   const mjModel& model() const { return *scene_.model; }
   const mjData& data() const { return *scene_.data; }
+  // Task scenes place their free bodies and props here between steps.
+  mjData& mutable_data() { return *scene_.data; }
   const SceneIndex& index() const { return scene_.index; }
   const std::filesystem::path& scene_path() const { return scene_.path; }
 
  private:
   void update_contacts();
   void apply_object_affinity();
+  bool is_hand_body(int body) const;
 
   LoadedScene scene_;
   HandDynamics dynamics_;
@@ -84,6 +91,7 @@ class HandSim {
   ContactState contacts_;
   std::vector<double> masked_efc_;
   std::vector<double> qfrc_contact_;
+  std::vector<int> contact_bodies_;
   int instabilities_ = 0;
 };
 

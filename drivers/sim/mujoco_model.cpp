@@ -136,14 +136,21 @@ SceneIndex index_scene(const mjModel& m, const std::filesystem::path& path) {
       idx.body_finger[ub] = idx.body_finger[parent];
     }
   }
+  // A task scene (resources/sim/task-*.xml) has none of the calibration
+  // objects: every object then stands for free space. A scene with some of
+  // them is a broken calibration scene.
+  bool task_scene = true;
+  for (SimObject object : kCalibrationObjects) {
+    task_scene = task_scene && find(m, mjOBJ_GEOM, std::string(object_name(object))) < 0;
+  }
   for (std::size_t o = 0; o < kObjectCount; ++o) {
     const auto object = static_cast<SimObject>(o);
     const std::string name(object_name(object));
-    const int site =
-        find(m, mjOBJ_SITE, object == SimObject::FreeSpace ? "grasp_free" : "grasp_" + name);
+    const bool free_space = object == SimObject::FreeSpace || task_scene;
+    const int site = find(m, mjOBJ_SITE, free_space ? "grasp_free" : "grasp_" + name);
     if (site < 0) throw ConfigError(where + "scene has no grasp site for '" + name + "'");
     idx.grasp_site[o] = site;
-    if (object == SimObject::FreeSpace) {
+    if (free_space) {
       idx.object_geom[o] = -1;
       continue;
     }

@@ -42,7 +42,8 @@ ModelPtr load_mujoco_model(const std::filesystem::path& path);
 
 // Indices of the rig scene, checked: every HandLayout joint has a hinge and a
 // position actuator of the same name, the five objects and their grasp sites
-// exist, the hand sits on a mocap mount, and the fisheye_mount site is there.
+// exist (a task scene has none of them: object_geom is -1 and every grasp site
+// is grasp_free), the hand sits on a mocap mount, and the fisheye_mount site is there.
 struct SceneIndex {
   std::array<int, kJointCount> qpos_adr{};
   std::array<int, kJointCount> dof_adr{};

@@ -1,0 +1,450 @@
+#include "drivers/sim/tasks/task_engine.hpp"
+
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/errors.hpp"
+
+namespace seedumi {
+namespace {
+
+constexpr double kTickS = 0.001;
+constexpr std::uint64_t kPoseEveryTicks = 5;  // the T265's 200 Hz
+
+double min_jerk(double s) {
+  s = std::clamp(s, 0.0, 1.0);
+  return s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
+}
+
+std::array<double, 4> yaw_quat(double yaw_rad) {
+  return {std::cos(yaw_rad / 2.0), 0.0, 0.0, std::sin(yaw_rad / 2.0)};
+}
+
+std::array<double, 3> rotate(const std::array<double, 4>& q, const std::array<double, 3>& v) {
+  const std::array<double, 4> p{0.0, v[0], v[1], v[2]};
+  const std::array<double, 4> qc{q[0], -q[1], -q[2], -q[3]};
+  const auto r = quat_multiply(quat_multiply(q, p), qc);
+  return {r[1], r[2], r[3]};
+}
+
+WristPose shifted(WristPose p, double dx, double dy, double dz) {
+  p.position_m[0] += dx;
+  p.position_m[1] += dy;
+  p.position_m[2] += dz;
+  return p;
+}
+
+// The bodies a task's hand contacts count on: the grasped body and everything it carries.
+std::vector<int> body_and_children(const mjModel& m, int root) {
+  std::vector<int> out;
+  for (int b = 0; b < m.nbody; ++b) {
+    for (int a = b; a > 0; a = m.body_parentid[a]) {
+      if (a == root) {
+        out.push_back(b);
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<TaskStartPose> draw_start_poses(const TaskSpec& spec, const mjModel& m,
+                                            std::uint64_t seed) {
+  // Its own stream, so the operator's draws never shift the poses.
+  std::mt19937_64 rng(seed * 0x9E3779B97F4A7C15ull + 17);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::vector<TaskStartPose> out;
+  for (const BodyRange& r : spec.randomise) {
+    const int body = mj_name2id(&m, mjOBJ_BODY, r.body.c_str());
+    if (body < 0)
+      throw ConfigError(spec.file.string() + ": randomised body '" + r.body + "' is not in " +
+                        spec.scene.string());
+    TaskStartPose p;
+    p.body = r.body;
+    p.position_m = {r.center_m[0] + r.half_range_m[0] * unit(rng),
+                    r.center_m[1] + r.half_range_m[1] * unit(rng), m.body_pos[3 * body + 2]};
+    p.yaw_rad = r.yaw_half_range_rad * unit(rng);
+    out.push_back(p);
+  }
+  return out;
+}
+
+TaskEngine::TaskEngine(TaskSpec spec, std::uint64_t seed, std::uint64_t exo_seed)
+    : spec_(std::move(spec)),
+      seed_(seed),
+      human_(std::make_unique<SimHuman>(SimHumanConfig{spec_.scene, exo_seed, human_dynamics()})),
+      t265_(seed),
+      rng_(seed * 1000003ull + 5) {
+  const auto type = grasp_type_from_name(spec_.grasp_type);
+  if (!type)
+    throw ConfigError(spec_.file.string() + ": unknown grasp type '" + spec_.grasp_type + "'");
+  grasp_type_ = *type;
+  const mjModel& m = human_->hand().model();
+  const int grasped = mj_name2id(&m, mjOBJ_BODY, spec_.grasp_body.c_str());
+  if (grasped < 0)
+    throw ConfigError(spec_.file.string() + ": grasp body '" + spec_.grasp_body + "' is not in " +
+                      spec_.scene.string());
+  human_->hand().set_contact_bodies(body_and_children(m, grasped));
+  detector_ = make_detector(spec_, m);
+  start_ = draw_start_poses(spec_, m, seed_);
+  place_bodies();
+  build_script();
+  wrist_ = wrist_at(0.0);
+  human_->hand().set_mount_pose(wrist_);
+  human_->set_object(SimObject::FreeSpace, relaxed_posture());
+  place_bodies();  // set_object resets the data
+  human_->hand().set_mount_pose(wrist_);
+  mj_forward(&human_->hand().model(), &human_->hand().mutable_data());
+  total_ticks_ = static_cast<std::uint64_t>(std::llround(spec_.duration_s * 1000.0));
+}
+
+TaskEngine::~TaskEngine() = default;
+
+void TaskEngine::place_bodies() {
+  const mjModel& m = human_->hand().model();
+  mjData& d = human_->hand().mutable_data();
+  for (const TaskStartPose& p : start_) {
+    const int body = mj_name2id(&m, mjOBJ_BODY, p.body.c_str());
+    const auto q = yaw_quat(p.yaw_rad);
+    const int mocap = m.body_mocapid[body];
+    if (mocap >= 0) {
+      for (int k = 0; k < 3; ++k)
+        d.mocap_pos[3 * mocap + k] = p.position_m[static_cast<std::size_t>(k)];
+      for (int k = 0; k < 4; ++k) d.mocap_quat[4 * mocap + k] = q[static_cast<std::size_t>(k)];
+      continue;
+    }
+    const int joint = m.body_jntadr[body];
+    if (joint < 0 || m.jnt_type[joint] != mjJNT_FREE)
+      throw ConfigError(spec_.scene.string() + ": randomised body '" + p.body +
+                        "' is neither a free body nor a mocap body");
+    double* qpos = d.qpos + m.jnt_qposadr[joint];
+    for (int k = 0; k < 3; ++k) qpos[k] = p.position_m[static_cast<std::size_t>(k)];
+    for (int k = 0; k < 4; ++k) qpos[3 + k] = q[static_cast<std::size_t>(k)];
+    double* qvel = d.qvel + m.jnt_dofadr[joint];
+    for (int k = 0; k < 6; ++k) qvel[k] = 0.0;
+  }
+}
+
+const TaskStartPose* TaskEngine::start_of(const std::string& body) const {
+  for (const auto& p : start_) {
+    if (p.body == body) return &p;
+  }
+  return nullptr;
+}
+
+double TaskEngine::draw_normal(const std::string& name, double mean, double sd, double lo,
+                               double hi) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  const double v = std::clamp(mean + sd * n(rng_), lo, hi);
+  draws_[name] = v;
+  return v;
+}
+
+double TaskEngine::jittered(double duration_s) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  return duration_s * std::clamp(1.0 + spec_.op("timing_jitter") * n(rng_), 0.6, 1.5);
+}
+
+void TaskEngine::build_script() {
+  // The operator sees the object where it is and aims the palm there, with
+  // a small error of aim (position and yaw) drawn per demo.
+  const TaskStartPose* object = start_of(spec_.grasp_body);
+  const mjModel& m = human_->hand().model();
+  const int body = mj_name2id(&m, mjOBJ_BODY, spec_.grasp_body.c_str());
+  std::array<double, 3> at{m.body_pos[3 * body], m.body_pos[3 * body + 1],
+                           m.body_pos[3 * body + 2]};
+  double yaw = 0.0;
+  if (object) {
+    at = object->position_m;
+    yaw = object->yaw_rad;
+  }
+  const double sd = spec_.op("approach_sd_m");
+  const double ex = draw_normal("aim_error_x_m", 0.0, sd, -3 * sd, 3 * sd);
+  const double ey = draw_normal("aim_error_y_m", 0.0, sd, -3 * sd, 3 * sd);
+  const double ez = draw_normal("aim_error_z_m", 0.0, sd * 0.5, -1.5 * sd, 1.5 * sd);
+  double yaw_error = 0.0;
+  if (spec_.operator_params.count("yaw_sd_rad")) {
+    const double ys = spec_.op("yaw_sd_rad");
+    yaw_error = draw_normal("aim_error_yaw_rad", 0.0, ys, -3 * ys, 3 * ys);
+  }
+  const auto q_yaw = yaw_quat(yaw + yaw_error);
+  const auto offset = rotate(q_yaw, spec_.palm_offset_m);
+  WristPose grasp;
+  for (std::size_t k = 0; k < 3; ++k) grasp.position_m[k] = at[k] + offset[k];
+  grasp = shifted(grasp, ex, ey, ez);
+  grasp.orientation_wxyz = quat_multiply(q_yaw, spec_.palm_quat_wxyz);
+  // Back from the grasp along the back of the hand (+z of the palm frame).
+  const auto back = rotate(grasp.orientation_wxyz, {0.0, 0.0, 1.0});
+  const WristPose hover = shifted(grasp, back[0] * spec_.approach_m, back[1] * spec_.approach_m,
+                                  back[2] * spec_.approach_m);
+  switch (spec_.kind) {
+    case TaskKind::Spray:
+      script_spray(grasp, hover);
+      break;
+    case TaskKind::Ball:
+      script_ball(grasp, hover);
+      break;
+    case TaskKind::Wipe:
+      script_wipe(grasp, hover);
+      break;
+  }
+}
+
+void TaskEngine::script_spray(const WristPose& grasp, const WristPose& hover) {
+  const double squeeze =
+      draw_normal("squeeze", spec_.op("squeeze_mean"), spec_.op("squeeze_sd"), 0.2, 2.0);
+  const double press = draw_normal("press", spec_.op("press_mean"), spec_.op("press_sd"), 0.0, 2.5);
+  const double lift = spec_.op("lift_m");
+  const JointVector closed = closed_posture(grasp_type_, squeeze);
+  // The press: the thumb alone goes on past its grasp closure, the fingers hold.
+  JointVector pressed = closed;
+  const JointVector contact = contact_posture(grasp_type_);
+  const JointVector nominal = closed_posture(grasp_type_, 1.0);
+  for (std::size_t j = 0; j < kJointsPerFinger; ++j) {
+    const std::size_t i = HandLayout::index(Finger::Thumb, j);
+    pressed[i] += press * (nominal[i] - contact[i]);
+  }
+  const JointVector open = preshape_posture(grasp_type_);
+  const WristPose lifted = shifted(grasp, 0, 0, lift);
+  double t = 0.0;
+  wrist_keys_ = {{0.0, hover}};
+  finger_keys_ = {{0.0, relaxed_posture()}};
+  actions_ = {{0.0, MotionPhase::Approach, "preshape"}};
+  t += jittered(0.4);
+  finger_keys_.push_back({t, open});
+  wrist_keys_.push_back({t, hover});
+  actions_.push_back({t, MotionPhase::Approach, "approach"});
+  t += jittered(0.9);
+  wrist_keys_.push_back({t, grasp});
+  finger_keys_.push_back({t, open});
+  actions_.push_back({t, MotionPhase::Close, "grasp"});
+  t += jittered(0.7);
+  finger_keys_.push_back({t, closed});
+  wrist_keys_.push_back({t, grasp});
+  actions_.push_back({t, MotionPhase::Hold, "lift"});
+  t += jittered(0.7);
+  wrist_keys_.push_back({t, lifted});
+  finger_keys_.push_back({t, closed});
+  actions_.push_back({t, MotionPhase::Hold, "press"});
+  t += jittered(0.6);
+  finger_keys_.push_back({t, pressed});
+  t += jittered(0.8);
+  finger_keys_.push_back({t, pressed});
+  wrist_keys_.push_back({t, lifted});
+  actions_.push_back({t, MotionPhase::Hold, "ease off"});
+  t += jittered(0.4);
+  finger_keys_.push_back({t, closed});
+  actions_.push_back({t, MotionPhase::Hold, "set down"});
+  t += jittered(0.6);
+  wrist_keys_.push_back({t, grasp});
+  finger_keys_.push_back({t, closed});
+  actions_.push_back({t, MotionPhase::Release, "release"});
+  t += jittered(0.5);
+  finger_keys_.push_back({t, open});
+  wrist_keys_.push_back({t, grasp});
+  actions_.push_back({t, MotionPhase::Rest, "retreat"});
+  t += jittered(0.7);
+  wrist_keys_.push_back({t, hover});
+  finger_keys_.push_back({t, relaxed_posture()});
+}
+
+void TaskEngine::script_ball(const WristPose& grasp, const WristPose& hover) {
+  const double squeeze =
+      draw_normal("squeeze", spec_.op("squeeze_mean"), spec_.op("squeeze_sd"), 0.2, 2.0);
+  const double delay = draw_normal("release_delay_s", spec_.op("release_delay_mean_s"),
+                                   spec_.op("release_delay_sd_s"), -1.0, 1.5);
+  const double aim = spec_.op("aim_sd_m");
+  const double ax = draw_normal("basket_aim_x_m", 0.0, aim, -3 * aim, 3 * aim);
+  const double ay = draw_normal("basket_aim_y_m", 0.0, aim, -3 * aim, 3 * aim);
+  const TaskStartPose* basket = start_of("basket");
+  const mjModel& m = human_->hand().model();
+  const int b = mj_name2id(&m, mjOBJ_BODY, "basket");
+  std::array<double, 3> basket_at{m.body_pos[3 * b], m.body_pos[3 * b + 1], 0.0};
+  if (basket) basket_at = basket->position_m;
+  const double carry_z = spec_.op("carry_height_m");
+  const WristPose lifted = shifted(grasp, 0, 0, carry_z - grasp.position_m[2]);
+  // Over the basket: the palm where it held the ball, the ball above the centre.
+  const double dx = basket_at[0] + ax - (grasp.position_m[0] - spec_.palm_offset_m[0]);
+  const double dy = basket_at[1] + ay - (grasp.position_m[1] - spec_.palm_offset_m[1]);
+  const WristPose over = shifted(lifted, dx - 0.0, dy, 0.0);
+  const JointVector open = preshape_posture(grasp_type_);
+  const JointVector closed = closed_posture(grasp_type_, squeeze);
+  double t = 0.0;
+  wrist_keys_ = {{0.0, hover}};
+  finger_keys_ = {{0.0, relaxed_posture()}};
+  actions_ = {{0.0, MotionPhase::Approach, "preshape"}};
+  t += jittered(0.4);
+  finger_keys_.push_back({t, open});
+  wrist_keys_.push_back({t, hover});
+  actions_.push_back({t, MotionPhase::Approach, "approach"});
+  t += jittered(0.9);
+  wrist_keys_.push_back({t, grasp});
+  finger_keys_.push_back({t, open});
+  actions_.push_back({t, MotionPhase::Close, "grasp"});
+  t += jittered(0.7);
+  finger_keys_.push_back({t, closed});
+  t += jittered(0.2);
+  wrist_keys_.push_back({t, grasp});
+  actions_.push_back({t, MotionPhase::Hold, "lift"});
+  t += jittered(0.8);
+  wrist_keys_.push_back({t, lifted});
+  actions_.push_back({t, MotionPhase::Hold, "carry"});
+  t += jittered(1.0);
+  wrist_keys_.push_back({t, over});
+  const double t_release = std::max(t + delay, finger_keys_.back().t_s + 0.05);
+  finger_keys_.push_back({t_release, closed});
+  finger_keys_.push_back({t_release + jittered(0.3), open});
+  actions_.push_back({t_release, MotionPhase::Release, "release"});
+  std::sort(actions_.begin(), actions_.end(),
+            [](const Action& a, const Action& c) { return a.t_s < c.t_s; });
+  t = std::max(t, t_release + 0.3) + jittered(0.8);
+  wrist_keys_.push_back({t, over});
+  actions_.push_back({t, MotionPhase::Rest, "retreat"});
+  t += jittered(0.6);
+  wrist_keys_.push_back({t, shifted(over, 0, 0, 0.05)});
+  finger_keys_.push_back({t, relaxed_posture()});
+}
+
+void TaskEngine::script_wipe(const WristPose& grasp, const WristPose& hover) {
+  const double squeeze =
+      draw_normal("squeeze", spec_.op("squeeze_mean"), spec_.op("squeeze_sd"), 0.2, 2.0);
+  const double press =
+      draw_normal("press_m", spec_.op("press_mean_m"), spec_.op("press_sd_m"), -0.01, 0.02);
+  const double pitch =
+      draw_normal("row_pitch_m", spec_.op("pitch_mean_m"), spec_.op("pitch_sd_m"), 0.0, 0.12);
+  const double ms = spec_.op("sweep_margin_sd_m");
+  const double margin = draw_normal("sweep_margin_m", 0.0, ms, -3 * ms, 3 * ms);
+  const double speed = spec_.op("sweep_speed_m_s");
+  const TaskStartPose* region = start_of("wipe_region");
+  const mjModel& m = human_->hand().model();
+  const int rb = mj_name2id(&m, mjOBJ_BODY, "wipe_region");
+  const int pad_geom = mj_name2id(&m, mjOBJ_GEOM, "wipe_pad");
+  if (rb < 0 || pad_geom < 0)
+    throw ConfigError(spec_.scene.string() + ": the wipe task needs wipe_region and wipe_pad");
+  std::array<double, 3> centre{m.body_pos[3 * rb], m.body_pos[3 * rb + 1], 0.0};
+  if (region) centre = region->position_m;
+  const double pad_half_x = m.geom_size[3 * pad_geom];
+  const double half_x = spec_.success("region_half_x_m");
+  // The palm stays where it grasped the pad, relative to it: moving the pad
+  // centre to P puts the palm at P + (grasp - pad start).
+  const TaskStartPose* pad = start_of(spec_.grasp_body);
+  const int pb = mj_name2id(&m, mjOBJ_BODY, spec_.grasp_body.c_str());
+  std::array<double, 3> pad_at{m.body_pos[3 * pb], m.body_pos[3 * pb + 1], m.body_pos[3 * pb + 2]};
+  if (pad) pad_at = pad->position_m;
+  const auto palm_at = [&](double x, double y, double dz) {
+    return shifted(grasp, x - pad_at[0], y - pad_at[1], dz);
+  };
+  const double reach = std::max(0.0, half_x - pad_half_x + margin);
+  const double x0 = centre[0] - reach;
+  const double x1 = centre[0] + reach;
+  const double y0 = centre[1] - pitch / 2.0;
+  const double y1 = centre[1] + pitch / 2.0;
+  const JointVector open = preshape_posture(grasp_type_);
+  const JointVector closed = closed_posture(grasp_type_, squeeze);
+  double t = 0.0;
+  wrist_keys_ = {{0.0, hover}};
+  finger_keys_ = {{0.0, relaxed_posture()}};
+  actions_ = {{0.0, MotionPhase::Approach, "preshape"}};
+  t += jittered(0.4);
+  finger_keys_.push_back({t, open});
+  wrist_keys_.push_back({t, hover});
+  actions_.push_back({t, MotionPhase::Approach, "approach"});
+  t += jittered(0.9);
+  wrist_keys_.push_back({t, grasp});
+  finger_keys_.push_back({t, open});
+  actions_.push_back({t, MotionPhase::Close, "grasp"});
+  t += jittered(0.7);
+  finger_keys_.push_back({t, closed});
+  wrist_keys_.push_back({t, grasp});
+  actions_.push_back({t, MotionPhase::Hold, "carry to region"});
+  t += jittered(0.4);
+  wrist_keys_.push_back({t, shifted(grasp, 0, 0, 0.03)});
+  t += jittered(0.8);
+  wrist_keys_.push_back({t, palm_at(x0, y0, 0.03)});
+  actions_.push_back({t, MotionPhase::Hold, "wipe"});
+  t += jittered(0.4);
+  wrist_keys_.push_back({t, palm_at(x0, y0, -press)});
+  const double sweep_s = (x1 - x0) / speed;
+  t += jittered(sweep_s);
+  wrist_keys_.push_back({t, palm_at(x1, y0, -press)});
+  t += jittered(0.4);
+  wrist_keys_.push_back({t, palm_at(x1, y1, -press)});
+  t += jittered(sweep_s);
+  wrist_keys_.push_back({t, palm_at(x0, y1, -press)});
+  actions_.push_back({t, MotionPhase::Hold, "lift"});
+  t += jittered(0.4);
+  wrist_keys_.push_back({t, palm_at(x0, y1, 0.02)});
+  finger_keys_.push_back({t, closed});
+  actions_.push_back({t, MotionPhase::Release, "release"});
+  t += jittered(0.5);
+  finger_keys_.push_back({t, open});
+  actions_.push_back({t, MotionPhase::Rest, "retreat"});
+  t += jittered(0.6);
+  wrist_keys_.push_back({t, palm_at(x0, y1, 0.02 + spec_.approach_m)});
+  finger_keys_.push_back({t, relaxed_posture()});
+}
+
+WristPose TaskEngine::wrist_at(double t_s) const {
+  if (t_s <= wrist_keys_.front().t_s) return wrist_keys_.front().pose;
+  for (std::size_t i = 1; i < wrist_keys_.size(); ++i) {
+    const WristKey& a = wrist_keys_[i - 1];
+    const WristKey& b = wrist_keys_[i];
+    if (t_s > b.t_s) continue;
+    const double s = min_jerk((t_s - a.t_s) / std::max(b.t_s - a.t_s, 1e-6));
+    WristPose p;
+    for (std::size_t k = 0; k < 3; ++k)
+      p.position_m[k] = a.pose.position_m[k] + (b.pose.position_m[k] - a.pose.position_m[k]) * s;
+    p.orientation_wxyz = quat_slerp(a.pose.orientation_wxyz, b.pose.orientation_wxyz, s);
+    return p;
+  }
+  return wrist_keys_.back().pose;
+}
+
+JointVector TaskEngine::fingers_at(double t_s) const {
+  if (t_s <= finger_keys_.front().t_s) return finger_keys_.front().posture;
+  for (std::size_t i = 1; i < finger_keys_.size(); ++i) {
+    const FingerKey& a = finger_keys_[i - 1];
+    const FingerKey& b = finger_keys_[i];
+    if (t_s > b.t_s) continue;
+    const double s = min_jerk((t_s - a.t_s) / std::max(b.t_s - a.t_s, 1e-6));
+    JointVector q{};
+    for (std::size_t j = 0; j < kJointCount; ++j)
+      q[j] = a.posture[j] + (b.posture[j] - a.posture[j]) * s;
+    return q;
+  }
+  return finger_keys_.back().posture;
+}
+
+const TaskTickOutput& TaskEngine::tick() {
+  const double t = static_cast<double>(ticks_ + 1) * kTickS;
+  out_.phase_label.reset();
+  while (next_action_ < actions_.size() && actions_[next_action_].t_s <= t) {
+    phase_ = actions_[next_action_].phase;
+    out_.phase_label = actions_[next_action_].label;
+    ++next_action_;
+  }
+  wrist_ = wrist_at(t);
+  human_->hand().set_mount_pose(wrist_);
+  const HumanSample& h = human_->step(HandLayout::wuji().clamp(fingers_at(t)), phase_);
+  detector_->update(human_->hand().model(), human_->hand().data(), h.contact);
+  ++ticks_;
+  out_.device_ns = time_ns();
+  out_.human.t = {out_.device_ns, 0};
+  out_.human.seq = seq_++;
+  out_.human.angle_rad = h.encoder_rad;
+  out_.has_pose = ticks_ % kPoseEveryTicks == 0;
+  if (out_.has_pose) {
+    const WristPose reading = t265_.read(wrist_, static_cast<double>(kPoseEveryTicks) * kTickS);
+    out_.pose.t = {out_.device_ns, 0};
+    out_.pose.position_m = reading.position_m;
+    out_.pose.orientation_wxyz = reading.orientation_wxyz;
+    out_.pose.tracker_confidence = 3;
+  }
+  return out_;
+}
+
+}  // namespace seedumi
