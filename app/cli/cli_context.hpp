@@ -45,5 +45,6 @@ void add_recover_command(CLI::App& app, Runner& run);
 void add_list_command(CLI::App& app, Runner& run);
 void add_inspect_command(CLI::App& app, Runner& run);
 void add_label_commands(CLI::App& app, Runner& run);
+void add_collect_command(CLI::App& app, Runner& run);  // cmd_collect.cpp
 
 }  // namespace seedumi::cli

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   add_list_command(app, run);
   add_inspect_command(app, run);
   add_label_commands(app, run);
+  add_collect_command(app, run);
   add_encoders_command(app, run);
   add_rig_command(app, run);
   add_mapping_command(app, run);

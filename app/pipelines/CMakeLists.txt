@@ -17,8 +17,11 @@ add_library(seedumi_pipelines STATIC
   calibration/sim_robot_check.cpp
   # Dataset export (M.3): catalog episodes -> LeRobot, ACT, robomimic or zarr.
   export/dataset_export.cpp
-  export/export_sinks.cpp)
+  export/export_sinks.cpp
+  # Task demonstrations on the sim rig, in lockstep with the fisheye (issue 12).
+  collect/collect_task.cpp)
 seedumi_layer(seedumi_pipelines pipelines)
 target_link_libraries(seedumi_pipelines PUBLIC seedumi_calibration_types seedumi_drivers_sim
+                                               seedumi_drivers_sim_camera
                                                seedumi_drivers seedumi_learn seedumi_core)
 seedumi_warnings(seedumi_pipelines)

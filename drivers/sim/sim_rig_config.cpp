@@ -141,7 +141,10 @@ SimRigConfig parse_sim_rig_config(std::string_view json_text, const std::filesys
   }
   r.only(root, "the rig config",
          {"rig", "scene", "seed", "human_exo_seed", "robot_exo_seed", "robot_drive",
-          "mirror_latency_ms", "pose_rate_hz", "schedule", "t265", "arm"});
+          "mirror_latency_ms", "pose_rate_hz", "schedule", "t265", "arm",
+          // A task file (resources/sim/tasks/) is also a rig config: its task
+          // section is read by drivers/sim/tasks/task_spec.cpp.
+          "task"});
   SimRigConfig c;
   if (root.contains("rig") && r.text(root, "rig", "config") != "sim") {
     r.fail("rig '" + r.text(root, "rig", "config") + "' is not the simulated rig ('sim')");
