@@ -17,6 +17,7 @@ seedumi_add_tests(drivers/sim_camera KIND gtest LIBS seedumi_drivers_sim_camera 
 # app: the pipelines headless, the CLI's commands in-process, then end-to-end runs of the
 # real executables (tests/app/CMakeLists.txt).
 seedumi_add_tests(app/pipelines/calibration KIND gtest LIBS seedumi_pipelines LABEL calibration)
+seedumi_add_tests(app/pipelines/collect KIND gtest LIBS seedumi_pipelines LABEL collect)
 # The CLI's commands in-process: `seedumi encoders` against a pty, `calibrate replay` over the
 # pipeline it drives.
 seedumi_add_tests(app/cli KIND gtest LIBS seedumi_cli_calibrate util LABEL cli)
