@@ -22,8 +22,11 @@ add_library(seedumi_pipelines STATIC
   # Teleoperation (condition T): exoskeleton -> learned mapping -> guard -> hand, measured.
   teleop/teleop_loop.cpp
   teleop/teleop_mapper.cpp
-  teleop/teleop_runner.cpp)
+  teleop/teleop_runner.cpp
+  # Task demonstrations on the sim rig, in lockstep with the fisheye (issue 12).
+  collect/collect_task.cpp)
 seedumi_layer(seedumi_pipelines pipelines)
 target_link_libraries(seedumi_pipelines PUBLIC seedumi_calibration_types seedumi_drivers_sim
+                                               seedumi_drivers_sim_camera
                                                seedumi_drivers seedumi_learn seedumi_core)
 seedumi_warnings(seedumi_pipelines)
