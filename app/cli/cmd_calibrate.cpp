@@ -1,6 +1,8 @@
-// seedumi calibrate all --rig sim --scale quick|paper [--seed N] [--json]
-// Babbling -> f_θ0 and the polynomial baseline -> paired replay -> g_φ -> Eq. 1, then P−, P+ and
-// the polynomial judged on held-out grasps (encoder-tracking RMSE, free vs contact).
+// seedumi calibrate all --rig sim --scale tiny|quick|paper [--seed N] [--save] [--json]
+// The stage commands in one go over the catalog (app/pipelines/calibration/catalog_calibration):
+// babbling -> f_θ0 and the polynomial baseline -> the sim operator's demos -> paired replay ->
+// g_φ -> Eq. 1, then P−, P+ and the polynomial judged on held-out demos (encoder-tracking RMSE,
+// free vs contact). Every babbling, demo and replay episode is recorded in --data's catalog.
 #include "app/cli/cmd_calibrate.hpp"
 
 #include <cmath>
@@ -12,7 +14,7 @@
 #include "app/cli/cli_context.hpp"
 #include "app/cli/cmd_calibrate_replay.hpp"
 #include "app/cli/cmd_calibrate_stages.hpp"
-#include "app/pipelines/calibration/calibration_pipeline.hpp"
+#include "app/pipelines/calibration/catalog_calibration.hpp"
 #include "app/pipelines/calibration/mapping_store.hpp"
 #include "core/errors.hpp"
 #include "core/learn/mapping_model.hpp"
@@ -75,9 +77,6 @@ PoseContext parse_context(const std::string& flag, const std::string& value) {
 }
 
 int run_calibrate(const GlobalOptions& global, const CalibrateOptions& o) {
-  if (o.rig != "sim")
-    throw ConfigError("unknown rig '" + o.rig +
-                      "': calibration runs on the simulated rig ('sim') only");
   CalibrationOptions options = calibration_options(parse_scale(o.scale));
   options.seed = o.seed;
   if (o.history_k > 0) options.history_length = o.history_k;
@@ -93,13 +92,14 @@ int run_calibrate(const GlobalOptions& global, const CalibrateOptions& o) {
   if (o.train_grasps > 0) options.train_grasps_per_object = o.train_grasps;
   if (o.heldout_grasps > 0) options.heldout_grasps_per_object = o.heldout_grasps;
   if (o.polynomial_degree != 0) options.polynomial_degree = o.polynomial_degree;
-  options.unseen_objects = o.unseen_objects;  // checked by the session, names listed
+  options.unseen_objects = o.unseen_objects;  // checked by the pipeline, names listed
   // Ctrl-C sets a pending stop; the watch turns it into the cancel flag.
+  CliContext ctx(global);
   CalibrationReport report;
   {
     CancelWatch watch("calibrate: interrupted, stopping after the current step");
-    report = run_calibration(
-        options,
+    report = run_calibration_over_catalog(
+        ctx.root(), ctx.catalog(), o.rig, options,
         [](const CalibrationProgress& p) {
           // Babbling reports every 1000 ticks; one line per simulated 10 s is plenty.
           if (p.stage == CalibrationStage::Babbling && (p.sample || p.done % 10000 != 0)) return;
@@ -110,7 +110,6 @@ int run_calibrate(const GlobalOptions& global, const CalibrateOptions& o) {
   nlohmann::json j = to_json(report);
   int exit_code = report.cancelled ? 130 : 0;
   if (!report.cancelled && (o.save || o.activate)) {
-    CliContext ctx(global);
     const MappingRecord m = store_calibration(ctx.root(), ctx.catalog(), o.rig, report,
                                               parse_scale(o.scale), MappingOrigin::CalibrateAll)
                                 .record;

@@ -2,12 +2,12 @@
 # learners (docs/ARCHITECTURE.md). Qt-free; both executables run them through this one
 # library, and tests/app/pipelines runs them headless. One folder per pipeline.
 add_library(seedumi_pipelines STATIC
-  # Calibration (paper §4, M.1 + M.2): in memory on the sim rig (calibration_session) and
-  # stage by stage over the catalog (catalog_*), one artifact writer (mapping_store).
+  # Calibration (paper §4, M.1 + M.2): stage by stage over the catalog (catalog_*), sequenced
+  # by one pipeline (catalog_calibration), one artifact writer (mapping_store).
   calibration/calibration_data.cpp
-  calibration/calibration_pipeline.cpp
-  calibration/calibration_session.cpp
   calibration/catalog_babbling.cpp
+  calibration/catalog_calibration.cpp
+  calibration/catalog_demos.cpp
   calibration/catalog_evaluate.cpp
   calibration/catalog_fit.cpp
   calibration/catalog_recording.cpp

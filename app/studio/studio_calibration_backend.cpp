@@ -17,8 +17,9 @@ StudioCalibrationBackend::StudioCalibrationBackend(DataRoot root, Catalog& catal
       root_(std::move(root)),
       catalog_(catalog),
       rig_(std::move(rig)),
-      session_(std::make_unique<CalibrationSession>(calibration_options(CalibrationScale::Quick))) {
-}
+      worker_catalog_(catalog.path()),
+      calibration_(std::make_unique<CatalogCalibration>(
+          root_, worker_catalog_, rig_, calibration_options(CalibrationScale::Quick))) {}
 
 StudioCalibrationBackend::~StudioCalibrationBackend() {
   cancel_.cancel();
@@ -33,7 +34,7 @@ std::vector<std::string> StudioCalibrationBackend::calibration_objects() const {
 
 bool StudioCalibrationBackend::reset(CalibrationScale scale, const CalibrationOptions& options) {
   if (busy_) return false;
-  session_ = std::make_unique<CalibrationSession>(options);
+  calibration_ = std::make_unique<CatalogCalibration>(root_, worker_catalog_, rig_, options);
   scale_ = scale;
   return true;
 }
@@ -86,14 +87,17 @@ bool StudioCalibrationBackend::check_robot(RobotCheckFn done) {
 
 AcceptedMapping StudioCalibrationBackend::accept() {
   if (busy_) throw ConfigError("a calibration stage is still running");
-  const StoredCalibration stored = store_calibration(root_, catalog_, rig_, session_->report(),
+  const StoredCalibration stored = store_calibration(root_, catalog_, rig_, calibration_->report(),
                                                      scale_, MappingOrigin::StudioWizard);
   if (stored.verdict.passed()) catalog_.activate_mapping(stored.record.uid);
   return {stored.record.uid, stored.folder, stored.verdict};
 }
 
 void StudioCalibrationBackend::post(const CalibrationProgress& p) {
-  const bool important = p.sample || p.train_loss || p.val_loss || p.done == p.total || p.done <= 1;
+  // Per-episode events (a demo recorded, a replay linked) are always posted: the wizard counts
+  // them.
+  const bool important = p.sample || p.train_loss || p.val_loss || p.done == p.total ||
+                         p.done <= 1 || p.unit == "episodes";
   const auto now = std::chrono::steady_clock::now();
   if (!important && now - last_post_ < std::chrono::milliseconds(kMinIntervalMs)) return;
   last_post_ = now;
@@ -110,30 +114,8 @@ void StudioCalibrationBackend::work(const std::vector<CalibrationStep>& steps, S
   const CalibrationProgressFn progress = [this](const CalibrationProgress& p) { post(p); };
   const CancelToken cancel = cancel_.token();
   try {
-    for (const CalibrationStep step : steps) {
-      StageResult r = StageResult::Done;
-      switch (step) {
-        case CalibrationStep::Babble:
-          r = session_->babble(progress, cancel);
-          break;
-        case CalibrationStep::FitInitial:
-          r = session_->fit_initial(progress, cancel);
-          break;
-        case CalibrationStep::Demonstrate:
-          r = session_->demonstrate(progress, cancel);
-          break;
-        case CalibrationStep::RefineRound:
-          r = session_->refine_round(progress, cancel);
-          break;
-        case CalibrationStep::Evaluate:
-          r = session_->evaluate(progress, cancel);
-          break;
-      }
-      if (r == StageResult::Cancelled) {
-        outcome = StepOutcome::Cancelled;
-        return;
-      }
-    }
+    if (run_calibration_steps(*calibration_, steps, progress, cancel) == StageResult::Cancelled)
+      outcome = StepOutcome::Cancelled;
   } catch (const std::exception& e) {
     outcome = StepOutcome::Failed;
     error = e.what();

@@ -1,10 +1,13 @@
 #pragma once
 // The studio's CalibrationBackend over the calibration pipeline (app/pipelines/calibration):
-// the session's stages and the robot check run on one worker thread; progress and results come
-// back to the GUI thread as queued calls, so the wizard only ever sees the GUI thread. The
-// session is touched by one thread at a time: the worker while busy(), the GUI otherwise.
-// Accept stores P+ with the pipeline's one writer (store_calibration), as
-// `seedumi calibrate all --save` does, and activates it in the catalog when it passes.
+// the wizard's steps run through run_calibration_steps, as `seedumi calibrate all` does, over
+// the studio's catalog, so its babbling, demo and replay episodes are recorded there. The
+// stages and the robot check run on one worker thread, with a catalog connection of their own
+// (a Catalog belongs to one thread); progress and results come back to the GUI thread as queued
+// calls, so the wizard only ever sees the GUI thread. The pipeline state is touched by one
+// thread at a time: the worker while busy(), the GUI otherwise. Accept stores P+ with the
+// pipeline's one writer (store_calibration), as `seedumi calibrate all --save` does, and
+// activates it in the catalog when it passes.
 #include <QObject>
 #include <atomic>
 #include <chrono>
@@ -14,7 +17,7 @@
 #include <thread>
 #include <vector>
 
-#include "app/pipelines/calibration/calibration_pipeline.hpp"
+#include "app/pipelines/calibration/catalog_calibration.hpp"
 #include "core/catalog/catalog.hpp"
 #include "core/jobs/cancel_token.hpp"
 #include "core/storage/data_root.hpp"
@@ -36,9 +39,9 @@ class StudioCalibrationBackend final : public QObject, public CalibrationBackend
   bool start(std::vector<CalibrationStep> steps, ProgressFn progress, FinishedFn finished) override;
   void cancel() override;
   bool busy() const override { return busy_; }
-  const CalibrationOptions& options() const override { return session_->options(); }
-  const CalibrationReport& report() const override { return session_->report(); }
-  std::size_t rounds_done() const override { return session_->rounds_done(); }
+  const CalibrationOptions& options() const override { return calibration_->options(); }
+  const CalibrationReport& report() const override { return calibration_->report(); }
+  std::size_t rounds_done() const override { return calibration_->rounds_done(); }
   bool check_robot(RobotCheckFn done) override;
   AcceptedMapping accept() override;
 
@@ -51,7 +54,8 @@ class StudioCalibrationBackend final : public QObject, public CalibrationBackend
   DataRoot root_;
   Catalog& catalog_;
   std::string rig_;
-  std::unique_ptr<CalibrationSession> session_;
+  Catalog worker_catalog_;  // the same file; used by the worker only
+  std::unique_ptr<CatalogCalibration> calibration_;
   CalibrationScale scale_ = CalibrationScale::Quick;
   ProgressFn progress_;  // read by the worker's queued posts, set before it starts
   std::thread worker_;

@@ -164,7 +164,12 @@ nlohmann::json to_json(const CalibrationReport& r) {
                    {"objects", r.objects},
                    {"f0_val_loss", r.f0_val_loss},
                    {"g_val_loss", r.g_val_loss},
-                   {"f0_loss", r.f0_loss}};
+                   {"f0_loss", r.f0_loss},
+                   {"episodes",
+                    {{"babbling", r.babbling_uids},
+                     {"training", r.train_episode_uids},
+                     {"heldout", r.heldout_episode_uids},
+                     {"replays", r.replay_uids}}}};
   nlohmann::json maps = nlohmann::json::object();
   for (const auto& m : r.mappings) {
     nlohmann::json e = summary(m.overall);

@@ -87,8 +87,13 @@ struct CalibrationReport {
   std::vector<std::uint64_t> train_seeds;    // grasp seeds used for M.2 training
   std::vector<std::uint64_t> heldout_seeds;  // grasp seeds used for evaluation
   std::vector<std::string> objects;          // catalog names, in the order they were grasped
-  double f0_val_loss = 0.0;                  // normalised units
-  std::vector<double> f0_loss;               // f_θ0 validation loss per epoch
+  // The catalog episodes behind the figures (the one-shot pipeline records every one of them).
+  std::vector<std::string> babbling_uids;
+  std::vector<std::string> train_episode_uids;    // human_demo, paired training
+  std::vector<std::string> heldout_episode_uids;  // human_demo, evaluation only
+  std::vector<std::string> replay_uids;           // robot_replay of the training demos, all rounds
+  double f0_val_loss = 0.0;                       // normalised units
+  std::vector<double> f0_loss;                    // f_θ0 validation loss per epoch
   double g_val_loss = 0.0;
   std::vector<MappingEvaluation> mappings;  // p_minus, p_plus, polynomial
   std::vector<RoundReport> rounds;
@@ -139,6 +144,16 @@ struct CalibrationProgress {
   std::optional<CalibrationSample> sample;
 };
 using CalibrationProgressFn = std::function<void(const CalibrationProgress&)>;
+
+// The pipeline's stages as a caller orders them: `calibrate all` runs all of them (RefineRound
+// once per round), the wizard one page at a time ("one more round" is another RefineRound).
+enum class CalibrationStep : std::uint8_t {
+  Babble = 1,
+  FitInitial,
+  Demonstrate,
+  RefineRound,
+  Evaluate
+};
 // The text form of an event, as the command line prints it.
 std::string describe(const CalibrationProgress& p);
 

@@ -19,13 +19,7 @@
 
 namespace seedumi {
 
-enum class CalibrationStep : std::uint8_t {
-  Babble = 1,
-  FitInitial,
-  Demonstrate,
-  RefineRound,
-  Evaluate
-};
+// CalibrationStep: core/calibration/calibration_types.hpp.
 enum class StepOutcome : std::uint8_t { Done = 1, Cancelled, Failed };
 
 // What Accept stored: the mapping's uid and folder and the verdict that decided whether it was

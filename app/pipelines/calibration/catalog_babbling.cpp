@@ -1,4 +1,5 @@
 // The babble stage: M.1 motor babbling on the sim robot, recorded as a babbling episode.
+#include <cmath>
 #include <random>
 
 #include "app/pipelines/calibration/catalog_recording.hpp"
@@ -24,9 +25,20 @@ BabbleStageResult babble_to_catalog(const DataRoot& root, Catalog& catalog,
   bopt.overrides.seed = o.seed;
   bopt.guard = o.guard;
   bopt.cancel = control.cancel.flag();
+  std::size_t planned = 0;
   bopt.progress = [&](std::size_t done, std::size_t total) {
+    planned = total;
     control.report(stage_event(CalibrationStage::Babbling, done, total, "ticks"));
   };
+  if (o.live_samples) {
+    bopt.latest_sample = [&](const BabblingSample& sample) {
+      CalibrationProgress p = stage_event(
+          CalibrationStage::Babbling, static_cast<std::size_t>(std::llround(sample.t_s * 1000.0)),
+          planned, "ticks");
+      p.sample = CalibrationSample{sample.command_rad, sample.encoder_rad};
+      control.report(p);
+    };
+  }
   BabbleStageResult out;
   // In memory first: a cancelled or degenerate run (DegenerateRunError) records nothing.
   SimRobot robot;

@@ -110,8 +110,8 @@ bool cancelled(const StageControl& c) {
 
 }  // namespace
 
-FitStageResult fit_from_babbling(const DataRoot& root, Catalog& catalog, const FitStageOptions& o,
-                                 const StageControl& control) {
+FitStageResult fit_initial_models(const DataRoot& root, const Catalog& catalog,
+                                  const FitStageOptions& o, const StageControl& control) {
   if (o.history_length_k == 0) throw ConfigError("fit: --history-k must be >= 1");
   if (o.epochs == 0) throw ConfigError("fit: --epochs must be >= 1");
   if (o.stride == 0) throw ConfigError("fit: the row stride must be >= 1");
@@ -131,13 +131,15 @@ FitStageResult fit_from_babbling(const DataRoot& root, Catalog& catalog, const F
   FitStageResult out;
   out.rows = x.rows;
   learn::TrainReport report;
-  const MlpRegressor f0 = MlpRegressor::train(
+  MlpRegressor f0 = MlpRegressor::train(
       x, y,
       calibration_detail::mlp_config(o.layout, o.context, learn::ContextTraining::Frozen, o.hidden,
                                      o.epochs, o.seed),
       [&](const learn::TrainProgress& p) {
-        control.report(stage_event(CalibrationStage::FitMapping, p.epoch, o.epochs, "epochs", "f0",
-                                   p.val_loss));
+        CalibrationProgress e = stage_event(CalibrationStage::FitMapping, p.epoch, o.epochs,
+                                            "epochs", "f0", p.val_loss);
+        e.train_loss = p.train_loss;
+        control.report(e);
       },
       control.cancel.flag(), &report);
   if (report.stop == learn::TrainStop::Cancelled || cancelled(control)) {
@@ -146,11 +148,18 @@ FitStageResult fit_from_babbling(const DataRoot& root, Catalog& catalog, const F
   }
   out.val_loss = report.best_val_loss;
   out.epochs_run = report.epochs_run;
+  for (const auto& h : report.history) out.val_loss_history.push_back(h.val_loss);
   PolynomialFitOptions popt;
   popt.degree = o.polynomial_degree;
-  const PolynomialBaseline polynomial =
-      PolynomialBaseline::fit(joint_rows(all.e), joint_rows(all.q), popt);
+  out.polynomial = PolynomialBaseline::fit(joint_rows(all.e), joint_rows(all.q), popt);
+  out.model = std::move(f0);
+  return out;
+}
 
+namespace {
+
+// The fit's p_minus mapping as store_mapping writes it.
+MappingToStore fit_mapping_to_store(const FitStageOptions& o, const FitStageResult& r) {
   MappingToStore m;
   m.rig = o.rig;
   m.kind = "p_minus";
@@ -163,117 +172,139 @@ FitStageResult fit_from_babbling(const DataRoot& root, Catalog& catalog, const F
                {"polynomial_degree", o.polynomial_degree},
                {"seed", o.seed},
                {"min_rows", o.min_rows}};
-  m.model = &f0;
-  m.polynomial = &polynomial;
+  m.model = &*r.model;
+  m.polynomial = &*r.polynomial;
   m.metadata = mapping_metadata(o.history_length_k, o.babbling_uids);
-  m.metadata.metrics = {{"f0_val_loss", out.val_loss},
-                        {"training_rows", static_cast<double>(out.rows)}};
+  m.metadata.metrics = {{"f0_val_loss", r.val_loss},
+                        {"training_rows", static_cast<double>(r.rows)}};
   // Judged only on the babbling validation split so far: `calibrate evaluate` scores it on
   // held-out human episodes.
-  const bool finite = std::isfinite(out.val_loss);
+  const bool finite = std::isfinite(r.val_loss);
   m.validation = finite ? MappingValidation::Passed : MappingValidation::Failed;
   m.notes = finite ? "f_θ0 from babbling; validated on the babbling split only"
                    : "f_θ0 training gave a non-finite validation loss";
-  m.metrics = {{"f0_val_loss", out.val_loss},
-               {"training_rows", out.rows},
-               {"epochs_run", out.epochs_run},
+  m.metrics = {{"f0_val_loss", r.val_loss},
+               {"training_rows", r.rows},
+               {"epochs_run", r.epochs_run},
                {"babbling_episodes", o.babbling_uids}};
   m.report = nlohmann::json{{"stage", "fit"},
                             {"babbling_episodes", o.babbling_uids},
                             {"history_length_k", o.history_length_k},
                             {"metrics", m.metrics}};
-  out.mapping = store_mapping(root, catalog, m);
+  return m;
+}
+
+}  // namespace
+
+FitStageResult fit_from_babbling(const DataRoot& root, Catalog& catalog, const FitStageOptions& o,
+                                 const StageControl& control) {
+  FitStageResult out = fit_initial_models(root, catalog, o, control);
+  if (out.cancelled) return out;
+  out.mapping = store_mapping(root, catalog, fit_mapping_to_store(o, out));
   out.folder = root.path() / out.mapping.relative_path;
   return out;
 }
 
-FinetuneStageResult finetune_from_replays(const DataRoot& root, Catalog& catalog,
-                                          const FinetuneStageOptions& o,
-                                          const StageControl& control) {
-  const StoredMapping parent = find_stored_mapping(root, catalog, o.mapping_uid);
-  const std::size_t k = stored_history_length(parent.folder);
-  const MlpRegressor f = learn::load_mlp_regressor(parent.folder, {wuji_joint_names(), k});
-
-  FinetuneStageResult out;
-  // D_map: every complete replay the mapping drove, with its human source.
-  EpisodeFilter filter;
-  filter.kind = EpisodeKind::RobotReplay;
-  filter.status = EpisodeStatus::Complete;
-  learn::FineTuneData ft;
-  Matrix gx, gy;
+PairedReplayRows read_paired_replays(const DataRoot& root, const Catalog& catalog,
+                                     const std::vector<std::string>& replay_uids, std::size_t k,
+                                     std::size_t g_stride) {
+  PairedReplayRows out;
   PairingOptions po;
   po.history_length_k = k;
   std::uint32_t episode_id = 0;
-  for (const EpisodeRecord& replay : catalog.list_episodes(filter)) {
-    if (replay.mapping_uid != o.mapping_uid) continue;
+  for (const std::string& uid : replay_uids) {
+    const EpisodeRecord replay = require_episode(catalog, uid, EpisodeKind::RobotReplay, "finetune",
+                                                 "only paired replays pair");
+    if (replay.status != EpisodeStatus::Complete)
+      throw ConfigError("finetune: replay '" + uid + "' is not complete");
     const std::optional<ReplayLink> link = catalog.source_of(replay.uid);
-    if (!link) continue;  // a robot_replay without a source is no paired data
+    if (!link) throw ConfigError("finetune: replay '" + uid + "' has no human source");
     const EpisodeRecord human = require_episode(catalog, link->human_uid, EpisodeKind::HumanDemo,
                                                 "finetune", "its replays cannot be paired");
     const PairedDataset d =
         build_paired_dataset(episode_file(root, human), episode_file(root, replay), po);
     if (d.rows() == 0) continue;
-    const Matrix x = hcat(d.e_h, d.h_h);
-    append_rows(ft.x_human, x);
-    append_rows(ft.g_context, d.h_h);
-    append_rows(ft.e_human, d.e_h);
-    append_rows(ft.q_replay, d.q_r);
-    ft.episode.insert(ft.episode.end(), d.rows(), episode_id++);
+    append_rows(out.ft.x_human, hcat(d.e_h, d.h_h));
+    append_rows(out.ft.g_context, d.h_h);
+    append_rows(out.ft.e_human, d.e_h);
+    append_rows(out.ft.q_replay, d.q_r);
+    out.ft.episode.insert(out.ft.episode.end(), d.rows(), episode_id++);
     // g_φ: [q_r | h_h] -> e_r (the human-side history, as Eq. 1 feeds g).
-    append_rows(gx, hcat(d.q_r, d.h_h));
-    append_rows(gy, d.e_r);
+    append_rows(out.gx, every_nth(hcat(d.q_r, d.h_h), g_stride));
+    append_rows(out.gy, every_nth(d.e_r, g_stride));
     out.replay_uids.push_back(replay.uid);
     out.human_uids.push_back(human.uid);
   }
-  if (out.replay_uids.empty())
-    throw ConfigError("finetune: mapping '" + o.mapping_uid +
-                      "' drove no complete robot_replay episodes with a human source; replay "
-                      "human demos through it first: seedumi calibrate replay --mapping " +
-                      parent.folder.string() + " HUMAN_UID...");
-  out.paired_rows = ft.episode.size();
-  if (!o.babbling_uids.empty()) {
-    const BabblingRows b = read_babbling_rows(root, catalog, o.babbling_uids, k, "finetune");
-    append_rows(gx, every_nth(hcat(b.q, b.h), o.babbling_stride));
-    append_rows(gy, every_nth(b.e, o.babbling_stride));
-  }
+  return out;
+}
 
+void append_babbling_forward_rows(const DataRoot& root, const Catalog& catalog,
+                                  const std::vector<std::string>& babbling_uids, std::size_t k,
+                                  std::size_t stride, Matrix& gx, Matrix& gy) {
+  const BabblingRows b = read_babbling_rows(root, catalog, babbling_uids, k, "finetune");
+  append_rows(gx, every_nth(hcat(b.q, b.h), stride));
+  append_rows(gy, every_nth(b.e, stride));
+}
+
+std::optional<FinetunedModels> finetune_models(const MlpRegressor& f, const learn::FineTuneData& ft,
+                                               const Matrix& gx, const Matrix& gy,
+                                               const FinetuneTraining& t,
+                                               const StageControl& control) {
   learn::TrainReport g_report;
   const MlpRegressor g = MlpRegressor::train(
       gx, gy,
-      calibration_detail::mlp_config(learn::MlpLayout::JointLocal, o.g_context,
-                                     learn::ContextTraining::Learned, o.g_hidden, o.g_epochs,
-                                     o.seed + 1),
+      calibration_detail::mlp_config(t.g_layout, t.g_context, learn::ContextTraining::Learned,
+                                     t.g_hidden, t.g_epochs, t.g_seed),
       [&](const learn::TrainProgress& p) {
-        control.report(stage_event(CalibrationStage::FitForwardModel, p.epoch, o.g_epochs, "epochs",
-                                   "g", p.val_loss));
+        CalibrationProgress e = stage_event(CalibrationStage::FitForwardModel, p.epoch, t.g_epochs,
+                                            "epochs", "g", p.val_loss, t.round);
+        e.train_loss = p.train_loss;
+        control.report(e);
       },
       control.cancel.flag(), &g_report);
-  if (g_report.stop == learn::TrainStop::Cancelled || cancelled(control)) {
-    out.cancelled = true;
-    return out;
-  }
-  out.g_val_loss = g_report.best_val_loss;
+  if (g_report.stop == learn::TrainStop::Cancelled || cancelled(control)) return std::nullopt;
 
   learn::FineTuneConfig cfg;
-  cfg.epochs = o.epochs;
-  cfg.beta = o.beta;
-  cfg.lambda = o.lambda;
-  cfg.learning_rate = o.learning_rate;
-  cfg.seed = o.seed;
+  cfg.epochs = t.epochs;
+  cfg.beta = t.beta;
+  cfg.lambda = t.lambda;
+  cfg.learning_rate = t.learning_rate;
+  cfg.seed = t.seed;
   learn::FineTuneReport ft_report;
-  const MlpRegressor f_plus = learn::fine_tune_mapping(
+  MlpRegressor f_plus = learn::fine_tune_mapping(
       f, g, ft, cfg,
       [&](const learn::FineTuneProgress& p) {
-        control.report(
-            stage_event(CalibrationStage::FineTune, p.epoch, o.epochs, "epochs", "f", p.total));
+        // train_loss: Eq. 1's total; val_loss: its forward term (as the wizard plots them).
+        CalibrationProgress e = stage_event(CalibrationStage::FineTune, p.epoch, t.epochs, "epochs",
+                                            "f", p.forward_term, t.round);
+        e.train_loss = p.total;
+        control.report(e);
       },
       control.cancel.flag(), &ft_report);
-  if (ft_report.cancelled || cancelled(control)) {
-    out.cancelled = true;
-    return out;
-  }
+  if (ft_report.cancelled || cancelled(control)) return std::nullopt;
+  FinetunedModels out{std::move(f_plus), g_report.best_val_loss, {}, {}};
+  for (const auto& h : g_report.history) out.g_loss.push_back(h.val_loss);
   for (const auto& h : ft_report.history) out.finetune_loss.push_back(h.total);
+  return out;
+}
 
+namespace {
+
+// The complete replays `mapping_uid` drove that have a human source, oldest first.
+std::vector<std::string> replays_driven_by(const Catalog& catalog, const std::string& mapping_uid) {
+  EpisodeFilter filter;
+  filter.kind = EpisodeKind::RobotReplay;
+  filter.status = EpisodeStatus::Complete;
+  std::vector<std::string> uids;
+  for (const EpisodeRecord& replay : catalog.list_episodes(filter))
+    if (replay.mapping_uid == mapping_uid && catalog.source_of(replay.uid))
+      uids.push_back(replay.uid);
+  return uids;
+}
+
+MappingToStore finetune_mapping_to_store(const FinetuneStageOptions& o, const StoredMapping& parent,
+                                         std::size_t k, const FinetuneStageResult& out,
+                                         const MlpRegressor& f_plus) {
   std::vector<std::string> provenance = out.human_uids;
   provenance.insert(provenance.end(), out.replay_uids.begin(), out.replay_uids.end());
   provenance.insert(provenance.end(), o.babbling_uids.begin(), o.babbling_uids.end());
@@ -311,10 +342,57 @@ FinetuneStageResult finetune_from_replays(const DataRoot& root, Catalog& catalog
                             {"history_length_k", k}, {"beta", o.beta},
                             {"lambda", o.lambda},    {"learning_rate", o.learning_rate},
                             {"metrics", m.metrics}};
+  return m;
+}
+
+}  // namespace
+
+FinetuneStageResult finetune_from_replays(const DataRoot& root, Catalog& catalog,
+                                          const FinetuneStageOptions& o,
+                                          const StageControl& control) {
+  const StoredMapping parent = find_stored_mapping(root, catalog, o.mapping_uid);
+  const std::size_t k = stored_history_length(parent.folder);
+  const MlpRegressor f = learn::load_mlp_regressor(parent.folder, {wuji_joint_names(), k});
+
+  // D_map: every complete replay the mapping drove, with its human source.
+  FinetuneStageResult out;
+  PairedReplayRows rows =
+      read_paired_replays(root, catalog, replays_driven_by(catalog, o.mapping_uid), k);
+  out.replay_uids = rows.replay_uids;
+  out.human_uids = rows.human_uids;
+  if (out.replay_uids.empty())
+    throw ConfigError("finetune: mapping '" + o.mapping_uid +
+                      "' drove no complete robot_replay episodes with a human source; replay "
+                      "human demos through it first: seedumi calibrate replay --mapping " +
+                      parent.folder.string() + " HUMAN_UID...");
+  out.paired_rows = rows.ft.episode.size();
+  if (!o.babbling_uids.empty())
+    append_babbling_forward_rows(root, catalog, o.babbling_uids, k, o.babbling_stride, rows.gx,
+                                 rows.gy);
   // The baseline travels with the mapping family, so `evaluate --polynomial-of` finds it here.
   if (!std::filesystem::is_regular_file(parent.folder / kPolynomialFileName))
     throw ConfigError("finetune: mapping '" + parent.record.uid + "' has no " +
                       kPolynomialFileName + " in " + parent.folder.string());
+
+  FinetuneTraining t;
+  t.beta = o.beta;
+  t.lambda = o.lambda;
+  t.learning_rate = o.learning_rate;
+  t.epochs = o.epochs;
+  t.g_epochs = o.g_epochs;
+  t.g_hidden = o.g_hidden;
+  t.g_context = o.g_context;
+  t.seed = o.seed;
+  t.g_seed = o.seed + 1;
+  std::optional<FinetunedModels> models = finetune_models(f, rows.ft, rows.gx, rows.gy, t, control);
+  if (!models) {
+    out.cancelled = true;
+    return out;
+  }
+  out.g_val_loss = models->g_val_loss;
+  out.finetune_loss = models->finetune_loss;
+
+  MappingToStore m = finetune_mapping_to_store(o, parent, k, out, models->f_plus);
   const PolynomialBaseline polynomial =
       PolynomialBaseline::load(parent.folder / kPolynomialFileName);
   m.polynomial = &polynomial;

@@ -9,28 +9,36 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
-#include "app/pipelines/calibration/calibration_pipeline.hpp"
+#include "app/pipelines/calibration/paired_replay_catalog.hpp"
+#include "core/calibration/calibration_types.hpp"
 #include "core/catalog/catalog.hpp"
 #include "core/jobs/cancel_token.hpp"
+#include "core/learn/mapping_finetune.hpp"
 #include "core/learn/mlp_regressor.hpp"
 #include "core/mapping/babbling_protocol.hpp"
 #include "core/mapping/metrics.hpp"
+#include "core/mapping/polynomial_baseline.hpp"
 #include "core/safety/command_guard.hpp"
 #include "core/storage/data_root.hpp"
 
 namespace seedumi {
 
-// One event of a catalog stage (the round is 0: a staged command is one round).
+// One event of a catalog stage (round 0: a staged command is one round; the one-shot pipeline
+// numbers its M.2 rounds from 1).
 inline CalibrationProgress stage_event(CalibrationStage stage, std::size_t done, std::size_t total,
                                        std::string unit, std::string detail = {},
-                                       std::optional<double> val_loss = std::nullopt) {
+                                       std::optional<double> val_loss = std::nullopt,
+                                       std::size_t round = 0) {
   CalibrationProgress p;
   p.stage = stage;
+  p.round = round;
   p.done = done;
   p.total = total;
   p.unit = std::move(unit);
@@ -57,6 +65,9 @@ struct BabbleStageOptions {
   std::optional<std::uint64_t> seed;
   std::filesystem::path protocol;  // empty: resources/babbling/default.json
   CommandGuardConfig guard;
+  // Also report the latest tick every simulated second (CalibrationProgress::sample, done in
+  // ms): the wizard draws command vs encoder live.
+  bool live_samples = false;
 };
 
 struct BabbleStageResult {
@@ -98,13 +109,21 @@ struct FitStageOptions {
 };
 
 struct FitStageResult {
-  MappingRecord mapping;  // empty uid when cancelled
+  MappingRecord mapping;  // empty uid when cancelled (or not stored)
   std::filesystem::path folder;
   std::size_t rows = 0;
   double val_loss = 0.0;
+  std::vector<double> val_loss_history;  // per epoch
   std::size_t epochs_run = 0;
   bool cancelled = false;
+  std::optional<learn::MlpRegressor> model;      // f_θ0 (absent when cancelled)
+  std::optional<PolynomialBaseline> polynomial;  // the baseline of the same rows
 };
+
+// The fit without storing: f_θ0 and the polynomial in memory (mapping stays empty). The same
+// checks and ConfigErrors as fit_from_babbling.
+FitStageResult fit_initial_models(const DataRoot& root, const Catalog& catalog,
+                                  const FitStageOptions& options, const StageControl& control = {});
 
 // f_θ0 (joint-local MLP on e ⊕ h -> q) and the polynomial from the babbling episodes' recorded
 // robot_encoders and robot_commands, stored as a "p_minus" mapping. ConfigError naming the uid
@@ -113,6 +132,21 @@ FitStageResult fit_from_babbling(const DataRoot& root, Catalog& catalog,
                                  const FitStageOptions& options, const StageControl& control = {});
 
 // ---- finetune ----------------------------------------------------------------------------
+
+// How g_φ and Eq. 1 are trained (the finetune stage's and the one-shot pipeline's rounds).
+struct FinetuneTraining {
+  double beta = 0.1;
+  double lambda = 0.01;
+  double learning_rate = 1e-4;
+  std::size_t epochs = 10;
+  std::size_t g_epochs = 30;
+  std::vector<std::size_t> g_hidden{64, 64};
+  learn::MlpLayout g_layout = learn::MlpLayout::JointLocal;
+  PoseContext g_context = PoseContext::Pose;  // as `calibrate all` (docs/RESULTS.md)
+  std::uint64_t seed = 1;                     // Eq. 1
+  std::uint64_t g_seed = 2;                   // g_φ
+  std::size_t round = 0;  // reported in the progress events (0: a staged command)
+};
 
 struct FinetuneStageOptions {
   std::string mapping_uid;                 // f to start from (in the catalog)
@@ -127,6 +161,36 @@ struct FinetuneStageOptions {
   std::size_t babbling_stride = 10;
   std::uint64_t seed = 1;
 };
+
+// D_map (Eq. 1's rows) and g_φ's rows [q_r | h_h] -> e_r of recorded paired replays.
+struct PairedReplayRows {
+  learn::FineTuneData ft;
+  learn::Matrix gx, gy;
+  std::vector<std::string> replay_uids;  // those that gave rows, in order
+  std::vector<std::string> human_uids;   // their sources
+};
+// Each uid must be a complete robot_replay linked to a finished human_demo (ConfigError
+// otherwise); replays without rows are left out. g rows: one in `g_stride`.
+PairedReplayRows read_paired_replays(const DataRoot& root, const Catalog& catalog,
+                                     const std::vector<std::string>& replay_uids, std::size_t k,
+                                     std::size_t g_stride = 1);
+// g_φ rows of babbling episodes ([q | h] -> e, one in `stride`) appended to gx, gy.
+void append_babbling_forward_rows(const DataRoot& root, const Catalog& catalog,
+                                  const std::vector<std::string>& babbling_uids, std::size_t k,
+                                  std::size_t stride, learn::Matrix& gx, learn::Matrix& gy);
+
+struct FinetunedModels {
+  learn::MlpRegressor f_plus;
+  double g_val_loss = 0.0;
+  std::vector<double> g_loss;         // g_φ validation loss per epoch
+  std::vector<double> finetune_loss;  // Eq. 1 total per epoch
+};
+// g_φ on (gx, gy), then Eq. 1 from f over ft. nullopt when cancelled.
+std::optional<FinetunedModels> finetune_models(const learn::MlpRegressor& f,
+                                               const learn::FineTuneData& ft,
+                                               const learn::Matrix& gx, const learn::Matrix& gy,
+                                               const FinetuneTraining& training,
+                                               const StageControl& control = {});
 
 struct FinetuneStageResult {
   MappingRecord mapping;  // empty uid when cancelled
@@ -152,6 +216,11 @@ FinetuneStageResult finetune_from_replays(const DataRoot& root, Catalog& catalog
 // Contact from the recorded robot_joint_state: a sample is in contact when some joint's
 // |effort| exceeds this fraction of its effort limit (why: docs/LEARNING.md "Stages one by one").
 inline constexpr double kContactEffortFraction = 0.5;
+// A human_demo header extra: the operator's contact as "start-end,start-end" ms intervals on
+// the episode's clock (0 at its first human_encoders sample, end exclusive). The sim operator's
+// demos carry it (record_sim_demos); where present, evaluate counts those rows as contact too
+// (either hand touching, as the sim scores it).
+inline constexpr std::string_view kOperatorContactExtra = "sim_operator_contact_ms";
 // The rule on one joint-state sample of the sim robot (its effort limits: sim_params.hpp).
 bool effort_says_contact(const JointVector& effort_nm, double fraction = kContactEffortFraction);
 
@@ -170,6 +239,7 @@ struct MappingScore {
   std::size_t rows = 0;
   std::size_t contact_rows = 0;
   TrackingMetrics metrics;
+  std::map<std::string, TrackingMetrics> per_object;  // by the human episodes' catalog object
 };
 
 struct EvaluateStageResult {
@@ -185,6 +255,43 @@ EvaluateStageResult evaluate_mappings(const DataRoot& root, Catalog& catalog,
                                       const EvaluateStageOptions& options,
                                       const StageControl& control = {});
 
+// A loaded mapping to score, named in the result and on its replays.
+struct MappingToScore {
+  std::string name;
+  std::string mapping_uid;
+  ReplayMapping* mapping = nullptr;
+};
+// The replay-and-score loop of evaluate_mappings over mappings already loaded (the one-shot
+// pipeline's in-progress models). Progress: one Evaluate event per replayed episode, detail
+// "<name> <object>".
+EvaluateStageResult score_mappings(const DataRoot& root, Catalog& catalog,
+                                   const std::vector<std::string>& human_uids,
+                                   const std::vector<MappingToScore>& mappings,
+                                   const EvaluateStageOptions& options,
+                                   const StageControl& control = {});
+
 nlohmann::json to_json(const EvaluateStageResult& result);
+
+// ---- demonstrations ------------------------------------------------------------------------
+
+// One grasp of the simulated operator, recorded as a human_demo episode.
+struct SimDemoRequest {
+  std::string object;  // a calibration object, as the catalog names it
+  std::uint64_t seed = 0;
+  std::string role;  // in the episode's notes ("training", "held-out")
+};
+
+struct SimDemoBatch {
+  std::string session_uid;
+  std::vector<std::string> episode_uids;  // complete ones, in request order
+  bool cancelled = false;
+};
+
+// The sim human grasps each object (drivers/sim/sim_human.hpp, its 1 kHz exoskeleton encoders)
+// and each grasp is recorded as a complete human_demo episode of one session; a cancel stops
+// between grasps, so no partial episode is left. ConfigError for an unknown object or rig.
+SimDemoBatch record_sim_demos(const DataRoot& root, Catalog& catalog,
+                              const std::vector<SimDemoRequest>& requests,
+                              const std::string& rig = "sim", const StageControl& control = {});
 
 }  // namespace seedumi

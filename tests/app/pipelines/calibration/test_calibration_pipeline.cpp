@@ -1,4 +1,5 @@
-// End to end at a tiny scale: structure of the report, not learning quality.
+// End to end at a tiny scale over a catalog: structure of the report and the episodes it
+// recorded, not learning quality.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -6,22 +7,58 @@
 #include <cmath>
 #include <set>
 
-#include "app/pipelines/calibration/calibration_pipeline.hpp"
+#include "app/pipelines/calibration/catalog_calibration.hpp"
 #include "core/errors.hpp"
+#include "tests/core/temp_dir.hpp"
 
 namespace seedumi {
 namespace {
 
+std::size_t count(const Catalog& catalog, EpisodeKind kind,
+                  std::optional<EpisodeStatus> status = EpisodeStatus::Complete) {
+  EpisodeFilter f;
+  f.kind = kind;
+  f.status = status;
+  return catalog.count_episodes(f);
+}
+
+// No row is left half-committed, whatever a stage did.
+void expect_no_recording_rows(const Catalog& catalog) {
+  EpisodeFilter f;
+  f.status = EpisodeStatus::Recording;
+  EXPECT_EQ(catalog.count_episodes(f), 0U);
+}
+
 TEST(CalibrationPipeline, TinyRunEndToEndGivesFiniteMetricsForAllThreeMappings) {
+  test::TempDir dir("seedumi-calibration");
+  Catalog catalog(dir / "catalog.sqlite");
   const CalibrationOptions options = calibration_options(CalibrationScale::Tiny);
   std::set<std::string> stages;
-  const CalibrationReport report = run_calibration(
-      options, [&](const CalibrationProgress& p) { stages.insert(stage_name(p.stage)); });
+  const CalibrationReport report = run_calibration_over_catalog(
+      DataRoot(dir.path()), catalog, "sim", options,
+      [&](const CalibrationProgress& p) { stages.insert(stage_name(p.stage)); });
   ASSERT_FALSE(report.cancelled);
+  // Every episode the run stands on is in the catalog: one babbling run, the demos, the
+  // training replays and the held-out replays of the three mappings.
+  EXPECT_EQ(count(catalog, EpisodeKind::Babbling), 1U);
+  EXPECT_EQ(count(catalog, EpisodeKind::HumanDemo), 10U);
+  EXPECT_EQ(count(catalog, EpisodeKind::RobotReplay), 5U + 3U * 5U);
+  expect_no_recording_rows(catalog);
+  EXPECT_EQ(report.babbling_uids.size(), 1U);
+  EXPECT_EQ(report.train_episode_uids.size(), 5U);
+  EXPECT_EQ(report.heldout_episode_uids.size(), 5U);
+  EXPECT_EQ(report.replay_uids.size(), 5U);
+  for (const std::string& uid : report.replay_uids) {
+    const auto link = catalog.source_of(uid);
+    ASSERT_TRUE(link) << uid;
+    EXPECT_NE(std::find(report.train_episode_uids.begin(), report.train_episode_uids.end(),
+                        link->human_uid),
+              report.train_episode_uids.end());
+  }
   EXPECT_GT(report.babbling_samples, 0U);
   EXPECT_GT(report.paired_rows, 0U);
-  for (const char* s :
-       {"babbling", "fit_f0", "demonstrate", "paired_replay", "fit_g", "finetune", "evaluate"})
+  for (const char* s : {"babbling", "recording", "fit_f0", "demonstrate", "paired_replay", "fit_g",
+                        "finetune", "evaluate"})
     EXPECT_TRUE(stages.count(s)) << s;
 
   // Held-out grasps are other seeds than the training ones.
@@ -57,18 +94,26 @@ TEST(CalibrationPipeline, TinyRunEndToEndGivesFiniteMetricsForAllThreeMappings) 
 }
 
 TEST(CalibrationPipeline, SetCancelFlagStopsBeforeAnyMapping) {
+  test::TempDir dir("seedumi-calibration");
+  Catalog catalog(dir / "catalog.sqlite");
   CancelSource cancel;
   cancel.cancel();
   const CalibrationReport report =
-      run_calibration(calibration_options(CalibrationScale::Tiny), {}, cancel.token());
+      run_calibration_over_catalog(DataRoot(dir.path()), catalog, "sim",
+                                   calibration_options(CalibrationScale::Tiny), {}, cancel.token());
   EXPECT_TRUE(report.cancelled);
   EXPECT_TRUE(report.mappings.empty());
+  EXPECT_EQ(catalog.count_episodes(), 0U);
 }
 
 TEST(CalibrationPipeline, OverlappingHeldOutSeedsAreRejected) {
+  test::TempDir dir("seedumi-calibration");
+  Catalog catalog(dir / "catalog.sqlite");
   CalibrationOptions options = calibration_options(CalibrationScale::Tiny);
   options.heldout_seed_offset = 1;
-  EXPECT_THROW(run_calibration(options), ConfigError);
+  EXPECT_THROW(run_calibration_over_catalog(DataRoot(dir.path()), catalog, "sim", options),
+               ConfigError);
+  EXPECT_EQ(catalog.count_episodes(), 0U);
 }
 
 }  // namespace
@@ -77,8 +122,11 @@ TEST(CalibrationPipeline, OverlappingHeldOutSeedsAreRejected) {
 namespace seedumi {
 namespace {
 
-TEST(CalibrationSession, StagesOutOfOrderSayWhatComesFirst) {
-  CalibrationSession session(calibration_options(CalibrationScale::Tiny));
+TEST(CatalogCalibration, StagesOutOfOrderSayWhatComesFirst) {
+  test::TempDir dir("seedumi-calibration");
+  Catalog catalog(dir / "catalog.sqlite");
+  CatalogCalibration session(DataRoot(dir.path()), catalog, "sim",
+                             calibration_options(CalibrationScale::Tiny));
   try {
     session.fit_initial();
     FAIL() << "fit without babbling";
@@ -89,10 +137,12 @@ TEST(CalibrationSession, StagesOutOfOrderSayWhatComesFirst) {
   EXPECT_THROW(session.evaluate(), ConfigError);
 }
 
-TEST(CalibrationSession, TwoRoundsReportEachRoundAndACancelledRoundChangesNothing) {
+TEST(CatalogCalibration, TwoRoundsReportEachRoundAndACancelledRoundChangesNothing) {
+  test::TempDir dir("seedumi-calibration");
+  Catalog catalog(dir / "catalog.sqlite");
   CalibrationOptions options = calibration_options(CalibrationScale::Tiny);
   options.unseen_objects = {"sponge_block"};
-  CalibrationSession session(options);
+  CatalogCalibration session(DataRoot(dir.path()), catalog, "sim", options);
   std::size_t babbling_samples_seen = 0;
   std::size_t fit_epochs_seen = 0;
   ASSERT_EQ(session.babble([&](const CalibrationProgress& p) {
@@ -112,16 +162,23 @@ TEST(CalibrationSession, TwoRoundsReportEachRoundAndACancelledRoundChangesNothin
   ASSERT_EQ(session.refine_round(), StageResult::Done);
   const auto f_after_round1 = session.report().f_plus_model->layers().front().weight;
 
+  const std::size_t replays_after_round1 = count(catalog, EpisodeKind::RobotReplay);
+
+  // Cancelled after round 2 scored round 1's P+ on the held-out demos and replayed two training
+  // demos: those episodes stay (complete, linked), the round commits nothing.
   CancelSource cancel;
   std::size_t events = 0;
   EXPECT_EQ(session.refine_round(
-                [&](const CalibrationProgress&) {
-                  if (++events == 3) cancel.cancel();
+                [&](const CalibrationProgress& p) {
+                  if (p.stage == CalibrationStage::PairedReplay && ++events == 2) cancel.cancel();
                 },
                 cancel.token()),
             StageResult::Cancelled);
   EXPECT_EQ(session.rounds_done(), 1U);
   EXPECT_EQ(session.report().f_plus_model->layers().front().weight, f_after_round1);
+  EXPECT_EQ(session.report().replay_uids.size(), 4U);
+  expect_no_recording_rows(catalog);
+  EXPECT_GT(count(catalog, EpisodeKind::RobotReplay), replays_after_round1);
 
   ASSERT_EQ(session.refine_round(), StageResult::Done);
   ASSERT_EQ(session.evaluate(), StageResult::Done);

@@ -1,15 +1,16 @@
 // calibrate evaluate tells contact from free space by the recorded robot effort, because the
 // recorded episodes carry no contact ground truth. This checks that rule against the sim's
-// ground truth (either hand touching the object, as the in-process pipeline scores) on one
+// ground truth (either hand touching the object, as the sim knows it) on one
 // grasp per calibration object and a free-space gesture, and prints the agreement per
 // threshold (the figures docs/LEARNING.md quotes).
 #include <gtest/gtest.h>
 
 #include <cstdio>
 
-#include "app/pipelines/calibration/calibration_data.hpp"
 #include "app/pipelines/calibration/catalog_stages.hpp"
 #include "drivers/sim/grasp_intent.hpp"
+#include "drivers/sim/sim_human.hpp"
+#include "drivers/sim/sim_robot.hpp"
 
 using namespace seedumi;
 
@@ -37,8 +38,14 @@ TEST(EffortContact, AgreesWithSimGroundTruth) {
   SimRobot robot;
   std::vector<Tick> ticks;
   for (const SimObject object : kCalibrationObjects) {
-    const calibration_detail::Demo d = calibration_detail::demonstrate(human, object, 7);
-    run(robot, object, d.human_rad, d.human_contact, ticks);
+    const HumanTrace trace = human.run(default_intent(object), object, 7);
+    std::vector<JointVector> e;
+    std::vector<std::uint8_t> c;
+    for (const auto& s : trace.samples) {
+      e.push_back(s.encoder_rad);
+      c.push_back(s.contact.any() ? 1U : 0U);
+    }
+    run(robot, object, e, c, ticks);
   }
   GestureIntent open_close;
   open_close.gesture = Gesture::OpenClose;
