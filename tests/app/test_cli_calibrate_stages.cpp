@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
@@ -75,6 +76,8 @@ std::string rig_file(const std::string& object) {
 // Recorded once for the whole suite (the stages build on each other).
 struct Pipeline {
   std::string babbling, p_minus, p_plus, p_plus_all;
+  // Episodes per kind (complete) before and after `calibrate all`.
+  std::map<EpisodeKind, std::size_t> before_all, after_all;
   std::vector<std::string> humans, replays;
   nlohmann::json fit, finetune, evaluate;
   RunResult finetune_without_replays;  // before any replay exists
@@ -82,6 +85,18 @@ struct Pipeline {
 
 Catalog catalog() {
   return Catalog(data_dir() / "catalog.sqlite");
+}
+
+std::map<EpisodeKind, std::size_t> episodes_by_kind() {
+  std::map<EpisodeKind, std::size_t> n;
+  for (const EpisodeKind kind :
+       {EpisodeKind::Babbling, EpisodeKind::HumanDemo, EpisodeKind::RobotReplay}) {
+    seedumi::EpisodeFilter f;
+    f.kind = kind;
+    f.status = EpisodeStatus::Complete;
+    n[kind] = catalog().count_episodes(f);
+  }
+  return n;
 }
 
 // The stages build on each other, so they run once, in order, in one data folder.
@@ -108,8 +123,10 @@ Pipeline run_pipeline() {
                                " --polynomial-of " + p.p_minus + " --episodes " + p.humans[0] +
                                " " + p.humans[1]));
   // The one-shot pipeline into the same catalog: its mapping must look like the stages' ones.
+  p.before_all = episodes_by_kind();
   p.p_plus_all =
       json_of(run_cli("calibrate all --rig sim --scale tiny --save --json"))["saved"]["uid"];
+  p.after_all = episodes_by_kind();
   return p;
 }
 
@@ -175,6 +192,34 @@ void EvaluateScoresEveryMappingFreeAndContact(const Pipeline& p) {
     EXPECT_GT(m["all"]["overall"]["rmse_rad"].get<double>(), 0.0);
     EXPECT_LT(m["free_space"]["overall"]["rmse_rad"].get<double>(), 0.1);
   }
+}
+
+// `calibrate all` runs the same stages over the catalog: it records its babbling run, the sim
+// operator's demos (5 objects x 1 training + 1 held-out grasp at tiny scale) and its replays
+// (the 5 training demos through P-, then the 5 held-out ones through P-, P+ and the
+// polynomial), and P+'s provenance names them.
+void CalibrateAllRecordsItsEpisodesInTheCatalog(const Pipeline& p) {
+  EXPECT_EQ(p.after_all.at(EpisodeKind::Babbling) - p.before_all.at(EpisodeKind::Babbling), 1U);
+  EXPECT_EQ(p.after_all.at(EpisodeKind::HumanDemo) - p.before_all.at(EpisodeKind::HumanDemo), 10U);
+  EXPECT_EQ(p.after_all.at(EpisodeKind::RobotReplay) - p.before_all.at(EpisodeKind::RobotReplay),
+            20U);
+  Catalog c = catalog();
+  const auto m = c.get_mapping(p.p_plus_all);
+  ASSERT_TRUE(m);
+  const auto meta =
+      nlohmann::json::parse(read_all(data_dir() / m->relative_path / "metadata.json"));
+  const auto& episodes = meta["training_episodes"];
+  ASSERT_EQ(episodes.size(), 1U + 5U + 5U) << meta.dump(2);  // babbling, demos, replays
+  EXPECT_EQ(c.get_episode(episodes[0].get<std::string>())->kind, EpisodeKind::Babbling);
+  for (std::size_t i = 1; i < 6; ++i)
+    EXPECT_EQ(c.get_episode(episodes[i].get<std::string>())->kind, EpisodeKind::HumanDemo);
+  for (std::size_t i = 6; i < 11; ++i) {
+    const std::string uid = episodes[i].get<std::string>();
+    EXPECT_EQ(c.get_episode(uid)->kind, EpisodeKind::RobotReplay);
+    ASSERT_TRUE(c.source_of(uid)) << uid;
+  }
+  // Its models in progress are no catalog mappings: only the stages' two and the saved one.
+  EXPECT_EQ(c.mappings().size(), 3U);
 }
 
 std::set<std::string> files_of(const fs::path& folder) {
@@ -259,6 +304,7 @@ TEST(CliCalibrateStages, BabbleFitReplayFinetuneEvaluateThenBadInput) {
   ReplaysRecordTheCatalogMapping(p);
   FinetuneStoresAPPlusChildOfTheMapping(p);
   EvaluateScoresEveryMappingFreeAndContact(p);
+  CalibrateAllRecordsItsEpisodesInTheCatalog(p);
   EveryMakerWritesTheSameFilesAndProvenance(p);
   BadInputIsRefusedClearly(p);
   remove_data();

@@ -106,10 +106,11 @@ StoredCalibration store_calibration(const DataRoot& root, Catalog& catalog, cons
   nlohmann::json metrics = report_json;
   for (auto& [name, e] : metrics["mappings"].items()) e.erase("per_object");
   metrics["scale"] = scale_name(scale);
-  // The sim rig's grasps are named by their seeds: no catalog episodes stand behind them.
-  std::vector<std::string> episodes;
-  for (const auto seed : report.train_seeds)
-    episodes.push_back("sim-grasp-" + std::to_string(seed));
+  // The catalog episodes P+ was trained on: babbling, the training demos and their replays.
+  std::vector<std::string> episodes = report.babbling_uids;
+  episodes.insert(episodes.end(), report.train_episode_uids.begin(),
+                  report.train_episode_uids.end());
+  episodes.insert(episodes.end(), report.replay_uids.begin(), report.replay_uids.end());
   MappingToStore m;
   m.rig = rig;
   m.kind = "p_plus";

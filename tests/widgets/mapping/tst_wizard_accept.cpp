@@ -129,6 +129,23 @@ void TstWizardAccept::endToEndAccept() {
   QVERIFY(metrics["mappings"]["p_plus"]["contact_rmse_rad"].get<double>() > 0.0);
   QCOMPARE(metrics["scale"].get<std::string>(), std::string("tiny"));
   QCOMPARE(metrics["rounds"].size(), std::size_t(2));
+  // The wizard ran the catalog pipeline `calibrate all` runs: its babbling run, the sim
+  // operator's demos and every replay are episodes of the studio's catalog, and its models in
+  // progress are no catalog mappings.
+  auto complete = [&reread](EpisodeKind kind) {
+    EpisodeFilter f;
+    f.kind = kind;
+    f.status = EpisodeStatus::Complete;
+    return reread.count_episodes(f);
+  };
+  QCOMPARE(complete(EpisodeKind::Babbling), std::size_t(1));
+  QCOMPARE(complete(EpisodeKind::HumanDemo), std::size_t(10));  // 5 objects x (1 + 1)
+  // Round 1: 5 training replays; round 2: 5 held-out ones of round 1's P+ and 5 training
+  // ones; the report: 5 held-out ones each of P-, P+ and the polynomial.
+  QCOMPARE(complete(EpisodeKind::RobotReplay), std::size_t(30));
+  for (const std::string& replay : wizard.backend().report().replay_uids)
+    QVERIFY(reread.source_of(replay).has_value());
+  QCOMPARE(reread.mappings("sim").size(), std::size_t(1));
   if (verdict.passed()) {
     QCOMPARE(wizard.decision(), CalibrationDecision::Accepted);
     QCOMPARE(wizard.acceptedFolder(), folder);
