@@ -9,56 +9,12 @@
 
 namespace seedumi {
 
-BabbleStageResult babble_to_catalog(const DataRoot& root, Catalog& catalog,
-                                    const BabbleStageOptions& o, const StageControl& control) {
-  if (o.rig != "sim")
-    throw ConfigError("babbling: rig '" + o.rig + "': only the simulated robot ('sim') for now");
-  if (o.duration_s && !(*o.duration_s > 0.0)) throw ConfigError("babbling: --seconds must be > 0");
-  o.guard.validate();
-  const std::filesystem::path protocol_path =
-      o.protocol.empty() ? default_babbling_protocol_path() : o.protocol;
-  const BabblingProtocol protocol = load_babbling_protocol(protocol_path);
-  root.ensure_writable();
+namespace {
 
-  BabblingRunOptions bopt;
-  bopt.overrides.duration_s = o.duration_s;
-  bopt.overrides.seed = o.seed;
-  bopt.guard = o.guard;
-  bopt.cancel = control.cancel.flag();
-  std::size_t planned = 0;
-  bopt.progress = [&](std::size_t done, std::size_t total) {
-    planned = total;
-    control.report(stage_event(CalibrationStage::Babbling, done, total, "ticks"));
-  };
-  if (o.live_samples) {
-    bopt.latest_sample = [&](const BabblingSample& sample) {
-      CalibrationProgress p = stage_event(
-          CalibrationStage::Babbling, static_cast<std::size_t>(std::llround(sample.t_s * 1000.0)),
-          planned, "ticks");
-      p.sample = CalibrationSample{sample.command_rad, sample.encoder_rad};
-      control.report(p);
-    };
-  }
-  BabbleStageResult out;
-  // In memory first: a cancelled or degenerate run (DegenerateRunError) records nothing.
-  SimRobot robot;
-  BabblingRun run;
-  try {
-    run = run_babbling(robot, protocol, bopt);
-  } catch (const DegenerateRunError& e) {
-    throw DegenerateRunError(std::string(e.what()) +
-                             "; nothing was recorded. Babble longer (the default protocol sweeps "
-                             "every joint once in ~190 s: leave --seconds out)");
-  }
-  out.guard = run.guard;
-  out.coverage = run.coverage;
-  if (run.cancelled || control.cancelled()) {
-    out.cancelled = true;
-    return out;
-  }
-  out.samples = run.samples.size();
-  out.duration_s = run.samples.empty() ? 0.0 : run.samples.back().t_s;
-
+// Phase 2: the run in memory written as a babbling episode of a session of its own.
+void record_run(const DataRoot& root, Catalog& catalog, const BabbleStageOptions& o,
+                const BabblingProtocol& protocol, const std::filesystem::path& protocol_path,
+                const BabblingRun& run, const StageControl& control, BabbleStageResult& out) {
   std::mt19937 rng(std::random_device{}());
   SessionRecord session;
   session.started_ns = realtime_now_ns();
@@ -107,6 +63,61 @@ BabbleStageResult babble_to_catalog(const DataRoot& root, Catalog& catalog,
     control.report(
         stage_event(CalibrationStage::Recording, run.samples.size(), run.samples.size(), "rows"));
   catalog.end_session(session.uid, realtime_now_ns());
+}
+
+}  // namespace
+
+BabbleStageResult babble_to_catalog(const DataRoot& root, Catalog& catalog,
+                                    const BabbleStageOptions& o, const StageControl& control) {
+  if (o.rig != "sim")
+    throw ConfigError("babbling: rig '" + o.rig + "': only the simulated robot ('sim') for now");
+  if (o.duration_s && !(*o.duration_s > 0.0)) throw ConfigError("babbling: --seconds must be > 0");
+  o.guard.validate();
+  const std::filesystem::path protocol_path =
+      o.protocol.empty() ? default_babbling_protocol_path() : o.protocol;
+  const BabblingProtocol protocol = load_babbling_protocol(protocol_path);
+  root.ensure_writable();
+
+  BabblingRunOptions bopt;
+  bopt.overrides.duration_s = o.duration_s;
+  bopt.overrides.seed = o.seed;
+  bopt.guard = o.guard;
+  bopt.cancel = control.cancel.flag();
+  std::size_t planned = 0;
+  bopt.progress = [&](std::size_t done, std::size_t total) {
+    planned = total;
+    control.report(stage_event(CalibrationStage::Babbling, done, total, "ticks"));
+  };
+  if (o.live_samples) {
+    bopt.latest_sample = [&](const BabblingSample& sample) {
+      CalibrationProgress p = stage_event(
+          CalibrationStage::Babbling, static_cast<std::size_t>(std::llround(sample.t_s * 1000.0)),
+          planned, "ticks");
+      p.sample = CalibrationSample{sample.command_rad, sample.encoder_rad};
+      control.report(p);
+    };
+  }
+  BabbleStageResult out;
+  // Phase 1, in memory: a cancelled or degenerate run (DegenerateRunError) records nothing.
+  SimRobot robot;
+  BabblingRun run;
+  try {
+    run = run_babbling(robot, protocol, bopt);
+  } catch (const DegenerateRunError& e) {
+    throw DegenerateRunError(std::string(e.what()) +
+                             "; nothing was recorded. Babble longer (the default protocol sweeps "
+                             "every joint once in ~190 s: leave --seconds out)");
+  }
+  out.guard = run.guard;
+  out.coverage = run.coverage;
+  if (run.cancelled || control.cancelled()) {
+    out.cancelled = true;
+    return out;
+  }
+  out.samples = run.samples.size();
+  out.duration_s = run.samples.empty() ? 0.0 : run.samples.back().t_s;
+
+  record_run(root, catalog, o, protocol, protocol_path, run, control, out);
   return out;
 }
 
