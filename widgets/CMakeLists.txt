@@ -3,9 +3,10 @@ if(widget_sources)
   add_library(seedumi_widgets STATIC ${widget_sources})
   set_target_properties(seedumi_widgets PROPERTIES AUTOMOC ON)
   seedumi_layer(seedumi_widgets widgets)
-  # OpenCV: the fisheye view undistorts with cv::fisheye (calib3d) and cv::remap.
-  target_link_libraries(seedumi_widgets PUBLIC Qt6::Widgets OpenCV::core OpenCV::imgproc
-                                               OpenCV::calib3d)
+  # OpenCV: the fisheye view undistorts with cv::fisheye (calib3d) and cv::remap. Core: the lens
+  # type the view shares with the exporter (core/video/fisheye_lens.hpp).
+  target_link_libraries(seedumi_widgets PUBLIC seedumi_core Qt6::Widgets OpenCV::core
+                                               OpenCV::imgproc OpenCV::calib3d)
   seedumi_warnings(seedumi_widgets)
 endif()
 

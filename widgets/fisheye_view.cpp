@@ -38,8 +38,8 @@ void FisheyeView::setLens(std::optional<FisheyeLens> lens) {
     const auto fail = [](const std::string& what) {
       throw std::invalid_argument("FisheyeView::setLens: " + what);
     };
-    if (lens->width_px <= 0 || lens->height_px <= 0) {
-      fail("image size " + std::to_string(lens->width_px) + "x" + std::to_string(lens->height_px) +
+    if (lens->width <= 0 || lens->height <= 0) {
+      fail("image size " + std::to_string(lens->width) + "x" + std::to_string(lens->height) +
            " is not positive");
     }
     if (!(lens->fx > 0) || !(lens->fy > 0) || !std::isfinite(lens->fx) ||
@@ -88,8 +88,8 @@ QImage FisheyeView::undistorted(const QSize& target) {
                            : image_.convertToFormat(QImage::Format_BGR888);
   if (map_frame_size_ != frame.size() || map_target_size_ != target) {
     // Intrinsics scaled to this frame's size, in case the camera sends a reduced copy.
-    const double sx = double(frame.width()) / lens_->width_px;
-    const double sy = double(frame.height()) / lens_->height_px;
+    const double sx = double(frame.width()) / lens_->width;
+    const double sy = double(frame.height()) / lens_->height;
     const cv::Matx33d k(lens_->fx * sx, 0, (lens_->cx + 0.5) * sx - 0.5, 0, lens_->fy * sy,
                         (lens_->cy + 0.5) * sy - 0.5, 0, 0, 1);
     const cv::Vec4d d(lens_->k[0], lens_->k[1], lens_->k[2], lens_->k[3]);

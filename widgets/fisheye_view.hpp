@@ -15,18 +15,14 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include "core/video/fisheye_lens.hpp"
+
 class QToolButton;
 
 namespace seedumi {
 
-// Kannala-Brandt (KB4, cv::fisheye) intrinsics of the camera behind the frames.
-// Frames of another size than width_px x height_px are taken as scaled copies.
-struct FisheyeLens {
-  int width_px = 0;
-  int height_px = 0;
-  double fx = 0, fy = 0, cx = 0, cy = 0;
-  std::array<double, 4> k{};  // k1..k4
-};
+// The lens (core/video/fisheye_lens.hpp): frames of another size than
+// width x height are taken as scaled copies.
 
 enum class FisheyeDisplay : std::uint8_t { Raw = 0, Undistorted };
 

@@ -23,7 +23,7 @@ std::optional<FisheyeLens> StudioRig::fisheye_lens() {
   Rig* rig = rig_.rig();
   if (rig == nullptr || rig->camera() == nullptr) return std::nullopt;
   const CameraIntrinsics in = rig->camera()->intrinsics();
-  return FisheyeLens{in.width, in.height, in.fx, in.fy, in.cx, in.cy, in.k};
+  return FisheyeLens{in.width, in.height, in.fx, in.fy, in.cx, in.cy, in.k, in.fov_deg};
 }
 
 }  // namespace seedumi::studio

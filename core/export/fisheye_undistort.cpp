@@ -23,30 +23,6 @@ double radians(double deg) {
 
 }  // namespace
 
-void validate(const FisheyeLens& lens) {
-  if (lens.width <= 0 || lens.height <= 0)
-    throw ConfigError("fisheye lens: size " + std::to_string(lens.width) + "x" +
-                      std::to_string(lens.height) + " is not positive");
-  if (!(lens.fx > 0.0) || !(lens.fy > 0.0))
-    throw ConfigError("fisheye lens: focal length fx " + std::to_string(lens.fx) + ", fy " +
-                      std::to_string(lens.fy) + " is not positive");
-  if (!(lens.fov_deg > 0.0 && lens.fov_deg < 180.0))
-    throw ConfigError("fisheye lens: fov_deg " + std::to_string(lens.fov_deg) +
-                      " is not in (0, 180)");
-  // theta_d must grow with theta over the whole field, or two rays land on one pixel.
-  const double half = radians(lens.fov_deg) / 2.0;
-  double previous = 0.0;
-  for (int i = 1; i <= 200; ++i) {
-    const double d = distorted_angle(lens.k, half * i / 200.0);
-    if (!(d > previous))
-      throw ConfigError(
-          "fisheye lens: the distortion polynomial k folds back inside the field "
-          "of view (at " +
-          std::to_string(lens.fov_deg * i / 400.0) + " degrees off axis)");
-    previous = d;
-  }
-}
-
 FisheyeUndistorter::FisheyeUndistorter(const FisheyeLens& lens, int width, int height,
                                        double fov_deg)
     : lens_(lens), width_(width), height_(height), fov_deg_(fov_deg) {

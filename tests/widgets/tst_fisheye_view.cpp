@@ -26,7 +26,8 @@ std::shared_ptr<const std::vector<std::uint8_t>> solid_bgr(int w, int h, std::ui
 
 // The simulated camera's lens (drivers/sim_camera/fisheye_layout.cpp).
 FisheyeLens sim_lens() {
-  return FisheyeLens{800, 800, 308.0, 308.0, 399.5, 399.5, {-0.00918, 0.04838, -0.04577, 0.00896}};
+  return FisheyeLens{800,  800, 308.0, 308.0, 399.5, 399.5, {-0.00918, 0.04838, -0.04577, 0.00896},
+                     150.0};
 }
 
 // Where the ray (x, y, 1) lands in the fisheye image (Kannala-Brandt, as cv::fisheye).
@@ -200,7 +201,7 @@ class TstFisheyeView : public QObject {
     bad.fx = 0;
     QVERIFY_THROWS_EXCEPTION(std::invalid_argument, view.setLens(bad));
     bad = sim_lens();
-    bad.width_px = 0;
+    bad.width = 0;
     QVERIFY_THROWS_EXCEPTION(std::invalid_argument, view.setLens(bad));
     bad = sim_lens();
     bad.k[2] = std::nan("");
