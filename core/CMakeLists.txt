@@ -7,7 +7,7 @@ list(FILTER core_sources EXCLUDE REGEX "/core/(learn|calibration)/")
 add_library(seedumi_core STATIC ${core_sources})
 seedumi_layer(seedumi_core core)
 find_package(ZLIB REQUIRED)
-# zstd: the zarr export's chunk codec (numcodecs' Zstd decodes it; core/export/zarr_writer.cpp).
+# zstd: the zarr export's chunk codec (numcodecs' Zstd decodes it; core/export/zarr_metadata.cpp).
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 target_link_libraries(seedumi_core
   PUBLIC Threads::Threads nlohmann_json::nlohmann_json

@@ -1,350 +1,42 @@
+// The ReplayBuffer writer (core/export/zarr_writer.hpp): arrays, chunks and
+// episodes. The zarr v2 metadata and codec are in zarr_metadata.cpp, the
+// folder and zip stores in zarr_store.cpp.
 #include "core/export/zarr_writer.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
 #include <zstd.h>
 
 #include <algorithm>
-#include <array>
-#include <bit>
-#include <cctype>
-#include <cerrno>
 #include <cstring>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <set>
 #include <utility>
 
 #include "core/errors.hpp"
-#include "core/storage/file_util.hpp"
+#include "core/export/zarr_metadata.hpp"
+#include "core/export/zarr_store.hpp"
 
 namespace seedumi {
+
+using zarr_detail::check_key;
+using zarr_detail::compressor_text;
+using zarr_detail::dtype_size_bytes;
+using zarr_detail::episode_ends_zarray;
+using zarr_detail::ExistingArray;
+using zarr_detail::kMaxChunkBytes;
+using zarr_detail::make_directory_store;
+using zarr_detail::make_zip_store;
+using zarr_detail::new_zarray;
+using zarr_detail::read_chunk;
+using zarr_detail::read_existing_array;
+using zarr_detail::shape_text;
+using zarr_detail::Store;
+using zarr_detail::zstd_compress;
+
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-// Chunks are written as the host's bytes and declared little-endian ("<f4").
-static_assert(std::endian::native == std::endian::little,
-              "zarr export assumes a little-endian host");
-
-// numcodecs and Blosc refuse buffers past 2 GiB; a chunk that large is a mistake anyway.
-constexpr std::uint64_t kMaxChunkBytes = (std::uint64_t{1} << 31) - 1;
-
-std::string errno_text() {
-  return std::strerror(errno);
-}
-
-std::size_t dtype_size_bytes(ZarrDtype dtype) {
-  switch (dtype) {
-    case ZarrDtype::UInt8:
-      return 1;
-    case ZarrDtype::Int32:
-    case ZarrDtype::Float32:
-      return 4;
-    case ZarrDtype::Int64:
-    case ZarrDtype::Float64:
-      return 8;
-  }
-  return 0;
-}
-
-std::optional<ZarrDtype> parse_dtype(const std::string& text) {
-  for (const auto d : {ZarrDtype::UInt8, ZarrDtype::Int32, ZarrDtype::Int64, ZarrDtype::Float32,
-                       ZarrDtype::Float64}) {
-    if (text == zarr_dtype_string(d)) return d;
-  }
-  if (text == "<u1") return ZarrDtype::UInt8;  // numpy spells uint8 either way
-  return std::nullopt;
-}
-
-bool is_float(ZarrDtype dtype) {
-  return dtype == ZarrDtype::Float32 || dtype == ZarrDtype::Float64;
-}
-
-json compressor_json(const ZarrCompressor& c) {
-  if (c.kind == ZarrCompressor::Kind::None) return nullptr;
-  return {{"id", "zstd"}, {"level", c.level}};
-}
-
-std::string compressor_text(const ZarrCompressor& c) {
-  return c.kind == ZarrCompressor::Kind::None ? "none" : "zstd(" + std::to_string(c.level) + ")";
-}
-
-std::string shape_text(const std::vector<std::uint64_t>& shape) {
-  std::string s = "(";
-  for (std::size_t i = 0; i < shape.size(); ++i) s += (i ? "," : "") + std::to_string(shape[i]);
-  return s + ")";
-}
-
-void write_all(int fd, const std::uint8_t* data, std::size_t size, const std::string& what) {
-  std::size_t done = 0;
-  while (done < size) {
-    const ssize_t n = ::write(fd, data + done, size - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw IoError(what + ": write failed: " + errno_text());
-    }
-    done += static_cast<std::size_t>(n);
-  }
-}
-
-// ---------------------------------------------------------------- zstd
-
-std::vector<std::uint8_t> zstd_compress(ZSTD_CCtx* cctx, std::span<const std::uint8_t> raw,
-                                        int level, const std::string& what) {
-  std::vector<std::uint8_t> out(ZSTD_compressBound(raw.size()));
-  const std::size_t n =
-      ZSTD_compressCCtx(cctx, out.data(), out.size(), raw.data(), raw.size(), level);
-  if (ZSTD_isError(n))
-    throw FormatError(what + ": zstd compression failed: " + ZSTD_getErrorName(n));
-  out.resize(n);
-  // numcodecs 0.11's Zstd.decode sizes its output from the frame header.
-  if (ZSTD_getFrameContentSize(out.data(), out.size()) != raw.size()) {
-    throw FormatError(what + ": zstd frame lacks its content size");
-  }
-  return out;
-}
-
-std::vector<std::uint8_t> zstd_decompress(std::span<const std::uint8_t> frame,
-                                          const std::string& what) {
-  const unsigned long long size = ZSTD_getFrameContentSize(frame.data(), frame.size());
-  if (size == ZSTD_CONTENTSIZE_ERROR || size == ZSTD_CONTENTSIZE_UNKNOWN || size > kMaxChunkBytes) {
-    throw FormatError(what + ": not a zstd frame with a known content size");
-  }
-  std::vector<std::uint8_t> out(static_cast<std::size_t>(size));
-  const std::size_t n = ZSTD_decompress(out.data(), out.size(), frame.data(), frame.size());
-  if (ZSTD_isError(n) || n != out.size()) throw FormatError(what + ": corrupt zstd chunk");
-  return out;
-}
-
-// ---------------------------------------------------------------- stores
-
-// The zarr key/value interface, reduced to what a streaming writer needs.
-class Store {
- public:
-  virtual ~Store() = default;
-  virtual void put(const std::string& key, std::span<const std::uint8_t> value) = 0;
-  virtual void finish() = 0;   // everything durable under the final name
-  virtual void abandon() = 0;  // best effort, never throws
-};
-
-class DirectoryStore final : public Store {
- public:
-  DirectoryStore(fs::path root, bool remove_on_abandon)
-      : root_(std::move(root)), remove_on_abandon_(remove_on_abandon) {}
-
-  void put(const std::string& key, std::span<const std::uint8_t> value) override {
-    const fs::path path = root_ / key;
-    const fs::path folder = path.parent_path();
-    if (!made_folders_.contains(folder.string())) {
-      std::error_code ec;
-      fs::create_directories(folder, ec);
-      if (ec) throw IoError(folder.string() + ": cannot create: " + ec.message());
-      made_folders_.insert(folder.string());
-    }
-    // tmp + rename: a rewritten trailing chunk is never seen half written.
-    const std::string tmp = path.string() + ".tmp";
-    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) throw IoError(tmp + ": cannot create: " + errno_text());
-    try {
-      write_all(fd, value.data(), value.size(), tmp);
-    } catch (...) {
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw;
-    }
-    if (::close(fd) != 0) {
-      const std::string why = errno_text();
-      ::unlink(tmp.c_str());
-      throw IoError(tmp + ": close failed: " + why);
-    }
-    if (::rename(tmp.c_str(), path.c_str()) != 0) {
-      const std::string why = errno_text();
-      ::unlink(tmp.c_str());
-      throw IoError(path.string() + ": rename failed: " + why);
-    }
-  }
-
-  void finish() override {
-    // One syncfs instead of an fsync per chunk file: thousands of image chunks.
-    const int fd = ::open(root_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (fd < 0) throw IoError(root_.string() + ": cannot open to sync: " + errno_text());
-    const int rc = ::syncfs(fd);
-    const std::string why = errno_text();
-    ::close(fd);
-    if (rc != 0) throw IoError(root_.string() + ": syncfs failed: " + why);
-  }
-
-  void abandon() override {
-    if (!remove_on_abandon_) return;
-    std::error_code ec;
-    fs::remove_all(root_, ec);
-  }
-
- private:
-  fs::path root_;
-  bool remove_on_abandon_;
-  std::set<std::string> made_folders_;
-};
-
-constexpr std::array<std::uint32_t, 256> make_crc32_table() {
-  std::array<std::uint32_t, 256> table{};
-  for (std::uint32_t i = 0; i < 256; ++i) {
-    std::uint32_t c = i;
-    for (int k = 0; k < 8; ++k) c = (c & 1U) ? 0xEDB88320U ^ (c >> 1) : c >> 1;
-    table[i] = c;
-  }
-  return table;
-}
-constexpr auto kCrc32Table = make_crc32_table();
-
-std::uint32_t crc32_of(std::span<const std::uint8_t> data) {
-  std::uint32_t c = 0xFFFFFFFFU;
-  for (const std::uint8_t b : data) c = kCrc32Table[(c ^ b) & 0xFFU] ^ (c >> 8);
-  return c ^ 0xFFFFFFFFU;
-}
-
-// Little-endian field packing for zip headers.
-class Bytes {
- public:
-  Bytes& u16(std::uint64_t v) { return put(v, 2); }
-  Bytes& u32(std::uint64_t v) { return put(v, 4); }
-  Bytes& u64(std::uint64_t v) { return put(v, 8); }
-  Bytes& text(const std::string& s) {
-    data_.insert(data_.end(), s.begin(), s.end());
-    return *this;
-  }
-  Bytes& bytes(const std::vector<std::uint8_t>& b) {
-    data_.insert(data_.end(), b.begin(), b.end());
-    return *this;
-  }
-  const std::vector<std::uint8_t>& data() const { return data_; }
-
- private:
-  Bytes& put(std::uint64_t v, int width) {
-    for (int i = 0; i < width; ++i) data_.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
-    return *this;
-  }
-  std::vector<std::uint8_t> data_;
-};
-
-// A plain zip, every entry STORED, written front to back: zarr's ZipStore
-// (Python's zipfile) reads it. Zip64 records are added where a size, an
-// offset or the entry count outgrows the classic fields.
-class ZipStore final : public Store {
- public:
-  explicit ZipStore(fs::path final_path)
-      : final_path_(std::move(final_path)), tmp_path_(final_path_.string() + ".tmp") {
-    fd_ = ::open(tmp_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw IoError(tmp_path_.string() + ": cannot create: " + errno_text());
-  }
-  ~ZipStore() override {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  ZipStore(const ZipStore&) = delete;
-  ZipStore& operator=(const ZipStore&) = delete;
-
-  void put(const std::string& key, std::span<const std::uint8_t> value) override {
-    if (key.size() > 0xFFFF) throw ConfigError(key + ": zip entry name too long");
-    if (names_.contains(key)) {
-      // A zip cannot take a key back; the writer only ever puts each key once.
-      throw FormatError(final_path_.string() + ": zip entry " + key + " written twice");
-    }
-    Entry e{key, crc32_of(value), value.size(), offset_bytes_};
-    const bool big = e.size_bytes >= kMax32;
-    Bytes h;
-    h.u32(0x04034b50).u16(big ? 45 : 20).u16(0).u16(0).u16(kDosTime).u16(kDosDate).u32(e.crc32);
-    h.u32(big ? kMax32 : e.size_bytes).u32(big ? kMax32 : e.size_bytes);
-    h.u16(key.size()).u16(big ? 20 : 0).text(key);
-    if (big) h.u16(0x0001).u16(16).u64(e.size_bytes).u64(e.size_bytes);
-    append(h.data().data(), h.data().size());
-    append(value.data(), value.size());
-    names_.insert(key);
-    entries_.push_back(std::move(e));
-  }
-
-  void finish() override {
-    const std::uint64_t cd_offset = offset_bytes_;
-    for (const auto& e : entries_) {
-      const bool big_size = e.size_bytes >= kMax32;
-      const bool big_offset = e.offset_bytes >= kMax32;
-      Bytes extra;
-      if (big_size) extra.u64(e.size_bytes).u64(e.size_bytes);
-      if (big_offset) extra.u64(e.offset_bytes);
-      const bool zip64 = big_size || big_offset;
-      Bytes h;
-      h.u32(0x02014b50).u16(0x0300 | 45).u16(zip64 ? 45 : 20).u16(0).u16(0);
-      h.u16(kDosTime).u16(kDosDate).u32(e.crc32);
-      h.u32(big_size ? kMax32 : e.size_bytes).u32(big_size ? kMax32 : e.size_bytes);
-      h.u16(e.name.size()).u16(zip64 ? extra.data().size() + 4 : 0).u16(0).u16(0).u16(0);
-      h.u32(std::uint64_t{0100644} << 16).u32(big_offset ? kMax32 : e.offset_bytes).text(e.name);
-      if (zip64) h.u16(0x0001).u16(extra.data().size()).bytes(extra.data());
-      append(h.data().data(), h.data().size());
-    }
-    const std::uint64_t cd_size = offset_bytes_ - cd_offset;
-    const std::uint64_t count = entries_.size();
-    const bool zip64 = count >= 0xFFFF || cd_offset >= kMax32 || cd_size >= kMax32;
-    Bytes end;
-    if (zip64) {
-      const std::uint64_t record_offset = offset_bytes_;
-      end.u32(0x06064b50).u64(44).u16(0x0300 | 45).u16(45).u32(0).u32(0);
-      end.u64(count).u64(count).u64(cd_size).u64(cd_offset);
-      end.u32(0x07064b50).u32(0).u64(record_offset).u32(1);
-    }
-    end.u32(0x06054b50).u16(0).u16(0);
-    end.u16(zip64 ? 0xFFFF : count).u16(zip64 ? 0xFFFF : count);
-    end.u32(zip64 ? kMax32 : cd_size).u32(zip64 ? kMax32 : cd_offset).u16(0);
-    append(end.data().data(), end.data().size());
-    if (::fsync(fd_) != 0) throw IoError(tmp_path_.string() + ": fsync failed: " + errno_text());
-    const int rc = ::close(fd_);
-    fd_ = -1;
-    if (rc != 0) throw IoError(tmp_path_.string() + ": close failed: " + errno_text());
-    durable_rename(tmp_path_, final_path_);
-  }
-
-  void abandon() override {
-    if (fd_ >= 0) ::close(fd_);
-    fd_ = -1;
-    ::unlink(tmp_path_.c_str());
-  }
-
- private:
-  struct Entry {
-    std::string name;
-    std::uint32_t crc32;
-    std::uint64_t size_bytes;
-    std::uint64_t offset_bytes;
-  };
-  static constexpr std::uint64_t kMax32 = 0xFFFFFFFFU;
-  static constexpr std::uint64_t kDosTime = 0;
-  static constexpr std::uint64_t kDosDate = (0 << 9) | (1 << 5) | 1;  // 1980-01-01
-
-  void append(const std::uint8_t* data, std::size_t size) {
-    write_all(fd_, data, size, tmp_path_.string());
-    offset_bytes_ += size;
-  }
-
-  fs::path final_path_;
-  fs::path tmp_path_;
-  int fd_ = -1;
-  std::uint64_t offset_bytes_ = 0;
-  std::vector<Entry> entries_;
-  std::set<std::string> names_;
-};
-
-// ---------------------------------------------------------------- arrays
-
-// What an existing data/<key>/.zarray says, for Append.
-struct ExistingArray {
-  json zarray;  // kept whole, so fields this writer does not set survive the rewrite
-  ZarrDtype dtype = ZarrDtype::UInt8;
-  std::vector<std::uint64_t> shape;
-  std::uint64_t rows_per_chunk = 0;
-  ZarrCompressor compressor;
-  char separator = '.';
-};
 
 struct ArrayState {
   ZarrArraySpec spec;
@@ -363,95 +55,7 @@ struct ArrayState {
   }
 };
 
-void check_key(const std::string& key) {
-  const bool ok =
-      !key.empty() && key.front() != '.' && std::all_of(key.begin(), key.end(), [](char c) {
-        return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
-      });
-  if (!ok) throw ConfigError("zarr array key '" + key + "': use letters, digits, '_', '-' or '.'");
-}
-
-json parse_json_file(const fs::path& path) {
-  try {
-    return json::parse(read_small_file(path));
-  } catch (const json::exception& e) {
-    throw FormatError(path.string() + ": not valid JSON: " + e.what());
-  }
-}
-
-// Reads one .zarray the way this writer can continue it: C order, no filters,
-// chunked along the first dimension only.
-ExistingArray read_existing_array(const fs::path& zarray_path, const std::string& name) {
-  ExistingArray a;
-  a.zarray = parse_json_file(zarray_path);
-  const auto bad = [&](const std::string& why) {
-    return FormatError(zarray_path.string() + ": " + name + ": " + why);
-  };
-  try {
-    if (a.zarray.at("zarr_format").get<int>() != 2) throw bad("not zarr_format 2");
-    const auto dtype = parse_dtype(a.zarray.at("dtype").get<std::string>());
-    if (!dtype) throw bad("dtype " + a.zarray.at("dtype").dump() + " is not supported");
-    a.dtype = *dtype;
-    a.shape = a.zarray.at("shape").get<std::vector<std::uint64_t>>();
-    const auto chunks = a.zarray.at("chunks").get<std::vector<std::uint64_t>>();
-    if (a.shape.empty() || chunks.size() != a.shape.size() || chunks[0] == 0) {
-      throw bad("shape " + shape_text(a.shape) + " / chunks " + shape_text(chunks) +
-                " is not a step-major array");
-    }
-    if (!std::equal(chunks.begin() + 1, chunks.end(), a.shape.begin() + 1)) {
-      throw bad("chunks " + shape_text(chunks) + " split more than the step dimension");
-    }
-    a.rows_per_chunk = chunks[0];
-    if (a.zarray.value("order", "C") != "C") throw bad("order is not C");
-    if (a.zarray.contains("filters") && !a.zarray.at("filters").is_null()) {
-      throw bad("filters are not supported");
-    }
-    const auto& c = a.zarray.at("compressor");
-    if (c.is_null()) {
-      a.compressor = ZarrCompressor::none();
-    } else if (c.at("id").get<std::string>() == "zstd" && !c.value("checksum", false)) {
-      a.compressor = ZarrCompressor::zstd(c.at("level").get<int>());
-    } else {
-      throw bad("compressor " + c.dump() + " is not supported (only zstd or none)");
-    }
-    const std::string sep = a.zarray.value("dimension_separator", ".");
-    if (sep != "." && sep != "/") throw bad("dimension_separator '" + sep + "'");
-    a.separator = sep[0];
-  } catch (const json::exception& e) {
-    throw bad(std::string("malformed metadata: ") + e.what());
-  }
-  return a;
-}
-
-std::vector<std::uint8_t> read_chunk(const fs::path& path, const ZarrCompressor& compressor,
-                                     std::size_t expected_bytes) {
-  const std::string text = read_small_file(path);
-  std::vector<std::uint8_t> raw(text.begin(), text.end());
-  if (compressor.kind == ZarrCompressor::Kind::Zstd) raw = zstd_decompress(raw, path.string());
-  if (raw.size() != expected_bytes) {
-    throw FormatError(path.string() + ": chunk holds " + std::to_string(raw.size()) +
-                      " bytes, expected " + std::to_string(expected_bytes));
-  }
-  return raw;
-}
-
 }  // namespace
-
-std::string_view zarr_dtype_string(ZarrDtype dtype) {
-  switch (dtype) {
-    case ZarrDtype::UInt8:
-      return "|u1";
-    case ZarrDtype::Int32:
-      return "<i4";
-    case ZarrDtype::Int64:
-      return "<i8";
-    case ZarrDtype::Float32:
-      return "<f4";
-    case ZarrDtype::Float64:
-      return "<f8";
-  }
-  return "?";
-}
 
 struct ZarrReplayBufferWriter::Impl {
   fs::path root;
@@ -578,22 +182,6 @@ struct ZarrReplayBufferWriter::Impl {
     }
   }
 
-  json new_zarray(const ArrayState& a) const {
-    std::vector<std::uint64_t> shape{total_steps};
-    std::vector<std::uint64_t> chunks{a.spec.rows_per_chunk};
-    shape.insert(shape.end(), a.spec.row_shape.begin(), a.spec.row_shape.end());
-    chunks.insert(chunks.end(), a.spec.row_shape.begin(), a.spec.row_shape.end());
-    return {{"zarr_format", 2},
-            {"shape", shape},
-            {"chunks", chunks},
-            {"dtype", zarr_dtype_string(a.spec.dtype)},
-            {"compressor", compressor_json(a.spec.compressor)},
-            {"fill_value", is_float(a.spec.dtype) ? json(0.0) : json(0)},
-            {"order", "C"},
-            {"filters", nullptr},
-            {"dimension_separator", "."}};
-  }
-
   void put_json(const std::string& key, const json& value) {
     const std::string text = value.dump(4) + "\n";
     store->put(key, std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
@@ -609,7 +197,7 @@ struct ZarrReplayBufferWriter::Impl {
     put_json("data/.zgroup", group);
     put_json("meta/.zgroup", group);
     for (const auto& a : arrays) {
-      json zarray = a.existing_zarray ? *a.existing_zarray : new_zarray(a);
+      json zarray = a.existing_zarray ? *a.existing_zarray : new_zarray(a.spec, total_steps);
       zarray["shape"][0] = total_steps;
       put_json("data/" + a.spec.key + "/.zarray", zarray);
     }
@@ -620,16 +208,7 @@ struct ZarrReplayBufferWriter::Impl {
       store->put("meta/episode_ends/0",
                  std::span(reinterpret_cast<const std::uint8_t*>(episode_ends.data()), count * 8));
     }
-    put_json("meta/episode_ends/.zarray",
-             {{"zarr_format", 2},
-              {"shape", json::array({count})},
-              {"chunks", json::array({std::max<std::uint64_t>(count, 1)})},
-              {"dtype", "<i8"},
-              {"compressor", nullptr},
-              {"fill_value", 0},
-              {"order", "C"},
-              {"filters", nullptr},
-              {"dimension_separator", "."}});
+    put_json("meta/episode_ends/.zarray", episode_ends_zarray(count));
     store->finish();
     closed = true;
   }
@@ -654,7 +233,7 @@ ZarrReplayBufferWriter::ZarrReplayBufferWriter(fs::path root_path, ZarrStoreKind
     }
     if (exists)
       throw ConfigError(root.string() + ": already exists; remove it or choose another name");
-    impl_->store = std::make_unique<ZipStore>(root);
+    impl_->store = make_zip_store(root);
     return;
   }
   if (options.mode == ZarrOpenMode::Append && exists) {
@@ -663,7 +242,7 @@ ZarrReplayBufferWriter::ZarrReplayBufferWriter(fs::path root_path, ZarrStoreKind
     } catch (const fs::filesystem_error& e) {
       throw IoError(root.string() + ": cannot read the existing dataset: " + e.what());
     }
-    impl_->store = std::make_unique<DirectoryStore>(root, false);
+    impl_->store = make_directory_store(root, false);
     return;
   }
   if (exists)
@@ -671,7 +250,7 @@ ZarrReplayBufferWriter::ZarrReplayBufferWriter(fs::path root_path, ZarrStoreKind
   std::error_code ec;
   fs::create_directories(root, ec);
   if (ec) throw IoError(root.string() + ": cannot create: " + ec.message());
-  impl_->store = std::make_unique<DirectoryStore>(root, true);
+  impl_->store = make_directory_store(root, true);
 }
 
 ZarrReplayBufferWriter::~ZarrReplayBufferWriter() {
@@ -736,11 +315,7 @@ void ZarrReplayBufferWriter::define_array(const ZarrArraySpec& spec) {
     if (a.chunk_filled_rows > 0) {
       // Continue the trailing partial chunk; it is rewritten once it fills or at close.
       const std::uint64_t index = a.chunk_first_row / spec.rows_per_chunk;
-      std::string chunk_name = std::to_string(index);
-      for (std::size_t i = 0; i < spec.row_shape.size(); ++i)
-        chunk_name += std::string(1, a.separator) + "0";
-      const auto raw =
-          read_chunk(m.root / "data" / spec.key / chunk_name, spec.compressor, a.chunk.size());
+      const auto raw = read_chunk(m.root / a.chunk_key(index), spec.compressor, a.chunk.size());
       std::copy(raw.begin(),
                 raw.begin() + static_cast<std::ptrdiff_t>(a.chunk_filled_rows * row_bytes),
                 a.chunk.begin());
