@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <set>
-#include <system_error>
 
 #include "core/errors.hpp"
 #include "core/export/hdf5_export_support.hpp"
@@ -20,10 +19,6 @@ constexpr std::size_t kMaxJpegBytes = std::size_t{1} << 24;
 constexpr std::size_t kJpegChunkAlignBytes = 4096;
 constexpr int kJpegPaddingDeflateLevel = 1;
 
-bool valid_object_name(const std::string& name) {
-  return !name.empty() && name != "." && name.find('/') == std::string::npos;
-}
-
 void validate_layout(const ActEpisodeLayout& layout) {
   if (layout.qpos_width == 0) throw ConfigError("ACT export: qpos_width must be at least 1");
   if (layout.action_width == 0) throw ConfigError("ACT export: action_width must be at least 1");
@@ -32,7 +27,7 @@ void validate_layout(const ActEpisodeLayout& layout) {
   }
   std::set<std::string> seen;
   for (const auto& camera : layout.cameras) {
-    if (!valid_object_name(camera.name)) {
+    if (!h5x::valid_object_name(camera.name)) {
       throw ConfigError("ACT export: invalid camera name '" + camera.name +
                         "' (empty, '.' or contains '/')");
     }
@@ -54,11 +49,10 @@ void check_width(const char* what, std::size_t got, std::size_t want) {
 
 }  // namespace
 
-struct ActEpisodeWriter::Impl {
-  std::filesystem::path file;
-  std::string file_text;
+struct ActEpisodeWriter::Impl final : h5x::ExportFile {
+  Impl() : ExportFile("ACT episode writer") {}
+
   ActEpisodeLayout layout;
-  h5::Id fid;
   h5x::GrowingDataset qpos;
   h5x::GrowingDataset qvel;
   h5x::GrowingDataset effort;
@@ -69,46 +63,13 @@ struct ActEpisodeWriter::Impl {
   std::vector<float> jpeg_lengths;  // one frame's column of compress_len
   std::vector<double> zeros;        // qvel when the caller has none
   std::size_t frames = 0;
-  bool closed = false;
-  std::string failure;  // first I/O failure; afterwards the writer refuses work
 
   bool jpeg() const { return layout.image_storage == ActImageStorage::Jpeg; }
 
-  void release_handles() noexcept {
+  void release_handles() noexcept override {
     for (auto* d : {&qpos, &qvel, &effort, &action, &compress_len}) d->release();
     for (auto& d : images) d.release();
     images_group.reset();
-  }
-
-  // Deletes the file: it is either unfinished or broken.
-  void discard() noexcept {
-    release_handles();
-    h5x::discard_file(fid);
-    std::error_code ignored;
-    std::filesystem::remove(file, ignored);
-  }
-
-  [[noreturn]] void fail(const std::string& what) {
-    if (failure.empty()) failure = what;
-    discard();
-    throw IoError(file_text + ": " + what);
-  }
-
-  void require_usable() const {
-    if (closed) throw ConfigError(file_text + ": ACT episode writer is already closed");
-    if (!failure.empty()) {
-      throw IoError(file_text + ": ACT episode writer stopped after an earlier error: " + failure);
-    }
-  }
-
-  template <class F>
-  void guarded(F&& body) {
-    h5::silence_error_printing();
-    try {
-      body();
-    } catch (const h5::Failure& e) {
-      fail(e.what());
-    }
   }
 
   h5x::GrowingDataset vector_dataset(hid_t parent, const std::string& name, const std::string& path,
@@ -219,32 +180,19 @@ std::filesystem::path ActEpisodeWriter::episode_path(const std::filesystem::path
 ActEpisodeWriter::ActEpisodeWriter(std::filesystem::path file, ActEpisodeLayout layout)
     : impl_(std::make_unique<Impl>()) {
   validate_layout(layout);
-  impl_->file = std::move(file);
-  impl_->file_text = impl_->file.string();
   impl_->layout = std::move(layout);
   impl_->zeros.assign(impl_->layout.qpos_width, 0.0);
-  h5::silence_error_printing();
-  try {
-    impl_->create();
-  } catch (const h5::Failure& e) {
-    // The file is ours only once created: never delete one that already existed.
-    const bool created = impl_->fid.valid();
-    impl_->release_handles();
-    if (created) {
-      impl_->discard();
-    }
-    throw IoError(impl_->file_text + ": " + e.what());
-  }
+  impl_->create_guarded(std::move(file), [&] { impl_->create(); });
 }
 
 ActEpisodeWriter::~ActEpisodeWriter() {
-  if (impl_ && !impl_->closed) impl_->discard();
+  if (impl_) impl_->discard_unless_closed();
 }
 
 ActEpisodeWriter::ActEpisodeWriter(ActEpisodeWriter&&) noexcept = default;
 ActEpisodeWriter& ActEpisodeWriter::operator=(ActEpisodeWriter&& other) noexcept {
   if (this != &other) {
-    if (impl_ && !impl_->closed) impl_->discard();
+    if (impl_) impl_->discard_unless_closed();
     impl_ = std::move(other.impl_);
   }
   return *this;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <system_error>
 
 namespace seedumi::h5x {
 
@@ -28,6 +29,10 @@ h5::Id create_file(const std::filesystem::path& file) {
 h5::Id create_group(hid_t parent, const std::string& name) {
   return h5::make_group(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
                         "create group '" + name + "'");
+}
+
+bool valid_object_name(const std::string& name) {
+  return !name.empty() && name != "." && name.find('/') == std::string::npos;
 }
 
 namespace {
@@ -181,6 +186,26 @@ void discard_file(h5::Id& file) noexcept {
   }
   file.reset();
   H5Eclear2(H5E_DEFAULT);
+}
+
+void ExportFile::require_usable() const {
+  if (closed) throw ConfigError(file_text + ": " + writer_name_ + " is already closed");
+  if (!failure.empty()) {
+    throw IoError(file_text + ": " + writer_name_ + " stopped after an earlier error: " + failure);
+  }
+}
+
+void ExportFile::fail(const std::string& what) {
+  if (failure.empty()) failure = what;
+  discard();
+  throw IoError(file_text + ": " + what);
+}
+
+void ExportFile::discard() noexcept {
+  release_handles();
+  discard_file(fid);
+  std::error_code ignored;
+  std::filesystem::remove(file, ignored);
 }
 
 }  // namespace seedumi::h5x

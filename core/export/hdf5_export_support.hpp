@@ -1,7 +1,7 @@
 #pragma once
 // Private to core/export: what the ACT and robomimic writers share on top of
 // core/episode/hdf5_support.hpp. Never include this from a public header (it
-// pulls in hdf5.h). Helpers throw h5::Failure; the writers turn it into
+// pulls in hdf5.h). Helpers throw h5::Failure; ExportFile turns it into
 // IoError prefixed with the file path.
 #include <hdf5.h>
 
@@ -9,9 +9,11 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/episode/hdf5_support.hpp"
+#include "core/errors.hpp"
 
 namespace seedumi::h5x {
 
@@ -21,6 +23,9 @@ namespace seedumi::h5x {
 h5::Id create_file(const std::filesystem::path& file);
 
 h5::Id create_group(hid_t parent, const std::string& name);
+
+// A name for one object under its group: not empty, not ".", no '/'.
+bool valid_object_name(const std::string& name);
 
 // A scalar attribute of h5py's numpy-bool type (enum over int8 with FALSE=0,
 // TRUE=1): h5py reads it back as numpy.bool_, so `root.attrs['sim']` is truthy.
@@ -85,5 +90,72 @@ class GrowingDataset {
 // id whose close failed, and its exit handler later crashes on it), then
 // closes it. Never throws.
 void discard_file(h5::Id& file) noexcept;
+
+// The file an HDF5 export writer owns, and the rule both writers follow: the
+// first h5::Failure stops the writer (later calls throw IoError naming it) and
+// deletes the file, since an unfinished file would read as a valid, shorter
+// dataset. A writer's Impl derives from it and closes its own datasets and
+// groups in release_handles(), which runs before the file is discarded.
+struct ExportFile {
+  // `writer_name` starts the writer's messages: "ACT episode writer".
+  explicit ExportFile(std::string writer_name) : writer_name_(std::move(writer_name)) {}
+  virtual ~ExportFile() = default;
+  ExportFile(const ExportFile&) = delete;
+  ExportFile& operator=(const ExportFile&) = delete;
+
+  std::filesystem::path file;
+  std::string file_text;  // file.string(): every message starts with it
+  h5::Id fid;
+  bool closed = false;
+  std::string failure;  // first I/O failure; afterwards the writer refuses work
+
+  // Sets `file` to `path` and runs `create`, which creates `fid` first. On an
+  // h5::Failure it throws IoError, after deleting the file if `create` made it.
+  template <class F>
+  void create_guarded(std::filesystem::path path, F&& create) {
+    file = std::move(path);
+    file_text = file.string();
+    h5::silence_error_printing();
+    try {
+      create();
+    } catch (const h5::Failure& e) {
+      // The file is ours only once created: never delete one that already existed.
+      if (fid.valid()) {
+        discard();
+      } else {
+        release_handles();
+      }
+      throw IoError(file_text + ": " + e.what());
+    }
+  }
+
+  // Runs `body`; an h5::Failure in it fails the writer.
+  template <class F>
+  void guarded(F&& body) {
+    h5::silence_error_printing();
+    try {
+      body();
+    } catch (const h5::Failure& e) {
+      fail(e.what());
+    }
+  }
+
+  // ConfigError once closed, IoError after a failure.
+  void require_usable() const;
+  // Records the first failure, discards the file and throws IoError.
+  [[noreturn]] void fail(const std::string& what);
+  // Deletes the file: it is either unfinished or broken.
+  void discard() noexcept;
+  // For the writer's destructor and move assignment.
+  void discard_unless_closed() noexcept {
+    if (!closed) discard();
+  }
+
+ protected:
+  virtual void release_handles() noexcept = 0;
+
+ private:
+  std::string writer_name_;
+};
 
 }  // namespace seedumi::h5x

@@ -5,7 +5,6 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
-#include <system_error>
 
 #include "core/errors.hpp"
 #include "core/export/hdf5_export_support.hpp"
@@ -13,10 +12,6 @@
 namespace seedumi {
 
 namespace {
-
-bool valid_object_name(const std::string& name) {
-  return !name.empty() && name != "." && name.find('/') == std::string::npos;
-}
 
 std::size_t values_per_step(const RobomimicObsKey& key) {
   std::size_t count = 1;
@@ -30,7 +25,7 @@ void validate_layout(const RobomimicLayout& layout) {
   }
   std::set<std::string> seen;
   for (const auto& key : layout.obs) {
-    if (!valid_object_name(key.name)) {
+    if (!h5x::valid_object_name(key.name)) {
       throw ConfigError("robomimic export: invalid obs key '" + key.name +
                         "' (empty, '.' or contains '/')");
     }
@@ -69,59 +64,26 @@ struct Demo {
 
 }  // namespace
 
-struct RobomimicWriter::Impl {
-  std::filesystem::path file;
-  std::string file_text;
+struct RobomimicWriter::Impl final : h5x::ExportFile {
+  Impl() : ExportFile("robomimic writer") {}
+
   RobomimicLayout layout;
-  h5::Id fid;
   h5::Id data_group;
   h5::Id mask_group;
   std::optional<Demo> demo;  // open demo
   std::vector<std::string> ended;
   std::set<std::string> masks;
   std::int64_t total = 0;
-  bool closed = false;
-  std::string failure;  // first I/O failure; afterwards the writer refuses work
 
   hid_t float_file_type() const {
     return layout.float_type == RobomimicFloat::Float32 ? H5T_IEEE_F32LE : H5T_IEEE_F64LE;
   }
   std::size_t float_bytes() const { return layout.float_type == RobomimicFloat::Float32 ? 4 : 8; }
 
-  void release_handles() noexcept {
+  void release_handles() noexcept override {
     demo.reset();  // its Ids close themselves
     mask_group.reset();
     data_group.reset();
-  }
-
-  void discard() noexcept {
-    release_handles();
-    h5x::discard_file(fid);
-    std::error_code ignored;
-    std::filesystem::remove(file, ignored);
-  }
-
-  [[noreturn]] void fail(const std::string& what) {
-    if (failure.empty()) failure = what;
-    discard();
-    throw IoError(file_text + ": " + what);
-  }
-
-  void require_usable() const {
-    if (closed) throw ConfigError(file_text + ": robomimic writer is already closed");
-    if (!failure.empty()) {
-      throw IoError(file_text + ": robomimic writer stopped after an earlier error: " + failure);
-    }
-  }
-
-  template <class F>
-  void guarded(F&& body) {
-    h5::silence_error_printing();
-    try {
-      body();
-    } catch (const h5::Failure& e) {
-      fail(e.what());
-    }
   }
 
   void create() {
@@ -228,27 +190,18 @@ struct RobomimicWriter::Impl {
 RobomimicWriter::RobomimicWriter(std::filesystem::path file, RobomimicLayout layout)
     : impl_(std::make_unique<Impl>()) {
   validate_layout(layout);
-  impl_->file = std::move(file);
-  impl_->file_text = impl_->file.string();
   impl_->layout = std::move(layout);
-  h5::silence_error_printing();
-  try {
-    impl_->create();
-  } catch (const h5::Failure& e) {
-    // The file is ours only once created: never delete one that already existed.
-    if (impl_->fid.valid()) impl_->discard();
-    throw IoError(impl_->file_text + ": " + e.what());
-  }
+  impl_->create_guarded(std::move(file), [&] { impl_->create(); });
 }
 
 RobomimicWriter::~RobomimicWriter() {
-  if (impl_ && !impl_->closed) impl_->discard();
+  if (impl_) impl_->discard_unless_closed();
 }
 
 RobomimicWriter::RobomimicWriter(RobomimicWriter&&) noexcept = default;
 RobomimicWriter& RobomimicWriter::operator=(RobomimicWriter&& other) noexcept {
   if (this != &other) {
-    if (impl_ && !impl_->closed) impl_->discard();
+    if (impl_) impl_->discard_unless_closed();
     impl_ = std::move(other.impl_);
   }
   return *this;
@@ -327,7 +280,7 @@ void RobomimicWriter::end_demo() {
 
 void RobomimicWriter::add_mask(const std::string& split, const std::vector<std::string>& names) {
   impl_->require_usable();
-  if (!valid_object_name(split)) {
+  if (!h5x::valid_object_name(split)) {
     throw ConfigError(impl_->file_text + ": invalid mask name '" + split + "'");
   }
   if (impl_->masks.count(split) != 0) {
