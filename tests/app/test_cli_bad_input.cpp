@@ -2,35 +2,24 @@
 // missing codec, a corrupt episode and a corrupt catalog each give a clear
 // error naming what is wrong, and nothing already recorded is lost.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "tests/app/support/cli_run.hpp"
+
 using namespace std::string_literals;
 namespace fs = std::filesystem;
+using seedumi::cli_test::run_shell;
+using seedumi::cli_test::RunResult;
 
 namespace {
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out;  // stdout and stderr together
-};
-
+// stdout and stderr together.
 RunResult sh(const std::string& command) {
-  RunResult r;
-  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return run_shell(command + " 2>&1");
 }
 
 std::string cli(const fs::path& data) {

@@ -6,39 +6,23 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
 #include <chrono>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
-#include <sstream>
 #include <string>
-#include <thread>
 
 #include "core/catalog/catalog.hpp"
+#include "tests/app/support/cli_run.hpp"
 
 namespace fs = std::filesystem;
 using seedumi::Catalog;
 using seedumi::EpisodeKind;
 using seedumi::EpisodeStatus;
+using namespace seedumi::cli_test;
 
 namespace {
-
-struct RunResult {
-  int exit_code = -1;
-  std::string out;  // stdout only
-  std::string err;
-};
-
-std::string read_all(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 fs::path data_dir() {
   static const fs::path dir =
@@ -46,30 +30,8 @@ fs::path data_dir() {
   return dir;
 }
 
-RunResult run_cli(const std::string& args) {
-  const fs::path err = data_dir().string() + ".stderr";
-  RunResult r;
-  const std::string command = std::string(SEEDUMI_CLI) + " --data '" + data_dir().string() + "' " +
-                              args + " 2>'" + err.string() + "'";
-  FILE* p = ::popen(command.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = read_all(err);
-  return r;
-}
-
-nlohmann::json json_of(const RunResult& r) {
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  return nlohmann::json::parse(r.out);
-}
-
-std::string rig_file(const std::string& object) {
-  return (fs::path(SEEDUMI_SOURCE_DIR) / "resources" / "rigs" / ("sim-grasp-" + object + ".json"))
-      .string();
+RunResult cli(const std::string& args) {
+  return run_cli(data_dir(), args);
 }
 
 // Recorded once for the whole suite (the stages build on each other).
@@ -88,28 +50,27 @@ Catalog catalog() {
 Pipeline run_pipeline() {
   fs::remove_all(data_dir());
   Pipeline p;
-  p.babbling = json_of(run_cli("calibrate babble --rig sim --json"))["episode_uid"];
-  p.fit = json_of(run_cli("calibrate fit --babbling " + p.babbling + " --epochs 2 --json"));
+  p.babbling = json_of(cli("calibrate babble --rig sim --json"))["episode_uid"];
+  p.fit = json_of(cli("calibrate fit --babbling " + p.babbling + " --epochs 2 --json"));
   p.p_minus = p.fit["uid"];
-  p.finetune_without_replays = run_cli("calibrate finetune --mapping " + p.p_minus);
+  p.finetune_without_replays = cli("calibrate finetune --mapping " + p.p_minus);
   for (const std::string object : {"rubber_ball", "rigid_block"}) {
     const auto rec =
-        json_of(run_cli("--json record --rig '" + rig_file(object) +
-                        "' --kind human_demo --object " + object + " --seconds 4 --no-video"));
+        json_of(cli("--json record --rig '" + sim_grasp_rig(object) +
+                    "' --kind human_demo --object " + object + " --seconds 4 --no-video"));
     p.humans.push_back(rec["episodes"][0]["uid"]);
   }
-  const auto replay = json_of(run_cli("calibrate replay --json --mapping " + p.p_minus + " " +
-                                      p.humans[0] + " " + p.humans[1]));
+  const auto replay = json_of(cli("calibrate replay --json --mapping " + p.p_minus + " " +
+                                  p.humans[0] + " " + p.humans[1]));
   for (const auto& uid : replay["replay_uids"]) p.replays.push_back(uid);
-  p.finetune = json_of(run_cli("calibrate finetune --mapping " + p.p_minus + " --babbling " +
-                               p.babbling + " --epochs 1 --g-epochs 3 --json"));
+  p.finetune = json_of(cli("calibrate finetune --mapping " + p.p_minus + " --babbling " +
+                           p.babbling + " --epochs 1 --g-epochs 3 --json"));
   p.p_plus = p.finetune["uid"];
-  p.evaluate = json_of(run_cli("calibrate evaluate --json --mapping " + p.p_minus + " " + p.p_plus +
-                               " --polynomial-of " + p.p_minus + " --episodes " + p.humans[0] +
-                               " " + p.humans[1]));
+  p.evaluate = json_of(cli("calibrate evaluate --json --mapping " + p.p_minus + " " + p.p_plus +
+                           " --polynomial-of " + p.p_minus + " --episodes " + p.humans[0] + " " +
+                           p.humans[1]));
   // The one-shot pipeline into the same catalog: its mapping must look like the stages' ones.
-  p.p_plus_all =
-      json_of(run_cli("calibrate all --rig sim --scale tiny --save --json"))["saved"]["uid"];
+  p.p_plus_all = json_of(cli("calibrate all --rig sim --scale tiny --save --json"))["saved"]["uid"];
   return p;
 }
 
@@ -215,36 +176,36 @@ void EveryMakerWritesTheSameFilesAndProvenance(const Pipeline& p) {
 }
 
 void BadInputIsRefusedClearly(const Pipeline& p) {
-  auto r = run_cli("calibrate fit --babbling ep-nope");
+  auto r = cli("calibrate fit --babbling ep-nope");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("no episode 'ep-nope'"), std::string::npos) << r.err;
-  r = run_cli("calibrate fit --babbling " + p.humans[0]);
+  r = cli("calibrate fit --babbling " + p.humans[0]);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("is a human_demo episode, not babbling"), std::string::npos) << r.err;
-  r = run_cli("calibrate finetune --mapping map-nope");
+  r = cli("calibrate finetune --mapping map-nope");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("no mapping 'map-nope'"), std::string::npos) << r.err;
   // Before the replays, P- had driven none.
   r = p.finetune_without_replays;
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("drove no complete robot_replay"), std::string::npos) << r.err;
-  r = run_cli("calibrate evaluate --mapping " + p.p_minus + " --episodes " + p.babbling);
+  r = cli("calibrate evaluate --mapping " + p.p_minus + " --episodes " + p.babbling);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("only human_demo episodes"), std::string::npos) << r.err;
   // A mapping built for K=4 through a rig that builds K=2.
-  r = run_cli("calibrate replay --history-k 2 --mapping " + p.p_minus + " " + p.humans[0]);
+  r = cli("calibrate replay --history-k 2 --mapping " + p.p_minus + " " + p.humans[0]);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("K"), std::string::npos) << r.err;
   // A polynomial degree the baseline cannot take: refused before any training.
-  r = run_cli("calibrate fit --babbling " + p.babbling + " --polynomial-degree 13");
+  r = cli("calibrate fit --babbling " + p.babbling + " --polynomial-degree 13");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--polynomial-degree 13 is out of range"), std::string::npos) << r.err;
-  r = run_cli("calibrate all --rig sim --scale tiny --polynomial-degree 13");
+  r = cli("calibrate all --rig sim --scale tiny --polynomial-degree 13");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("polynomial_degree 13 is out of range"), std::string::npos) << r.err;
   // A babbling run too short to move every joint: refused, nothing recorded.
   const std::size_t before = catalog().count_episodes();
-  r = run_cli("calibrate babble --seconds 2");
+  r = cli("calibrate babble --seconds 2");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("degenerate babbling run"), std::string::npos) << r.err;
   EXPECT_EQ(catalog().count_episodes(), before);
@@ -267,19 +228,8 @@ TEST(CliCalibrateStages, BabbleFitReplayFinetuneEvaluateThenBadInput) {
 TEST(CliCalibrateStages, CtrlCCancelsBabblingAndRegistersNothing) {
   remove_data();
   const fs::path log = data_dir().string() + ".babble.log";
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    std::FILE* out = std::fopen(log.c_str(), "w");
-    ::dup2(::fileno(out), 1);
-    ::dup2(::fileno(out), 2);
-    ::execl(SEEDUMI_CLI, SEEDUMI_CLI, "--data", data_dir().c_str(), "calibrate", "babble",
-            static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (read_all(log).find("babbling 20000/") == std::string::npos &&
-         std::chrono::steady_clock::now() < end)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const pid_t pid = spawn_cli(data_dir(), {"calibrate", "babble"}, log);
+  wait_for_log(log, "babbling 20000/", std::chrono::seconds(60), std::chrono::milliseconds(20));
   ::kill(pid, SIGINT);
   int status = 0;
   ::waitpid(pid, &status, 0);

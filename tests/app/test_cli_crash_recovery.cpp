@@ -8,7 +8,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +20,7 @@
 #include "core/episode/episode_reader.hpp"
 #include "core/time/clock.hpp"
 #include "core/video/video_reader.hpp"
+#include "tests/app/support/cli_run.hpp"
 
 extern char** environ;
 
@@ -29,24 +29,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out;
-};
-
-RunResult run_cli(const std::vector<std::string>& args) {
+cli_test::RunResult run_cli(const std::vector<std::string>& args) {
   std::string cmd = SEEDUMI_CLI;
   for (const auto& a : args) cmd += " '" + a + "'";
-  cmd += " 2>/dev/null";
-  RunResult r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return cli_test::run_shell(cmd + " 2>/dev/null");
 }
 
 // A recording child whose stderr we read line by line.
@@ -86,6 +72,17 @@ std::string read_line(FILE* f) {
   return line;
 }
 
+// The recorder's "started episode UID at monotonic_ns T" line: sets uid and started_ns.
+bool parse_started(const std::string& line, std::string& uid, TimeNs& started_ns) {
+  long long mono = 0;
+  char buf[128] = {};
+  if (std::sscanf(line.c_str(), "started episode %127s at monotonic_ns %lld", buf, &mono) != 2)
+    return false;
+  uid = buf;
+  started_ns = mono;
+  return true;
+}
+
 }  // namespace
 
 TEST(CliCrashRecovery, KillNineAtRandomInstantsLosesAtMostTheBound) {
@@ -106,14 +103,7 @@ TEST(CliCrashRecovery, KillNineAtRandomInstantsLosesAtMostTheBound) {
     TimeNs started_ns = 0;
     for (std::string line = read_line(child.err); !line.empty() || !std::feof(child.err);
          line = read_line(child.err)) {
-      long long mono = 0;
-      char buf[128] = {};
-      if (std::sscanf(line.c_str(), "started episode %127s at monotonic_ns %lld", buf, &mono) ==
-          2) {
-        uid = buf;
-        started_ns = mono;
-        break;
-      }
+      if (parse_started(line, uid, started_ns)) break;
     }
     ASSERT_FALSE(uid.empty()) << "the recorder never started an episode";
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
@@ -124,13 +114,7 @@ TEST(CliCrashRecovery, KillNineAtRandomInstantsLosesAtMostTheBound) {
     // Every "started" line tells which episode was recording at the kill.
     for (std::string line = read_line(child.err); !line.empty() || !std::feof(child.err);
          line = read_line(child.err)) {
-      long long mono = 0;
-      char buf[128] = {};
-      if (std::sscanf(line.c_str(), "started episode %127s at monotonic_ns %lld", buf, &mono) ==
-          2) {
-        uid = buf;
-        started_ns = mono;
-      }
+      parse_started(line, uid, started_ns);
     }
     std::fclose(child.err);
 

@@ -8,36 +8,20 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
 #include <chrono>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
-#include <thread>
 
 #include "core/catalog/catalog.hpp"
+#include "tests/app/support/cli_run.hpp"
 
 namespace fs = std::filesystem;
 using seedumi::Catalog;
+using namespace seedumi::cli_test;
 
 namespace {
-
-struct RunResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string read_all(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 fs::path data_dir() {
   static const fs::path dir =
@@ -45,47 +29,16 @@ fs::path data_dir() {
   return dir;
 }
 
-RunResult run(const std::string& command) {
-  const fs::path err = data_dir().string() + ".stderr";
-  RunResult r;
-  FILE* p = ::popen((command + " 2>'" + err.string() + "'").c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = read_all(err);
-  return r;
+fs::path stderr_file() {
+  return data_dir().string() + ".stderr";
 }
 
-RunResult run_cli(const std::string& args) {
-  return run(std::string(SEEDUMI_CLI) + " --data '" + data_dir().string() + "' " + args);
-}
-
-nlohmann::json json_of(const RunResult& r) {
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  return nlohmann::json::parse(r.out);
-}
-
-std::string rig_file(const std::string& object) {
-  return (fs::path(SEEDUMI_SOURCE_DIR) / "resources" / "rigs" / ("sim-grasp-" + object + ".json"))
-      .string();
+RunResult cli(const std::string& args) {
+  return run_cli(data_dir(), args);
 }
 
 nlohmann::json check(const std::string& format, const fs::path& path) {
-  const RunResult r =
-      run("/usr/bin/python3 '" + std::string(SEEDUMI_SOURCE_DIR) +
-          "/tests/app/export/check_dataset.py' " + format + " '" + path.string() + "'");
-  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
-  return nlohmann::json::parse(r.out);
-}
-
-nlohmann::json duckdb(const fs::path& parquet) {
-  const RunResult r = run("node '" + std::string(SEEDUMI_SOURCE_DIR) +
-                          "/tests/core/parquet/read_parquet.mjs' '" + parquet.string() + "'");
-  EXPECT_EQ(r.exit_code, 0) << r.err << " (npm ci in tests/core/parquet)";
-  return nlohmann::json::parse(r.out);
+  return check_dataset(format, path, stderr_file());
 }
 
 struct Recorded {
@@ -99,21 +52,20 @@ Recorded record_all() {
   fs::remove_all(data_dir());
   Recorded r;
   for (const std::string object : {"rubber_ball", "rigid_block", "rubber_ball"}) {
-    const auto rec = json_of(run_cli("--json record --rig '" + rig_file(object) +
-                                     "' --kind human_demo --object " + object + " --seconds 2"));
+    const auto rec = json_of(cli("--json record --rig '" + sim_grasp_rig(object) +
+                                 "' --kind human_demo --object " + object + " --seconds 2"));
     r.kept.push_back(rec["episodes"][0]["uid"]);
   }
   r.discarded = r.kept.back();
   r.kept.pop_back();
-  EXPECT_EQ(run_cli("discard " + r.discarded).exit_code, 0);
+  EXPECT_EQ(cli("discard " + r.discarded).exit_code, 0);
   r.trimmed = r.kept[1];
   {
     Catalog c(data_dir() / "catalog.sqlite");
     c.set_trim(r.trimmed, std::int64_t{500'000'000}, std::int64_t{1'500'000'000});
   }
-  const std::string babbling = json_of(run_cli("calibrate babble --rig sim --json"))["episode_uid"];
-  r.p_minus =
-      json_of(run_cli("calibrate fit --babbling " + babbling + " --epochs 2 --json"))["uid"];
+  const std::string babbling = json_of(cli("calibrate babble --rig sim --json"))["episode_uid"];
+  r.p_minus = json_of(cli("calibrate fit --babbling " + babbling + " --epochs 2 --json"))["uid"];
   return r;
 }
 
@@ -130,7 +82,7 @@ std::string export_args(const Recorded& r, const std::string& format, const std:
 void EveryFormatHoldsTheKeptEpisodesAndNotTheDiscardedOne(const Recorded& r) {
   std::map<std::string, nlohmann::json> reports;
   for (const std::string format : {"lerobot", "act", "robomimic", "zarr"})
-    reports[format] = json_of(run_cli(export_args(r, format, format)));
+    reports[format] = json_of(cli(export_args(r, format, format)));
   for (const auto& [format, rep] : reports) {
     ASSERT_EQ(rep["status"], "complete") << format;
     ASSERT_EQ(rep["episodes"].size(), 2U) << format;
@@ -179,12 +131,13 @@ void EveryFormatHoldsTheKeptEpisodesAndNotTheDiscardedOne(const Recorded& r) {
   EXPECT_EQ(lrc["info"]["features"]["action"]["shape"], nlohmann::json::array({26}));
   ASSERT_TRUE(lrc["data_exists"].get<bool>());
   ASSERT_TRUE(lrc["video_exists"].get<bool>());
-  const auto table = duckdb(lrc["data_file"].get<std::string>());
+  const auto table = duckdb_json(lrc["data_file"].get<std::string>(), stderr_file());
   EXPECT_EQ(table["rows"].size(), total);
   const RunResult probe =
       run("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
           "stream=nb_read_frames -of csv=p=0 '" +
-          lrc["video_file"].get<std::string>() + "'");
+              lrc["video_file"].get<std::string>() + "'",
+          stderr_file());
   EXPECT_EQ(std::stoul(probe.out), total) << probe.err;
 
   // The same action through P- in every format: ACT's first frame equals the zarr's.
@@ -200,7 +153,7 @@ void EveryFormatHoldsTheKeptEpisodesAndNotTheDiscardedOne(const Recorded& r) {
   EXPECT_FALSE(m["git_revision"].get<std::string>().empty());
 
   // The catalog lists every export with its episodes.
-  const auto exports = json_of(run_cli("exports --json"));
+  const auto exports = json_of(cli("exports --json"));
   ASSERT_EQ(exports.size(), 4U);
   for (const auto& e : exports) {
     EXPECT_EQ(e["status"], "complete");
@@ -210,23 +163,23 @@ void EveryFormatHoldsTheKeptEpisodesAndNotTheDiscardedOne(const Recorded& r) {
 }
 
 void BadRequestsAreRefusedBeforeAnythingIsWritten(const Recorded& r) {
-  auto res = run_cli("export --format lerobot --condition T --out '" + out_dir("t").string() + "'");
+  auto res = cli("export --format lerobot --condition T --out '" + out_dir("t").string() + "'");
   EXPECT_EQ(res.exit_code, 2);
   EXPECT_NE(res.err.find("no teleoperation episodes"), std::string::npos) << res.err;
-  res = run_cli("export --format act --condition P+ --mapping " + r.p_minus + " --out '" +
-                out_dir("pplus").string() + "'");
+  res = cli("export --format act --condition P+ --mapping " + r.p_minus + " --out '" +
+            out_dir("pplus").string() + "'");
   EXPECT_EQ(res.exit_code, 2);
   EXPECT_NE(res.err.find("needs a p_plus mapping"), std::string::npos) << res.err;
-  res = run_cli("export --format act --condition P- --out '" + out_dir("nomap").string() + "'");
+  res = cli("export --format act --condition P- --out '" + out_dir("nomap").string() + "'");
   EXPECT_EQ(res.exit_code, 2);
   EXPECT_NE(res.err.find("needs --mapping"), std::string::npos) << res.err;
-  res = run_cli(export_args(r, "act", "act"));  // exists already
+  res = cli(export_args(r, "act", "act"));  // exists already
   EXPECT_EQ(res.exit_code, 2);
   EXPECT_NE(res.err.find("exists already"), std::string::npos) << res.err;
-  res = run_cli("export --format parquet --condition P- --out x");
+  res = cli("export --format parquet --condition P- --out x");
   EXPECT_EQ(res.exit_code, 2);
   EXPECT_NE(res.err.find("expected lerobot, act, robomimic or zarr"), std::string::npos) << res.err;
-  res = run_cli(export_args(r, "zarr", "zarr-one") + " --episodes " + r.discarded);
+  res = cli(export_args(r, "zarr", "zarr-one") + " --episodes " + r.discarded);
   EXPECT_EQ(res.exit_code, 2);
   EXPECT_NE(res.err.find(r.discarded), std::string::npos) << res.err;
   for (const std::string name : {"t", "pplus", "nomap", "zarr-one"})
@@ -235,20 +188,9 @@ void BadRequestsAreRefusedBeforeAnythingIsWritten(const Recorded& r) {
 
 void CtrlCLeavesNothingUnderTheDestination(const Recorded& r) {
   const fs::path log = data_dir().string() + ".export.log";
-  const std::string cmd = std::string(SEEDUMI_CLI) + " --data '" + data_dir().string() + "' " +
-                          export_args(r, "lerobot", "cancelled");
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    std::FILE* out = std::fopen(log.c_str(), "w");
-    ::dup2(::fileno(out), 1);
-    ::dup2(::fileno(out), 2);
-    ::execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (read_all(log).find("[export] episode") == std::string::npos &&
-         std::chrono::steady_clock::now() < end)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const pid_t pid =
+      spawn_shell(cli_command(data_dir(), export_args(r, "lerobot", "cancelled")), log);
+  wait_for_log(log, "[export] episode", std::chrono::seconds(60), std::chrono::milliseconds(5));
   ::kill(pid, SIGINT);
   int status = 0;
   ::waitpid(pid, &status, 0);

@@ -10,36 +10,20 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <array>
 #include <chrono>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
-#include <thread>
 
 #include "core/storage/sha256.hpp"
+#include "tests/app/support/cli_run.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using namespace seedumi::cli_test;
 
 namespace {
-
-struct RunResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string read_all(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 fs::path data_dir() {
   static const fs::path dir =
@@ -47,46 +31,20 @@ fs::path data_dir() {
   return dir;
 }
 
-RunResult run(const std::string& command) {
-  const fs::path err = data_dir().string() + ".stderr";
-  RunResult r;
-  FILE* p = ::popen((command + " 2>'" + err.string() + "'").c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = read_all(err);
-  return r;
+fs::path stderr_file() {
+  return data_dir().string() + ".stderr";
 }
 
-std::string cli() {
-  return std::string(SEEDUMI_CLI) + " --data '" + data_dir().string() + "' ";
-}
-
-RunResult run_cli(const std::string& args) {
-  return run(cli() + args);
-}
-
-json json_of(const RunResult& r) {
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  return json::parse(r.out);
+RunResult cli(const std::string& args) {
+  return run_cli(data_dir(), args);
 }
 
 json check(const std::string& format, const fs::path& path) {
-  const RunResult r =
-      run("/usr/bin/python3 '" + std::string(SEEDUMI_SOURCE_DIR) +
-          "/tests/app/export/check_dataset.py' " + format + " '" + path.string() + "'");
-  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
-  return json::parse(r.out);
+  return check_dataset(format, path, stderr_file());
 }
 
 json duckdb(const fs::path& parquet) {
-  const RunResult r = run("node '" + std::string(SEEDUMI_SOURCE_DIR) +
-                          "/tests/core/parquet/read_parquet.mjs' '" + parquet.string() + "'");
-  EXPECT_EQ(r.exit_code, 0) << r.err << " (npm ci in tests/core/parquet)";
-  return json::parse(r.out);
+  return duckdb_json(parquet, stderr_file());
 }
 
 std::size_t column(const json& table, const std::string& name) {
@@ -117,11 +75,8 @@ std::vector<std::string> record_teleoperation() {
   fs::create_directories(data_dir() / "datasets");
   std::vector<std::string> uids;
   for (const std::string object : {"rubber_ball", "rigid_block", "rubber_ball"}) {
-    const std::string rig =
-        (fs::path(SEEDUMI_SOURCE_DIR) / "resources" / "rigs" / ("sim-grasp-" + object + ".json"))
-            .string();
-    const auto rec = json_of(run_cli("--json record --rig '" + rig +
-                                     "' --kind teleoperation --object " + object + " --seconds 2"));
+    const auto rec = json_of(cli("--json record --rig '" + sim_grasp_rig(object) +
+                                 "' --kind teleoperation --object " + object + " --seconds 2"));
     uids.push_back(rec["episodes"][0]["uid"]);
   }
   return uids;
@@ -135,24 +90,24 @@ std::string hash_of(const fs::path& dataset) {
 void RefusedAppendsChangeNothing(const std::vector<std::string>& uids) {
   const std::string before = hash_of(out_dir("lerobot"));
   // Other settings: every mismatching field is named with both values.
-  auto r = run_cli(export_args("lerobot", "lerobot", {uids[1]}) +
-                   " --append --fps 15 --image-size 112x112");
+  auto r =
+      cli(export_args("lerobot", "lerobot", {uids[1]}) + " --append --fps 15 --image-size 112x112");
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("fps: 30.0 in the dataset, 15.0 given"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("image size: [224,224] in the dataset, [112,112] given"), std::string::npos)
       << r.err;
   // Another format than the dataset's.
-  r = run_cli(export_args("zarr", "lerobot", {uids[1]}) + " --append");
+  r = cli(export_args("zarr", "lerobot", {uids[1]}) + " --append");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("format: \"lerobot\" in the dataset, \"zarr\" given"), std::string::npos)
       << r.err;
   // Only episodes it holds already.
-  r = run_cli(export_args("lerobot", "lerobot", {uids[0]}) + " --append");
+  r = cli(export_args("lerobot", "lerobot", {uids[0]}) + " --append");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("nothing to append"), std::string::npos) << r.err;
   EXPECT_EQ(hash_of(out_dir("lerobot")), before);
   const std::string zarr_before = hash_of(out_dir("zarr"));
-  r = run_cli(export_args("zarr", "zarr", {uids[1]}) + " --append --wrist-rotation rot6d");
+  r = cli(export_args("zarr", "zarr", {uids[1]}) + " --append --wrist-rotation rot6d");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("wrist rotation: \"axis_angle\" in the dataset, \"rot6d\" given"),
             std::string::npos)
@@ -161,7 +116,7 @@ void RefusedAppendsChangeNothing(const std::vector<std::string>& uids) {
   EXPECT_EQ(hash_of(out_dir("zarr")), zarr_before);
   // A zip store cannot be extended in place.
   std::ofstream(out_dir("store.zarr.zip")) << "PK";
-  r = run_cli(export_args("zarr", "store.zarr.zip", {uids[1]}) + " --append");
+  r = cli(export_args("zarr", "store.zarr.zip", {uids[1]}) + " --append");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find(".zarr.zip store cannot be appended to"), std::string::npos) << r.err;
   for (const auto& e : fs::directory_iterator(data_dir() / "datasets"))
@@ -170,23 +125,14 @@ void RefusedAppendsChangeNothing(const std::vector<std::string>& uids) {
 
 // Ctrl-C in the middle of an append: exit 130 and the dataset exactly as it was.
 void CtrlCLeavesTheDatasetAsItWas(const std::vector<std::string>& uids) {
-  json_of(run_cli(export_args("lerobot", "cancelled", {uids[0]})));
+  json_of(cli(export_args("lerobot", "cancelled", {uids[0]})));
   const std::string before = hash_of(out_dir("cancelled"));
   const fs::path log = data_dir().string() + ".append.log";
-  const std::string cmd =
-      cli() + export_args("lerobot", "cancelled", {uids[1], uids[2]}) + " --append";
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    std::FILE* out = std::fopen(log.c_str(), "w");
-    ::dup2(::fileno(out), 1);
-    ::dup2(::fileno(out), 2);
-    ::execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (read_all(log).find("[export] episode") == std::string::npos &&
-         std::chrono::steady_clock::now() < end)
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  const pid_t pid =
+      spawn_shell(cli_command(data_dir(), export_args("lerobot", "cancelled", {uids[1], uids[2]}) +
+                                              " --append"),
+                  log);
+  wait_for_log(log, "[export] episode", std::chrono::seconds(60), std::chrono::milliseconds(2));
   ::kill(pid, SIGINT);
   int status = 0;
   ::waitpid(pid, &status, 0);
@@ -281,7 +227,9 @@ void LeRobotAppendIsWhatTheLoaderExpects(const json& first, const json& appended
   const RunResult probe = run(
       "ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames "
       "-of csv=p=0 '" +
-      (root / "videos" / "observation.images.wrist" / "chunk-000" / "file-001.mp4").string() + "'");
+          (root / "videos" / "observation.images.wrist" / "chunk-000" / "file-001.mp4").string() +
+          "'",
+      stderr_file());
   EXPECT_EQ(std::stoll(probe.out), f1 + f2) << probe.err;
   // The manifest: every episode in order and the append's record.
   const json& m = c["manifest"];
@@ -323,14 +271,14 @@ void ZarrAppendExtendsTheArrays(const json& first, const json& appended) {
 TEST(CliExportAppend, TeleoperationEpisodesAppendedToLeRobotAndZarr) {
   const std::vector<std::string> uids = record_teleoperation();
   ASSERT_EQ(uids.size(), 3U);
-  const json lr_first = json_of(run_cli(export_args("lerobot", "lerobot", {uids[0]})));
-  const json zr_first = json_of(run_cli(export_args("zarr", "zarr", {uids[0]})));
-  json_of(run_cli(export_args("zarr", "zarr-first", {uids[0]})));
+  const json lr_first = json_of(cli(export_args("lerobot", "lerobot", {uids[0]})));
+  const json zr_first = json_of(cli(export_args("zarr", "zarr", {uids[0]})));
+  json_of(cli(export_args("zarr", "zarr-first", {uids[0]})));
   RefusedAppendsChangeNothing(uids);
   CtrlCLeavesTheDatasetAsItWas(uids);
 
   // uids[0] is in the datasets already: skipped by name, the others appended.
-  const json lr = json_of(run_cli(export_args("lerobot", "lerobot", uids) + " --append"));
+  const json lr = json_of(cli(export_args("lerobot", "lerobot", uids) + " --append"));
   ASSERT_EQ(lr["status"], "complete");
   EXPECT_EQ(lr["destination"], "append");
   EXPECT_EQ(lr["dataset_episodes"], 3);
@@ -339,17 +287,17 @@ TEST(CliExportAppend, TeleoperationEpisodesAppendedToLeRobotAndZarr) {
   ASSERT_EQ(lr["skipped"].size(), 1U);
   EXPECT_NE(lr["skipped"][0]["reason"].get<std::string>().find("already in the dataset"),
             std::string::npos);
-  const json zr = json_of(run_cli(export_args("zarr", "zarr", uids) + " --append"));
+  const json zr = json_of(cli(export_args("zarr", "zarr", uids) + " --append"));
   ASSERT_EQ(zr["status"], "complete");
-  json_of(run_cli(export_args("lerobot", "lerobot-fresh", {uids[1], uids[2]})));
-  json_of(run_cli(export_args("zarr", "zarr-fresh", {uids[1], uids[2]})));
+  json_of(cli(export_args("lerobot", "lerobot-fresh", {uids[1], uids[2]})));
+  json_of(cli(export_args("zarr", "zarr-fresh", {uids[1], uids[2]})));
 
   LeRobotAppendIsWhatTheLoaderExpects(lr_first, lr, uids);
   ZarrAppendExtendsTheArrays(zr_first, zr);
 
   // The catalog lists the append as an export of the same destination with what it added.
   bool listed = false;
-  for (const auto& e : json_of(run_cli("exports --json"))) {
+  for (const auto& e : json_of(cli("exports --json"))) {
     if (e["uid"] != lr["export_uid"]) continue;
     listed = true;
     EXPECT_EQ(e["path"], out_dir("lerobot").string());

@@ -6,53 +6,21 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 #include <thread>
 
+#include "tests/app/support/cli_run.hpp"
 #include "tests/core/temp_dir.hpp"
 
 namespace fs = std::filesystem;
+using namespace seedumi::cli_test;
 
 namespace {
 
-// Starts `seedumi --data D args...` with output to a file; returns its pid.
-pid_t spawn(const fs::path& data, const std::vector<std::string>& args, const fs::path& log) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    std::FILE* out = std::fopen(log.c_str(), "w");
-    ::dup2(::fileno(out), 1);
-    ::dup2(::fileno(out), 2);
-    std::vector<std::string> all{SEEDUMI_CLI, "--data", data.string()};
-    all.insert(all.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : all) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
-std::string read_all(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // Waits until the log contains `text` (or the timeout passes).
 bool wait_for(const fs::path& log, const std::string& text, std::chrono::seconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (read_all(log).find(text) != std::string::npos) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  return false;
+  return wait_for_log(log, text, timeout, std::chrono::milliseconds(50));
 }
 
 int exit_status(pid_t pid) {
@@ -68,8 +36,8 @@ int exit_status(pid_t pid) {
 TEST(CliSignals, CtrlCDuringRecordClosesTheEpisodeCompletely) {
   seedumi::test::TempDir dir;
   const fs::path log = dir.path() / "record.log";
-  const pid_t pid = spawn(dir.path() / "data",
-                          {"record", "--rig", "synthetic", "--seconds", "60", "--no-video"}, log);
+  const pid_t pid = spawn_cli(
+      dir.path() / "data", {"record", "--rig", "synthetic", "--seconds", "60", "--no-video"}, log);
   ASSERT_TRUE(wait_for(log, "started episode", std::chrono::seconds(60))) << read_all(log);
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   ::kill(pid, SIGINT);
@@ -80,7 +48,7 @@ TEST(CliSignals, CtrlCDuringRecordClosesTheEpisodeCompletely) {
 TEST(CliSignals, CtrlCDuringCalibrationCancelsWithExitCode130) {
   seedumi::test::TempDir dir;
   const fs::path log = dir.path() / "calibrate.log";
-  const pid_t pid = spawn(dir.path() / "data", {"calibrate", "all", "--scale", "tiny"}, log);
+  const pid_t pid = spawn_cli(dir.path() / "data", {"calibrate", "all", "--scale", "tiny"}, log);
   ASSERT_TRUE(wait_for(log, "[babbling]", std::chrono::seconds(120))) << read_all(log);
   ::kill(pid, SIGINT);
   EXPECT_EQ(exit_status(pid), 130) << read_all(log);
