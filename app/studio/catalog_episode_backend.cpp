@@ -30,4 +30,8 @@ std::optional<ReplayLink> CatalogEpisodeBackend::source_of(const std::string& re
   return catalog_.source_of(replay_uid);
 }
 
+std::vector<EpisodeExport> CatalogEpisodeBackend::exports_of(const std::string& uid) const {
+  return catalog_.exports_of_episode(uid);
+}
+
 }  // namespace seedumi

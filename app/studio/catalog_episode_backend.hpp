@@ -17,6 +17,7 @@ class CatalogEpisodeBackend final : public EpisodeCatalogBackend {
   void discard(const std::string& uid) override;
   void restore(const std::string& uid) override;
   std::optional<ReplayLink> source_of(const std::string& replay_uid) const override;
+  std::vector<EpisodeExport> exports_of(const std::string& uid) const override;
 
  private:
   Catalog& catalog_;

@@ -4,6 +4,8 @@ add_library(seedumi_widgets_browser STATIC
   episode_backend.hpp
   episode_browser.cpp
   episode_browser.hpp
+  episode_exports_line.cpp
+  episode_exports_line.hpp
   episode_filter_proxy.cpp
   episode_filter_proxy.hpp
   episode_table_model.cpp

@@ -28,6 +28,8 @@ class EpisodeCatalogBackend {
   // A human's replays follow from its replays' sources (each replay has one),
   // so the browser asks only this.
   virtual std::optional<ReplayLink> source_of(const std::string& replay_uid) const = 0;
+  // The datasets the episode was exported into, oldest first (Catalog::exports_of_episode).
+  virtual std::vector<EpisodeExport> exports_of(const std::string& uid) const = 0;
 };
 
 struct ReplayProgress {

@@ -22,6 +22,7 @@
 #include <QVBoxLayout>
 
 #include "core/errors.hpp"
+#include "widgets/browser/episode_exports_line.hpp"
 #include "widgets/browser/episode_table_model.hpp"
 #include "widgets/browser/episode_table_view.hpp"
 
@@ -105,6 +106,9 @@ EpisodeBrowser::EpisodeBrowser(EpisodeCatalogBackend& backend, QWidget* parent)
   button(BrowserAction::Refresh, "button_refresh");
   layout->addLayout(buttons);
 
+  exports_line_ = new EpisodeExportsLine(this);
+  layout->addWidget(exports_line_);
+
   replay_row_ = new QWidget(this);
   auto* replay = new QHBoxLayout(replay_row_);
   replay->setContentsMargins(0, 0, 0, 0);
@@ -145,6 +149,8 @@ EpisodeBrowser::EpisodeBrowser(EpisodeCatalogBackend& backend, QWidget* parent)
           &EpisodeBrowser::updateActions);
   connect(table_->selectionModel(), &QItemSelectionModel::currentChanged, this,
           &EpisodeBrowser::updateActions);
+  connect(table_->selectionModel(), &QItemSelectionModel::currentChanged, this,
+          &EpisodeBrowser::updateExportsLine);
   connect(proxy_, &QAbstractItemModel::rowsInserted, this, &EpisodeBrowser::updateCount);
   connect(proxy_, &QAbstractItemModel::rowsRemoved, this, &EpisodeBrowser::updateCount);
   connect(proxy_, &QAbstractItemModel::modelReset, this, &EpisodeBrowser::updateCount);
@@ -437,6 +443,24 @@ void EpisodeBrowser::updateActions() {
   action(BrowserAction::Restore)->setEnabled(any_discarded);
   // Enabled without a launcher so pressing it says why nothing can replay yet.
   action(BrowserAction::Replay)->setEnabled(any_replayable && !replay_running_);
+}
+
+// Asked on every change of the current row only (not on the refresh timer): one indexed query.
+void EpisodeBrowser::updateExportsLine() {
+  const QModelIndex current = table_->currentIndex();
+  if (!current.isValid()) {
+    exports_line_->showNothing();
+    return;
+  }
+  const std::string uid = current.data(EpisodeTableModel::UidRole).toString().toStdString();
+  try {
+    exports_line_->showExports(backend_.exports_of(uid));
+  } catch (const Error& e) {
+    exports_line_->showNothing();
+    showMessage(MessageLevel::Error,
+                tr("Cannot read the exports of %1: %2")
+                    .arg(QString::fromStdString(uid), QString::fromUtf8(e.what())));
+  }
 }
 
 void EpisodeBrowser::openCurrent() {

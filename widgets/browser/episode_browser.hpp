@@ -28,6 +28,7 @@ class QTimer;
 
 namespace seedumi {
 
+class EpisodeExportsLine;
 class EpisodeTableModel;
 class EpisodeTableView;
 
@@ -103,6 +104,7 @@ class EpisodeBrowser : public QWidget {
   void reloadTasks();
   void updateActions();
   void updateCount();
+  void updateExportsLine();
   void showMessage(MessageLevel level, const QString& text);
   // Runs `change` for each uid, keeps going past failures, then refreshes and reports.
   void applyToSelected(const QString& verb, const std::function<void(const std::string&)>& change);
@@ -128,6 +130,7 @@ class EpisodeBrowser : public QWidget {
   QDateEdit* date_to_ = nullptr;
   QCheckBox* show_discarded_ = nullptr;
   QLabel* count_ = nullptr;
+  EpisodeExportsLine* exports_line_ = nullptr;
   QLabel* message_ = nullptr;
   MessageLevel message_level_ = MessageLevel::Info;
 

@@ -86,6 +86,10 @@ class FailingBackend final : public EpisodeCatalogBackend {
     check();
     return real_.source_of(uid);
   }
+  std::vector<EpisodeExport> exports_of(const std::string& uid) const override {
+    check();
+    return real_.exports_of(uid);
+  }
 
  private:
   void check() const {
@@ -135,6 +139,27 @@ class TstEpisodeBrowser : public QObject {
     data_->catalog().set_trim("ep-h1", 500'000'000, 4'200'000'000);
     browser_->refresh();
     QCOMPARE(text(EpisodeTableModel::kTrim), QStringLiteral("0.5\u20134.2 s"));
+  }
+
+  // The line under the table says which datasets the current episode went into.
+  void showsTheDatasetsTheCurrentEpisodeWentInto() {
+    Catalog& c = data_->catalog();
+    DatasetExportRecord x;
+    x.uid = make_export_uid(0, 7);
+    x.format = ExportFormat::LeRobot;
+    x.condition = ExportCondition::T;
+    x.path = "/data/datasets/screw_v1";
+    c.begin_export(x);
+    c.add_exported_episode(x.uid, "ep-h1", 3, 90);
+    c.finish_export(x.uid, ExportStatus::Complete, 1, 90, 1000, std::string(),
+                    c.get_export(x.uid)->started_ns + 1);
+    browser_->selectUids({"ep-h1"});
+    auto* line = child<QLabel>(*browser_, "episode_exports");
+    QCOMPARE(line->text(),
+             QStringLiteral("In 1 dataset(s): LeRobot T screw_v1 (episode 3, 90 frames)"));
+    QVERIFY(line->toolTip().contains(QStringLiteral("/data/datasets/screw_v1")));
+    browser_->selectUids({"ep-h2"});
+    QCOMPARE(line->text(), QStringLiteral("Not in any dataset yet"));
   }
 
   void filtersByEachFilter() {
