@@ -79,10 +79,7 @@ TaskEngine::TaskEngine(TaskSpec spec, std::uint64_t seed, std::uint64_t exo_seed
       human_(std::make_unique<SimHuman>(SimHumanConfig{spec_.scene, exo_seed, human_dynamics()})),
       t265_(seed),
       rng_(seed * 1000003ull + 5) {
-  const auto type = grasp_type_from_name(spec_.grasp_type);
-  if (!type)
-    throw ConfigError(spec_.file.string() + ": unknown grasp type '" + spec_.grasp_type + "'");
-  grasp_type_ = *type;
+  grasp_ = task_grasp(spec_);
   const mjModel& m = human_->hand().model();
   const int grasped = mj_name2id(&m, mjOBJ_BODY, spec_.grasp_body.c_str());
   if (grasped < 0)
@@ -199,16 +196,14 @@ void TaskEngine::script_spray(const WristPose& grasp, const WristPose& hover) {
       draw_normal("squeeze", spec_.op("squeeze_mean"), spec_.op("squeeze_sd"), 0.2, 2.0);
   const double press = draw_normal("press", spec_.op("press_mean"), spec_.op("press_sd"), 0.0, 2.5);
   const double lift = spec_.op("lift_m");
-  const JointVector closed = closed_posture(grasp_type_, squeeze);
+  const JointVector closed = task_closed(grasp_, squeeze);
   // The press: the thumb alone goes on past its grasp closure, the fingers hold.
   JointVector pressed = closed;
-  const JointVector contact = contact_posture(grasp_type_);
-  const JointVector nominal = closed_posture(grasp_type_, 1.0);
   for (std::size_t j = 0; j < kJointsPerFinger; ++j) {
     const std::size_t i = HandLayout::index(Finger::Thumb, j);
-    pressed[i] += press * (nominal[i] - contact[i]);
+    pressed[i] += press * grasp_.closure_rad[i];
   }
-  const JointVector open = preshape_posture(grasp_type_);
+  const JointVector open = task_preshape(grasp_);
   const WristPose lifted = shifted(grasp, 0, 0, lift);
   double t = 0.0;
   wrist_keys_ = {{0.0, hover}};
@@ -271,8 +266,8 @@ void TaskEngine::script_ball(const WristPose& grasp, const WristPose& hover) {
   const double dx = basket_at[0] + ax - (grasp.position_m[0] - spec_.palm_offset_m[0]);
   const double dy = basket_at[1] + ay - (grasp.position_m[1] - spec_.palm_offset_m[1]);
   const WristPose over = shifted(lifted, dx - 0.0, dy, 0.0);
-  const JointVector open = preshape_posture(grasp_type_);
-  const JointVector closed = closed_posture(grasp_type_, squeeze);
+  const JointVector open = task_preshape(grasp_);
+  const JointVector closed = task_closed(grasp_, squeeze);
   double t = 0.0;
   wrist_keys_ = {{0.0, hover}};
   finger_keys_ = {{0.0, relaxed_posture()}};
@@ -343,8 +338,8 @@ void TaskEngine::script_wipe(const WristPose& grasp, const WristPose& hover) {
   const double x1 = centre[0] + reach;
   const double y0 = centre[1] - pitch / 2.0;
   const double y1 = centre[1] + pitch / 2.0;
-  const JointVector open = preshape_posture(grasp_type_);
-  const JointVector closed = closed_posture(grasp_type_, squeeze);
+  const JointVector open = task_preshape(grasp_);
+  const JointVector closed = task_closed(grasp_, squeeze);
   double t = 0.0;
   wrist_keys_ = {{0.0, hover}};
   finger_keys_ = {{0.0, relaxed_posture()}};

@@ -19,6 +19,7 @@
 #include "drivers/sim/grasp_intent.hpp"
 #include "drivers/sim/sim_human.hpp"
 #include "drivers/sim/tasks/task_detectors.hpp"
+#include "drivers/sim/tasks/task_grasp.hpp"
 #include "drivers/sim/tasks/task_spec.hpp"
 #include "drivers/sim/wrist.hpp"
 
@@ -103,7 +104,7 @@ class TaskEngine {
   std::mt19937_64 rng_;
   std::vector<TaskStartPose> start_;
   std::map<std::string, double> draws_;
-  GraspType grasp_type_ = GraspType::Power;
+  TaskGrasp grasp_;
   std::vector<WristKey> wrist_keys_;
   std::vector<FingerKey> finger_keys_;
   std::vector<Action> actions_;

@@ -195,7 +195,9 @@ TaskSpec parse_task_spec(std::string_view json_text, const std::filesystem::path
   }
   if (!t.contains("grasp")) r.fail("task.grasp is missing");
   const json& g = t.at("grasp");
-  r.only(g, "task.grasp", {"body", "type", "palm_offset_m", "palm_quat_wxyz", "approach_m"});
+  r.only(g, "task.grasp",
+         {"body", "type", "palm_offset_m", "palm_quat_wxyz", "approach_m", "contact_posture_rad",
+          "closure_rad"});
   spec.grasp_body = r.text(g, "body", "task.grasp");
   spec.grasp_type = r.text(g, "type", "task.grasp");
   if (g.contains("palm_offset_m"))
@@ -209,6 +211,14 @@ TaskSpec parse_task_spec(std::string_view json_text, const std::filesystem::path
   }
   if (g.contains("approach_m"))
     spec.approach_m = r.number(g.at("approach_m"), "task.grasp.approach_m", 0.0, 0.5);
+  if (g.contains("contact_posture_rad"))
+    spec.contact_posture_rad =
+        r.numbers<kJointCount>(g.at("contact_posture_rad"), "task.grasp.contact_posture_rad", 3.2);
+  if (g.contains("closure_rad")) {
+    if (!spec.contact_posture_rad)
+      r.fail("task.grasp.closure_rad needs task.grasp.contact_posture_rad beside it");
+    spec.closure_rad = r.numbers<kJointCount>(g.at("closure_rad"), "task.grasp.closure_rad", 3.2);
+  }
   spec.operator_params = r.params(t, "operator", operator_table(spec.kind));
   spec.success_params = r.params(t, "success", success_table(spec.kind));
   return spec;

@@ -26,6 +26,8 @@
 #include <string_view>
 #include <vector>
 
+#include "core/hand/hand_layout.hpp"
+
 namespace seedumi {
 
 // Spray: contact load (a thumb press against finger support). Ball: timing
@@ -61,6 +63,10 @@ struct TaskSpec {
   std::array<double, 3> palm_offset_m{};
   std::array<double, 4> palm_quat_wxyz{1.0, 0.0, 0.0, 0.0};
   double approach_m = 0.07;
+  // The task's own grasp (HandLayout order, rad), solved for this object; when
+  // absent the grasp type's calibration postures are used (task_grasp.hpp).
+  std::optional<JointVector> contact_posture_rad;
+  std::optional<JointVector> closure_rad;
   // Operator variation and success parameters by name (each kind reads its
   // own; task_spec.cpp lists the allowed names, their defaults and ranges).
   std::map<std::string, double> operator_params;
