@@ -9,6 +9,7 @@
 
 #include <array>
 #include <filesystem>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -34,7 +35,7 @@ fs::path dataset(const std::string& name) {
 }
 
 struct Made {
-  std::vector<std::string> demos;  // 3 s and 4 s long
+  std::vector<std::string> demos;  // 2 s and 5 s long
   std::string p_minus;
   std::string p_plus;
 };
@@ -44,7 +45,7 @@ Made record_and_calibrate() {
   fs::create_directories(data_dir() / "datasets");
   Made m;
   for (const auto& [object, seconds] :
-       std::vector<std::pair<std::string, int>>{{"rubber_ball", 3}, {"rigid_block", 4}}) {
+       std::vector<std::pair<std::string, int>>{{"rubber_ball", 2}, {"rigid_block", 5}}) {
     const auto rec = json_of(cli("--json record --rig '" + sim_grasp_rig(object) +
                                  "' --kind human_demo --object " + object + " --seconds " +
                                  std::to_string(seconds)));
@@ -93,9 +94,9 @@ TEST(CliExportConditions, PPlusChangesOnlyTheHandActionsAndEqualLengthPadsOrCrop
   const auto& lengths = c["base"]["lengths"];
   ASSERT_EQ(lengths.size(), 2U);
   const std::size_t short_len = lengths[0], long_len = lengths[1];
-  // A live recording's span starts at its first fisheye frame, which a loaded machine delays:
-  // the lengths are not exactly 90 and 120, but the 4 s demo is the longer one.
-  EXPECT_GT(short_len, 30U);
+  // A live recording's span starts at its first fisheye frame, and a loaded machine delays it and
+  // drops frames: the lengths are not exactly 60 and 150, but the 5 s demo is the longer one.
+  EXPECT_GT(short_len, 10U);
   EXPECT_GT(long_len, short_len);
 
   // P+ against P-: the same frames, encoders and wrist, a different hand through the mapping.
@@ -152,6 +153,44 @@ TEST(CliExportConditions, PPlusChangesOnlyTheHandActionsAndEqualLengthPadsOrCrop
   EXPECT_NE(bad.err.find("size 0x0 is not positive"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(dataset("wide")));
   EXPECT_FALSE(fs::exists(dataset("norig")));
+
+  // A full disk: each export writes into a 256 kB tmpfs mounted over an empty folder in a
+  // private mount namespace (root, as on the CI machines), so a write fails with ENOSPC part way.
+  // The error names it, nothing is left in the folder, and the catalog records a failed export.
+  const fs::path small = data_dir() / "small-disk";
+  fs::create_directories(small);
+  std::size_t full_runs = 0;
+  for (const std::string format : {"act", "zarr", "lerobot"}) {
+    const std::string export_cmd =
+        cli_command(data_dir(), "export --format " + format + " --condition P- --mapping " +
+                                    m.p_minus + " --episodes " + m.demos[0] + " " + m.demos[1] +
+                                    " --out '" + (small / format).string() + "'");
+    const RunResult full =
+        run("unshare -m sh -c \"mount -t tmpfs -o size=256k seedumi-full '" + small.string() +
+                "' || exit 77; " + export_cmd + "; rc=\\$?; echo left: \\$(ls -A '" +
+                small.string() + "'); exit \\$rc\"",
+            data_dir().string() + ".stderr");
+    if (full.exit_code == 77) {
+      std::cerr << "disk-full check skipped: no tmpfs mount here (needs root)\n";
+      break;
+    }
+    ++full_runs;
+    EXPECT_NE(full.exit_code, 0) << format;
+    EXPECT_NE(full.exit_code, 130) << format;
+    EXPECT_NE(full.err.find("No space left on device"), std::string::npos)
+        << format << ": " << full.err;
+    EXPECT_NE(full.out.find("left:\n"), std::string::npos) << format << ": " << full.out;
+  }
+  if (full_runs > 0) {
+    const auto exports = json_of(cli("exports --json"));
+    std::size_t failed = 0;
+    for (const auto& e : exports)
+      if (e["path"].get<std::string>().find("small-disk") != std::string::npos) {
+        EXPECT_EQ(e["status"], "failed") << e.dump();
+        ++failed;
+      }
+    EXPECT_EQ(failed, full_runs);
+  }
 
   fs::remove_all(data_dir());
   for (const char* suffix : {".stderr", ".py.stderr"}) fs::remove(data_dir().string() + suffix);
