@@ -33,6 +33,12 @@ class SimRigPoses final : public PoseSnapshotSource {
     const SceneSnapshot s = rig_.snapshot(EncoderSide::Robot);
     if (s.device_ns == last_ns_) return;
     last_ns_ = s.device_ns;
+    if (s.qpos.size() == static_cast<std::size_t>(model_.nq) &&
+        s.mocap_pos.size() == 3 * static_cast<std::size_t>(model_.nmocap)) {
+      // A task scene: the whole state, so the task's objects show where they are.
+      ring_.publish(s.device_ns, s.qpos, s.mocap_pos, s.mocap_quat);
+      return;
+    }
     qpos_.assign(model_.qpos0, model_.qpos0 + model_.nq);
     for (std::size_t j = 0; j < kJointCount; ++j) {
       qpos_[static_cast<std::size_t>(index_.qpos_adr[j])] = s.position_rad[j];

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <mujoco/mujoco.h>
+
 namespace seedumi {
 namespace {
 
@@ -35,7 +37,62 @@ double phase_start(const MotionPlan& plan, MotionPhase phase, double fallback) {
   return fallback;
 }
 
+std::vector<int> body_and_children(const mjModel& m, int root) {
+  std::vector<int> out;
+  for (int b = 0; b < m.nbody; ++b) {
+    for (int a = b; a > 0; a = m.body_parentid[a]) {
+      if (a == root) {
+        out.push_back(b);
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+// The task engine places the operator's copy of the scene; the robot's copy gets the same start.
+void place_start(const mjModel& m, mjData& d, const std::vector<TaskStartPose>& start) {
+  for (const TaskStartPose& p : start) {
+    const int body = mj_name2id(&m, mjOBJ_BODY, p.body.c_str());
+    if (body < 0) continue;  // the task engine already refused a scene without it
+    const double c = std::cos(0.5 * p.yaw_rad);
+    const double s = std::sin(0.5 * p.yaw_rad);
+    const std::array<double, 4> q{c, 0.0, 0.0, s};
+    const int mocap = m.body_mocapid[body];
+    if (mocap >= 0) {
+      for (int k = 0; k < 3; ++k) d.mocap_pos[3 * mocap + k] = p.position_m[std::size_t(k)];
+      for (int k = 0; k < 4; ++k) d.mocap_quat[4 * mocap + k] = q[std::size_t(k)];
+      continue;
+    }
+    const int joint = m.body_jntadr[body];
+    if (joint < 0 || m.jnt_type[joint] != mjJNT_FREE) continue;
+    const int adr = m.jnt_qposadr[joint];
+    for (int k = 0; k < 3; ++k) d.qpos[adr + k] = p.position_m[std::size_t(k)];
+    for (int k = 0; k < 4; ++k) d.qpos[adr + 3 + k] = q[std::size_t(k)];
+    const int dof = m.jnt_dofadr[joint];
+    for (int k = 0; k < 6; ++k) d.qvel[dof + k] = 0.0;
+  }
+  mj_forward(&m, &d);
+}
+
+void copy_scene_state(const mjModel& m, const mjData& d, SceneSnapshot& s) {
+  s.qpos.assign(d.qpos, d.qpos + m.nq);
+  s.mocap_pos.assign(d.mocap_pos, d.mocap_pos + 3 * m.nmocap);
+  s.mocap_quat.assign(d.mocap_quat, d.mocap_quat + 4 * m.nmocap);
+}
+
+// Between two live demos the operator rests this long, so the verdict can be read.
+constexpr std::uint64_t kTaskRestTicks = 2000;
+
 }  // namespace
+
+std::uint64_t task_episode_seed(std::uint64_t seed, std::uint64_t index) {
+  // splitmix64 of (seed, index), as app/pipelines/collect's episode_seed.
+  std::uint64_t z = seed * 0x9E3779B97F4A7C15ull + index + 1;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return (z ^ (z >> 31)) & 0x7FFFFFFFFFFFull;
+}
 
 double LiveDiscrepancy::free_mean(SimObject o) const {
   const auto i = object_index(o);
@@ -60,7 +117,10 @@ CommandGuardConfig mirror_guard_config() {
 
 RigEngine::RigEngine(SimRigConfig config)
     : config_(std::move(config)),
-      schedule_(config_.schedule.empty() ? default_schedule() : config_.schedule),
+      // A task scene has no calibration objects: the schedule idles in free space.
+      schedule_(config_.task_file ? std::vector<RigActivity>{gesture_activity(Gesture::OpenClose)}
+                : config_.schedule.empty() ? default_schedule()
+                                           : config_.schedule),
       human_(std::make_unique<SimHuman>(
           SimHumanConfig{config_.scene, config_.human_exo_seed, human_dynamics()})),
       robot_(std::make_unique<SimRobot>(
@@ -81,6 +141,43 @@ RigEngine::RigEngine(SimRigConfig config)
   external_targets_ = relaxed_posture();
   external_arm_target_ = wrist_true_;
   begin_activity(0);
+  if (config_.task_file) {
+    task_spec_ = load_task_spec(*config_.task_file);
+    start_task_demo();
+  }
+}
+
+void RigEngine::start_task_demo() {
+  const std::uint64_t index = task_status_.episode;
+  task_ = std::make_unique<TaskEngine>(*task_spec_, task_episode_seed(config_.seed, index),
+                                       config_.human_exo_seed);
+  HandSim& robot = robot_->hand();
+  robot.switch_object(SimObject::FreeSpace);
+  const int grasped = mj_name2id(&robot.model(), mjOBJ_BODY, task_spec_->grasp_body.c_str());
+  robot.set_contact_bodies(body_and_children(robot.model(), grasped));
+  place_start(robot.model(), robot.mutable_data(), task_->start_poses());
+  robot_detector_ = make_detector(*task_spec_, robot.model());
+  task_status_.task = task_spec_->name;
+  task_status_.episode = index + 1;
+  task_status_.seed = task_->seed();
+  task_status_.start = task_->start_poses();
+  task_status_.duration_s = task_spec_->duration_s;
+  task_status_.elapsed_s = 0.0;
+  task_status_.done = false;
+}
+
+void RigEngine::finish_task_demo() {
+  task_status_.done = true;
+  task_status_.verdict =
+      config_.drive == RobotDrive::External ? robot_detector_->verdict() : task_->verdict();
+  task_status_.verdict_episode = task_status_.episode;
+  task_done_tick_ = ticks_;
+}
+
+void RigEngine::restart_task() {
+  if (!task_spec_) return;
+  if (!task_status_.done) finish_task_demo();
+  start_task_demo();
 }
 
 void RigEngine::begin_activity(std::size_t index) {
@@ -155,6 +252,7 @@ JointVector RigEngine::guarded_mirror_command(const JointVector& mapped_rad) {
 }
 
 const RigTickOutput& RigEngine::tick() {
+  if (task_) return tick_task();
   double t_act = static_cast<double>(ticks_ + 1 - activity_start_tick_) * kTickS;
   if (t_act - transit_s_ >= plan_.duration_s()) {
     begin_activity((activity_index_ + 1) % schedule_.size());
@@ -237,6 +335,57 @@ const RigTickOutput& RigEngine::tick() {
   return out_;
 }
 
+// The task scene: the scripted operator of TaskEngine on the human side, the robot on the same
+// scene mirroring it or following external commands, a detector on each side.
+const RigTickOutput& RigEngine::tick_task() {
+  if (task_status_.done && ticks_ - task_done_tick_ >= kTaskRestTicks) start_task_demo();
+  const TaskTickOutput& h = task_->tick();
+  wrist_true_ = task_->wrist();
+  if (!task_status_.done) task_status_.elapsed_s = static_cast<double>(task_->ticks()) * kTickS;
+  if (task_->done() && !task_status_.done) finish_task_demo();
+
+  JointVector command = external_targets_;
+  if (config_.drive == RobotDrive::MirrorHuman) {
+    mirror_pipeline_.push_back(h.human.angle_rad);
+    const auto latency_ticks = static_cast<std::size_t>(std::round(config_.mirror_latency_ms));
+    while (mirror_pipeline_.size() > latency_ticks + 1) mirror_pipeline_.pop_front();
+    command = guarded_mirror_command(robot_->exo().static_inverse(mirror_pipeline_.front()));
+    arm_.set_target(wrist_true_);
+  } else {
+    servo_pipeline_.push_back(external_targets_);
+    const auto servo_ticks =
+        static_cast<std::size_t>(std::round(std::max(config_.latency.servo_delay_ms, 0.0)));
+    while (servo_pipeline_.size() > servo_ticks + 1) servo_pipeline_.pop_front();
+    command = servo_pipeline_.front();
+    arm_.set_target(external_arm_target_);
+  }
+  robot_->hand().set_mount_pose(arm_.step(kTickS));
+  const RobotStep& r = robot_->step(command);
+  robot_detector_->update(robot_->hand().model(), robot_->hand().data(), r.contact);
+  ++ticks_;
+
+  out_.device_ns = time_ns();
+  out_.human = h.human;
+  out_.human.t = {out_.device_ns, 0};
+  out_.human.seq = seq_;
+  out_.robot.t = {out_.device_ns, 0};
+  out_.robot.seq = seq_;
+  out_.robot.angle_rad = r.encoder_rad;
+  ++seq_;
+  out_.command.t = {kNoDeviceTime, 0};
+  out_.command.position_rad = r.command_rad;
+  out_.state.t = {out_.device_ns, 0};
+  out_.state.position_rad = r.position_rad;
+  out_.state.effort_nm = r.effort_nm;
+  out_.state.error_code = 0;
+  out_.has_pose = h.has_pose;
+  if (h.has_pose) {
+    out_.pose = h.pose;
+    out_.pose.t = {out_.device_ns, 0};
+  }
+  return out_;
+}
+
 void RigEngine::set_hand_targets(const JointVector& position_rad) {
   for (std::size_t j = 0; j < kJointCount; ++j) {
     if (std::isfinite(position_rad[j])) external_targets_[j] = position_rad[j];
@@ -259,6 +408,18 @@ SceneSnapshot RigEngine::snapshot(EncoderSide side) const {
   s.object = hand.object();
   s.position_rad = hand.positions();
   s.mount = side == EncoderSide::Human ? wrist_true_ : arm_.pose();
+  if (task_) {
+    if (side == EncoderSide::Human) {
+      // The operator's hand lives in the task engine's simulation.
+      // Same scene file as the robot's copy, so the same joint addresses.
+      const mjData& d = task_->data();
+      const SceneIndex& index = robot_->hand().index();
+      for (std::size_t j = 0; j < kJointCount; ++j) s.position_rad[j] = d.qpos[index.qpos_adr[j]];
+      copy_scene_state(task_->model(), d, s);
+    } else {
+      copy_scene_state(hand.model(), hand.data(), s);
+    }
+  }
   return s;
 }
 
@@ -269,6 +430,7 @@ std::uint32_t RigEngine::robot_joints_at_effort_limit() const {
 }
 
 int RigEngine::instability_count() const {
+  if (task_) return task_->instability_count() + robot_->hand().instability_count();
   return human_->hand().instability_count() + robot_->hand().instability_count();
 }
 

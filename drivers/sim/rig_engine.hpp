@@ -18,6 +18,7 @@
 #include "drivers/sim/sim_human.hpp"
 #include "drivers/sim/sim_rig_config.hpp"
 #include "drivers/sim/sim_robot.hpp"
+#include "drivers/sim/tasks/task_engine.hpp"
 #include "drivers/sim/wrist.hpp"
 
 namespace seedumi {
@@ -38,7 +39,34 @@ struct SceneSnapshot {
   SimObject object = SimObject::FreeSpace;
   JointVector position_rad{};
   MountPose mount;
+  // Task scenes only: the whole scene state of this side's simulation (free
+  // bodies included), so the camera shows the task objects where they are.
+  std::vector<double> qpos;
+  std::vector<double> mocap_pos;
+  std::vector<double> mocap_quat;
 };
+
+// The live rig on a task scene (SimRigConfig::task_file): which demo of the
+// task is running, from which randomised start, and how the last one ended.
+struct LiveTaskStatus {
+  std::string task;           // the task's name; empty: the rig runs its calibration schedule
+  std::uint64_t episode = 0;  // task demos begun on this rig (1 = the first)
+  std::uint64_t seed = 0;     // of the demo in progress: task_episode_seed(rig seed, episode - 1)
+  std::vector<TaskStartPose> start;
+  double duration_s = 0.0;  // the scripted demo's length
+  double elapsed_s = 0.0;   // into the demo in progress
+  bool done = false;        // the script ended; the next demo starts after a short rest
+  // The detector's verdict of the demo in progress once done, else of the previous one; judged
+  // on the side that is recorded: the operator's simulation when the robot mirrors the operator,
+  // the robot's when the robot is driven externally (teleoperation).
+  std::optional<TaskVerdict> verdict;
+  std::uint64_t verdict_episode = 0;  // which demo `verdict` belongs to
+};
+
+// The seed of demo `index` (0-based) of a live task rig with `seed`: the same
+// as `seedumi collect --seed` gives its episode `index`, so a live demo can be
+// matched with a collected one.
+std::uint64_t task_episode_seed(std::uint64_t seed, std::uint64_t index);
 
 // |e_r - e_h| over the activity's closing joints while the operator's hand
 // is quasi-static (every closing joint slower than 0.15 rad/s), split by
@@ -77,6 +105,10 @@ class RigEngine {
   int instability_count() const;
 
   const SimRigConfig& config() const { return config_; }
+  // Task scenes: the demo in progress and the last verdict; restart_task() begins the next demo
+  // now (the studio does this when an episode starts). No-ops without a task.
+  const LiveTaskStatus& task_status() const { return task_status_; }
+  void restart_task();
   GuardStatus mirror_guard_status() const { return mirror_guard_.status(); }
   SimHuman& human() { return *human_; }
   SimRobot& robot() { return *robot_; }
@@ -86,6 +118,9 @@ class RigEngine {
   void update_wrist(double t_in_activity_s);
   JointVector human_target(double t_in_activity_s);
   JointVector guarded_mirror_command(const JointVector& mapped_rad);
+  const RigTickOutput& tick_task();
+  void start_task_demo();
+  void finish_task_demo();
 
   SimRigConfig config_;
   std::vector<RigActivity> schedule_;
@@ -117,6 +152,12 @@ class RigEngine {
   std::uint32_t seq_ = 0;
   LiveDiscrepancy live_;
   RigTickOutput out_;
+  // Task scenes (config_.task_file): the scripted operator and the robot side's detector.
+  std::optional<TaskSpec> task_spec_;
+  std::unique_ptr<TaskEngine> task_;
+  std::unique_ptr<SuccessDetector> robot_detector_;
+  std::uint64_t task_done_tick_ = 0;
+  LiveTaskStatus task_status_;
 };
 
 }  // namespace seedumi

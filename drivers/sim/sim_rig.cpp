@@ -37,6 +37,7 @@ SimRig::SimRig(SimRigConfig config, SampleSink& sink)
     : config_(std::move(config)), sink_(sink), engine_(std::make_unique<RigEngine>(config_)) {
   human_snapshot_ = engine_->snapshot(EncoderSide::Human);
   robot_snapshot_ = engine_->snapshot(EncoderSide::Robot);
+  task_status_ = engine_->task_status();
   SimRigDevices::create(*this);
 }
 
@@ -138,6 +139,16 @@ SceneSnapshot SimRig::snapshot(EncoderSide side) const {
   return side == EncoderSide::Human ? human_snapshot_ : robot_snapshot_;
 }
 
+LiveTaskStatus SimRig::task_status() const {
+  std::lock_guard lock(mailbox_mutex_);
+  return task_status_;
+}
+
+void SimRig::restart_task() {
+  std::lock_guard lock(mailbox_mutex_);
+  pending_task_restart_ = true;
+}
+
 SimRigStats SimRig::stats() const {
   std::lock_guard lock(mailbox_mutex_);
   return stats_;
@@ -225,6 +236,8 @@ void SimRig::run() {
         pending_targets_.reset();
         pending_arm_target_.reset();
         pending_servo_mode_.reset();
+        if (pending_task_restart_) engine_->restart_task();
+        pending_task_restart_ = false;
       }
       const RigTickOutput& out = engine_->tick();
       ++paced_ticks;
@@ -250,6 +263,7 @@ void SimRig::run() {
       latest_arm_pose_ = arm;
       human_snapshot_ = engine_->snapshot(EncoderSide::Human);
       robot_snapshot_ = engine_->snapshot(EncoderSide::Robot);
+      task_status_ = engine_->task_status();
       stats_.ticks = ticks;
       stats_.late_ticks = late;
       stats_.skipped_ticks = skipped;

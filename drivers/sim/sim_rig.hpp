@@ -37,6 +37,14 @@ struct SimRigStats {
 };
 
 class SimRig;
+// Implemented by every SimRig device, so a program holding only the generic rig (the studio)
+// can reach the simulation behind it: dynamic_cast a device to SimRigDevice.
+class SimRigDevice {
+ public:
+  virtual ~SimRigDevice() = default;
+  virtual SimRig& sim_rig() const = 0;
+};
+
 // Builds a SimRig's device adapters (sim_rig_devices.cpp).
 struct SimRigDevices {
   static void create(SimRig& rig);
@@ -63,6 +71,11 @@ class SimRig {
   DeviceStatus status() const;
   SimRigStats stats() const;
   SceneSnapshot snapshot(EncoderSide side) const;
+  // Task scenes (config().task_file): the demo in progress and the last verdict, as of the
+  // newest tick; restart_task() asks the physics thread to begin the next demo at its next tick
+  // (task_status().episode grows when it has).
+  LiveTaskStatus task_status() const;
+  void restart_task();
   const std::filesystem::path& scene_path() const { return config_.scene; }
   const SimRigConfig& config() const { return config_; }
 
@@ -107,6 +120,8 @@ class SimRig {
   std::deque<InFlight> in_flight_;
   std::optional<WristPose> pending_arm_target_;
   std::optional<HandSim::ServoMode> pending_servo_mode_;
+  bool pending_task_restart_ = false;
+  LiveTaskStatus task_status_;
   std::optional<JointStateSample> latest_state_;
   std::optional<PoseSample> latest_arm_pose_;
   SceneSnapshot human_snapshot_;

@@ -146,6 +146,7 @@ SimRigConfig parse_sim_rig_config(std::string_view json_text, const std::filesys
           // section is read by drivers/sim/tasks/task_spec.cpp.
           "task"});
   SimRigConfig c;
+  if (root.contains("task")) c.task_file = path;
   if (root.contains("rig") && r.text(root, "rig", "config") != "sim") {
     r.fail("rig '" + r.text(root, "rig", "config") + "' is not the simulated rig ('sim')");
   }

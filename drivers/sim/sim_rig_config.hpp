@@ -18,6 +18,7 @@
 // the file and the key.
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -65,6 +66,9 @@ struct SimRigConfig {
   T265Params t265;
   ArmParams arm;
   SimLatencyParams latency;
+  // Set when the config file is a task file (resources/sim/tasks/): the live
+  // rig then runs that task (RigEngine) instead of the calibration schedule.
+  std::optional<std::filesystem::path> task_file;
 };
 
 // A gesture, then each calibration object with its own grasp, then another gesture.

@@ -8,7 +8,7 @@ using Stream = SimRig::Stream;
 
 // What every adapter shares: a name, its stream, start/stop and status.
 template <class Interface>
-class Adapter : public Interface {
+class Adapter : public Interface, public SimRigDevice {
  public:
   Adapter(SimRig& rig, Stream stream, std::string name)
       : rig_(rig), stream_(stream), name_(std::move(name)) {}
@@ -16,6 +16,7 @@ class Adapter : public Interface {
   std::string name() const override { return name_; }
   void start() override { rig_.start_stream(stream_); }
   void stop() override { rig_.stop_stream(stream_); }
+  SimRig& sim_rig() const override { return rig_; }
   DeviceStatus status() const override {
     if (!rig_.stream_on(stream_)) return {StatusLevel::Ok, "stopped"};
     return rig_.status();
