@@ -26,6 +26,18 @@ HealthPanel::HealthPanel(QWidget* parent) : QWidget(parent) {
   status_ = new QLabel(this);
   layout->addWidget(status_);
 
+  teleop_ = new QLabel(this);
+  teleop_->setObjectName(QStringLiteral("teleopHealth"));
+  teleop_->setTextFormat(Qt::PlainText);
+  teleop_->setWordWrap(true);
+  teleop_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  teleop_->setToolTip(
+      tr("Teleoperation latency (docs/TELEOP.md): human sample -> hand command issued, command "
+         "-> robot encoder response, and what the studio adds beyond the mapping's inference "
+         "(goal: <= 2 ms p99)."));
+  teleop_->hide();
+  layout->addWidget(teleop_);
+
   table_ = new QTableWidget(0, ColumnCount, this);
   table_->setHorizontalHeaderLabels({tr("Stream"), tr("Rate / nominal"), tr("Received"),
                                      tr("Written"), tr("Dropped"), tr("Queue"), tr("Last sample")});
@@ -54,6 +66,42 @@ void HealthPanel::setHealth(const HealthSnapshot& health) {
   status_->setText(health.recording
                        ? tr("Recording \u2014 counts are for the episode in progress.")
                        : tr("Not recording \u2014 live view; counts since the rig started."));
+
+  if (!health.teleop) {
+    teleop_->hide();
+  } else {
+    const TeleopHealth& t = *health.teleop;
+    const auto fig = [](const TeleopLatencyFigure& f) {
+      return f.count == 0
+                 ? tr("no samples yet")
+                 : tr("p50 %1 ms  p99 %2 ms").arg(f.p50_ms, 0, 'f', 2).arg(f.p99_ms, 0, 'f', 2);
+    };
+    teleop_->setText(
+        tr("Teleoperation: %1 \u2014 %2\n"
+           "sample\u2192command  %3\n"
+           "command\u2192response  %4\n"
+           "studio added  p99 %5 ms (goal \u2264 2 ms)\n"
+           "stream losses %6, resumes %7\n"
+           "guard: clamped %8, step-limited %9, holds %10, faults %11, e-stops %12")
+            .arg(t.state, t.mapping, fig(t.sample_to_command), fig(t.command_to_response))
+            .arg(t.studio_added.count == 0 ? QStringLiteral("\u2014")
+                                           : QString::number(t.studio_added.p99_ms, 'f', 2))
+            .arg(t.stream_losses)
+            .arg(t.resumes)
+            .arg(t.guard_clamped)
+            .arg(t.guard_step_limited)
+            .arg(t.guard_holds)
+            .arg(t.guard_faults)
+            .arg(t.guard_estops) +
+        (t.guard_text.isEmpty() ? QString() : QStringLiteral("\n") + t.guard_text));
+    const QString background = t.level == HealthRowLevel::Error     ? errorColor().name()
+                               : t.level == HealthRowLevel::Warning ? warningColor().name()
+                                                                    : QStringLiteral("#e8f5e9");
+    teleop_->setStyleSheet(QStringLiteral("QLabel { background: %1; padding: 4px; "
+                                          "border-radius: 3px; font-family: monospace; }")
+                               .arg(background));
+    teleop_->show();
+  }
 
   const int rows = static_cast<int>(health.rows.size());
   if (table_->rowCount() != rows) {
@@ -132,6 +180,13 @@ bool HealthPanel::bannerVisible() const {
 QString HealthPanel::bannerText() const {
   return banner_->text();
 }
+bool HealthPanel::teleopVisible() const {
+  return !teleop_->isHidden();
+}
+QString HealthPanel::teleopText() const {
+  return teleop_->text();
+}
+
 QString HealthPanel::statusText() const {
   return status_->text();
 }

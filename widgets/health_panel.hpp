@@ -5,6 +5,7 @@
 // stream that went quiet says so in words, and a recorder failure shows as a
 // banner above the table.
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <QColor>
@@ -31,10 +32,36 @@ struct HealthRow {
   HealthRowLevel level = HealthRowLevel::Ok;
 };
 
+// One latency of the teleoperation loop (docs/TELEOP.md says what each measures).
+struct TeleopLatencyFigure {
+  std::uint64_t count = 0;
+  double p50_ms = 0.0;
+  double p99_ms = 0.0;
+};
+
+// The teleoperation loop's figures, filled by the studio from the loop's stats.
+struct TeleopHealth {
+  QString state;                              // "running", "human stream lost", "e-stopped", ...
+  QString mapping;                            // uid and kind
+  HealthRowLevel level = HealthRowLevel::Ok;  // Warning: stream lost; Error: stopped
+  TeleopLatencyFigure sample_to_command;
+  TeleopLatencyFigure command_to_response;
+  TeleopLatencyFigure studio_added;
+  std::uint64_t stream_losses = 0;
+  std::uint64_t resumes = 0;
+  std::uint64_t guard_clamped = 0;
+  std::uint64_t guard_step_limited = 0;
+  std::uint64_t guard_holds = 0;
+  std::uint64_t guard_faults = 0;
+  std::uint64_t guard_estops = 0;
+  QString guard_text;  // the guard's own one-line status
+};
+
 struct HealthSnapshot {
   bool recording = false;
   QString recorder_error;  // empty while healthy
   std::vector<HealthRow> rows;
+  std::optional<TeleopHealth> teleop;  // none: not teleoperating
 };
 
 class HealthPanel : public QWidget {
@@ -59,8 +86,11 @@ class HealthPanel : public QWidget {
   bool bannerVisible() const;
   QString bannerText() const;
   QString statusText() const;
+  bool teleopVisible() const;
+  QString teleopText() const;  // plain text of the teleoperation block
 
  private:
+  QLabel* teleop_ = nullptr;
   QLabel* banner_ = nullptr;
   QLabel* status_ = nullptr;
   QTableWidget* table_ = nullptr;

@@ -94,6 +94,7 @@ void SessionPanel::buildUi() {
   form->addRow(tr("Object"), object_);
   form->addRow(tr("Operator"), operator_);
   form->addRow(tr("Countdown"), countdown_);
+  buildSetupUi(form);
   layout->addLayout(form);
 
   status_ = new QLabel(this);
@@ -168,6 +169,7 @@ void SessionPanel::buildUi() {
   message_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   layout->addWidget(counters_);
   layout->addWidget(throughput_);
+  buildTeleopUi(layout);
   layout->addWidget(message_);
   layout->addStretch(1);
 }
@@ -191,20 +193,8 @@ void SessionPanel::reloadChoices() {
   attempt(tr("Reading tasks and objects"), [this] {
     fill_combo(task_, backend_.tasks());
     fill_combo(object_, backend_.objects());
+    reloadSetupChoices();
   });
-}
-
-template <typename F>
-bool SessionPanel::attempt(const QString& what, F&& action) {
-  try {
-    action();
-    return true;
-  } catch (const std::exception& e) {
-    const QString text = tr("%1 failed: %2").arg(what, QString::fromUtf8(e.what()));
-    showMessage(text, true);
-    emit failed(text);
-    return false;
-  }
 }
 
 void SessionPanel::toggleStartStop() {
@@ -246,7 +236,10 @@ void SessionPanel::startNow() {
     return;
   }
   episode_started_ns_ = now_ns();
-  if (!session_started_ns_) session_started_ns_ = episode_started_ns_;
+  if (!session_started_ns_) {
+    session_started_ns_ = episode_started_ns_;
+    method_charged_ns_ = episode_started_ns_;
+  }
   showMessage(tr("Recording %1.").arg(uid), false);
   setState(State::Recording);
   elapsed_timer_->start();
@@ -265,9 +258,24 @@ void SessionPanel::requestStop() {
   const bool ok = attempt(tr("Stopping the episode"), [&] { result = backend_.stop_episode(); });
   setState(State::Idle);
   if (!ok) return;
-  episodes_.push_back({result.uid, result.duration_s, result.status, std::nullopt, false});
+  std::optional<bool> detected;
+  if (result.verdict) detected = result.verdict->outcome == VerdictOutcome::Success;
+  episodes_.push_back(
+      {result.uid, result.duration_s, result.status, detected, false, result.method});
   last_result_ = result;
-  if (result.error.isEmpty()) {
+  if (result.verdict) {
+    verdict_->setText(tr("Verdict of %1: %2 %3 \u2014 %4")
+                          .arg(result.uid, *detected ? tr("\u2714 SUCCESS") : tr("\u2718 FAILURE"),
+                               tr("(%1)").arg(result.verdict->detector), result.verdict->reason));
+    verdict_->setStyleSheet(*detected ? QStringLiteral("color: #1b5e20; font-weight: bold;")
+                                      : QStringLiteral("color: #b71c1c; font-weight: bold;"));
+  } else {
+    verdict_->setText(tr("Verdict: no detector (no sim task) \u2014 label it with S or F."));
+    verdict_->setStyleSheet(QString());
+  }
+  if (result.verdict && result.error.isEmpty()) {
+    showMessage(tr("Saved %1, labelled by the detector; S/F override.").arg(result.uid), false);
+  } else if (result.error.isEmpty()) {
     showMessage(tr("Saved %1. Label it: S success, F failure.").arg(result.uid), false);
   } else {
     showMessage(tr("Saved %1 with a recorder error: %2").arg(result.uid, result.error), true);
@@ -429,6 +437,7 @@ void SessionPanel::refreshDisplay() {
       session_started_ns_
           ? tr("Throughput: %1 successful / 30 min").arg(throughputPer30Min(), 0, 'f', 1)
           : tr("Throughput: \u2014 (starts with the first episode)"));
+  if (method_throughput_ != nullptr) refreshTeleop();
 }
 
 }  // namespace seedumi

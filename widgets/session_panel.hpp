@@ -5,7 +5,16 @@
 // last one (Del) or re-record it. Shows the episode counter, the elapsed time
 // of the episode in progress and the collection throughput: successful
 // demonstrations per 30 minutes of session time (the paper's F3 measure).
+// With a sim rig: the sim task (none / spray / ball / wipe) and the collection
+// method (human demo / teleoperation through a validated P- or P+ mapping, the
+// sim's ideal mapping only as a labelled debug choice); the task's randomised
+// start; the detector's verdict after each episode (it labels the episode, S/F
+// still override); a throughput counter per method; and in teleoperation an
+// E-STOP (button and F12, always active) and a Resume that is enabled only
+// after the human stream was lost.
+#include <array>
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <optional>
 #include <vector>
@@ -15,6 +24,8 @@
 #include "widgets/session_backend.hpp"
 
 class QComboBox;
+class QFormLayout;
+class QVBoxLayout;
 class QLabel;
 class QLineEdit;
 class QPushButton;
@@ -30,6 +41,7 @@ class SessionPanel : public QWidget {
   // Monotonic nanoseconds; injectable so tests control session time.
   using Clock = std::function<std::int64_t()>;
   static constexpr double kThroughputWindowS = 30.0 * 60.0;
+  static constexpr int kMethodCount = 2;
 
   explicit SessionPanel(SessionBackend& backend, QWidget* parent = nullptr);
 
@@ -39,6 +51,10 @@ class SessionPanel : public QWidget {
   void setOperatorName(const QString& name);
   // Re-reads tasks and objects from the backend, keeping the current choice when it still exists.
   void reloadChoices();
+  // Re-reads the sim tasks and mappings from the backend.
+  void reloadSetupChoices();
+  // Selects and applies a setup as if the operator had picked it (scripts, tests).
+  void chooseSetup(const SessionSetup& setup);
 
   State state() const { return state_; }
   int episodeCount() const;  // recorded this session and not discarded
@@ -55,13 +71,32 @@ class SessionPanel : public QWidget {
   QString messageText() const;
   QString throughputText() const;
 
+  // The setup chosen in the panel; applying it (on every change while idle) asks the backend to
+  // rebuild the rig, and a refusal puts the previous choice back with the reason shown.
+  SessionSetup setup() const { return applied_; }
+  // Successes of episodes recorded with `method` per 30 min of the wall time during which that
+  // method was selected (from the session's first start on); 0 before any such time.
+  double methodThroughputPer30Min(CollectionMethod method) const;
+  double methodElapsedS(CollectionMethod method) const;
+  int methodSuccessCount(CollectionMethod method) const;
+  QString methodThroughputText() const;
+  QString taskStartText() const;
+  QString verdictText() const;
+  QString teleopStateText() const;
+  bool resumeEnabled() const;
+  // Polls the backend (task start, end of the task's script, teleop state); the panel does this
+  // on its own timer, tests call it directly.
+  void pollBackend();
+
  public slots:
   void toggleStartStop();  // Space
   void requestStart();     // begins the countdown (or starts when it is 0)
   void requestStop();      // stops the episode, or cancels a countdown
   void labelLast(bool success);
-  void discardLast();  // Del; while recording: stop and discard
-  void reRecord();     // discard the last episode and start a new one with the same choices
+  void discardLast();    // Del; while recording: stop and discard
+  void reRecord();       // discard the last episode and start a new one with the same choices
+  void emergencyStop();  // F12 and the E-STOP button: the backend's estop(), at once
+  void resumeTeleop();   // after a human-stream loss only
 
  signals:
   void stateChanged(seedumi::SessionPanel::State state);
@@ -78,6 +113,7 @@ class SessionPanel : public QWidget {
     QString status;
     std::optional<bool> success;
     bool discarded = false;
+    CollectionMethod method = CollectionMethod::HumanDemo;
   };
 
   void buildUi();
@@ -91,6 +127,12 @@ class SessionPanel : public QWidget {
   std::int64_t now_ns() const { return clock_(); }
   template <typename F>
   bool attempt(const QString& what, F&& action);
+  void buildSetupUi(QFormLayout* form);
+  void buildTeleopUi(QVBoxLayout* layout);
+  void applySetupFromCombos();
+  void selectSetupInCombos(const SessionSetup& setup);
+  void chargeMethodTime();  // adds the time since the last charge to the selected method
+  void refreshTeleop();
 
   SessionBackend& backend_;
   Clock clock_;
@@ -100,6 +142,10 @@ class SessionPanel : public QWidget {
   std::optional<std::int64_t> session_started_ns_;
   std::vector<Episode> episodes_;
   std::optional<SessionEpisodeResult> last_result_;
+  SessionSetup applied_;
+  std::array<double, kMethodCount> method_elapsed_s_{};
+  std::int64_t method_charged_ns_ = 0;
+  TeleopLinkState teleop_state_ = TeleopLinkState::Off;
 
   QComboBox* task_ = nullptr;
   QComboBox* object_ = nullptr;
@@ -118,6 +164,33 @@ class SessionPanel : public QWidget {
   QLabel* message_ = nullptr;
   QTimer* countdown_timer_ = nullptr;
   QTimer* elapsed_timer_ = nullptr;
+  QTimer* poll_timer_ = nullptr;
+  QComboBox* sim_task_ = nullptr;
+  QComboBox* method_ = nullptr;
+  QComboBox* mapping_ = nullptr;
+  QLabel* mapping_label_ = nullptr;
+  QLabel* task_start_ = nullptr;
+  QLabel* verdict_ = nullptr;
+  QLabel* method_throughput_ = nullptr;
+  QWidget* teleop_box_ = nullptr;
+  QPushButton* estop_ = nullptr;
+  QPushButton* resume_ = nullptr;
+  QLabel* teleop_state_label_ = nullptr;
+  bool applying_ = false;
 };
+
+// Inline so both of the panel's source files can use it.
+template <typename F>
+inline bool SessionPanel::attempt(const QString& what, F&& action) {
+  try {
+    action();
+    return true;
+  } catch (const std::exception& e) {
+    const QString text = tr("%1 failed: %2").arg(what, QString::fromUtf8(e.what()));
+    showMessage(text, true);
+    emit failed(text);
+    return false;
+  }
+}
 
 }  // namespace seedumi
