@@ -20,6 +20,7 @@ add_library(seedumi_studio_app STATIC
   studio_calibration_backend.cpp
   studio_export_backend.cpp
   studio_options.cpp
+  recorder_session_task.cpp
   studio_rig.cpp)
 set_target_properties(seedumi_studio_app PROPERTIES AUTOMOC ON)
 seedumi_layer(seedumi_studio_app studio)

@@ -306,7 +306,9 @@ void MainWindow::refreshViews() {
   const HealthReport report = monitor_.poll(hub_);
   traces_->refresh();
   if (exo_ != nullptr) exo_->refresh();
-  health_->setHealth(health_snapshot(report));
+  HealthSnapshot health = health_snapshot(report);
+  if (teleop_health_) health.teleop = teleop_health_();
+  health_->setHealth(health);
   FisheyeFeed::Update frame = fisheye_feed_.poll(hub_, report);
   if (frame.new_frame) {
     fisheye_->setFrame(frame.image, frame.stats);

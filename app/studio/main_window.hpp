@@ -4,6 +4,8 @@
 // Features live in widgets/ and in their own files here.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <optional>
 #include <string>
 
 #include <QByteArray>
@@ -13,6 +15,7 @@
 #include "app/studio/exo_adapter.hpp"
 #include "app/studio/live_adapters.hpp"
 #include "core/stream/stream_hub.hpp"
+#include "widgets/health_panel.hpp"
 
 class QDockWidget;
 class QLabel;
@@ -81,6 +84,11 @@ class MainWindow : public QMainWindow {
   // File > Open episode…: pick one from the catalog.
   void chooseEpisodeForReview();
 
+  // The teleoperation figures the Health panel shows (nullopt: not teleoperating); polled on
+  // each display tick.
+  void setTeleopHealthSource(std::function<std::optional<TeleopHealth>()> source) {
+    teleop_health_ = std::move(source);
+  }
   // One display tick: poll health, pull new samples, show the latest frame.
   void refreshViews();
   void resetLayout();
@@ -126,6 +134,7 @@ class MainWindow : public QMainWindow {
   QLabel* status_ = nullptr;
   QTimer* display_timer_ = nullptr;
   QByteArray default_state_;
+  std::function<std::optional<TeleopHealth>()> teleop_health_;
 };
 
 }  // namespace seedumi::studio

@@ -41,14 +41,22 @@ std::vector<SessionChoice> RecorderSession::objects() const {
 
 QString RecorderSession::start_episode(const SessionEpisodeRequest& request) {
   EpisodeRequest r;
-  r.kind = EpisodeKind::HumanDemo;
+  r.kind = setup_.method == CollectionMethod::Teleoperation ? EpisodeKind::Teleoperation
+                                                            : EpisodeKind::HumanDemo;
   r.task = request.task.toStdString();
   r.object = request.object.toStdString();
   r.operator_name = request.operator_name.toStdString();
-  return q(controller_->start_episode(r));
+  prepare_task_episode(r);  // a sim task: its catalog task, a fresh demo, the mapping uid
+  const QString uid = q(controller_->start_episode(r));
+  recording_ = true;
+  note_task_start();
+  return uid;
 }
 
 SessionEpisodeResult RecorderSession::stop_episode() {
+  // The verdict goes into the events stream before the recorder closes it.
+  const std::optional<SessionVerdict> verdict = task_verdict_for_episode();
+  recording_ = false;
   const EpisodeSummary s = controller_->stop_episode();
   folders_.push_back(s.folder);
   SessionEpisodeResult out;
@@ -57,6 +65,14 @@ SessionEpisodeResult RecorderSession::stop_episode() {
   out.duration_s = double(s.duration_ns) * 1e-9;
   out.folder = QString::fromStdString(s.folder.string());
   out.error = q(s.error);
+  out.method = setup_.method;
+  out.verdict = verdict;
+  if (verdict) {
+    // The detector labels the episode; the operator's S/F later simply overwrite it.
+    catalog_->set_success(s.uid, verdict->outcome == VerdictOutcome::Success);
+    catalog_->set_notes(s.uid, "detector " + verdict->detector.toStdString() + ": " +
+                                   verdict->reason.toStdString());
+  }
   return out;
 }
 

@@ -16,6 +16,8 @@
 
 namespace seedumi::studio {
 
+class StudioRig;
+
 class RecorderSession final : public SessionBackend {
  public:
   // IoError / FormatError when the data root or its catalog cannot be opened.
@@ -38,12 +40,33 @@ class RecorderSession final : public SessionBackend {
   void set_success(const QString& uid, std::optional<bool> success) override;
   void discard(const QString& uid) override;
 
+  // Sim tasks and teleoperation on the studio's rig (recorder_session_task.cpp); without a rig
+  // (tests) the SessionBackend defaults apply.
+  void attach_rig(StudioRig* rig) { rig_ = rig; }
+  std::vector<SessionChoice> sim_tasks() const override;
+  std::vector<SessionMappingChoice> teleop_mappings() const override;
+  void apply_setup(const SessionSetup& setup) override;
+  std::optional<SessionTaskStart> task_start() const override;
+  bool task_demo_finished() const override;
+  TeleopLinkState teleop_state() const override;
+  QString teleop_state_text() const override;
+  void estop() override;
+  void request_resume() override;
+
  private:
+  void prepare_task_episode(EpisodeRequest& request);
+  void note_task_start();
+  std::optional<SessionVerdict> task_verdict_for_episode();
+
   std::unique_ptr<EpisodeStore> store_;
   std::unique_ptr<Catalog> catalog_;
   std::vector<RecoveryOutcome> recovered_;
   std::unique_ptr<RecordingController> controller_;  // last member: stops first
   std::vector<std::filesystem::path> folders_;
+  StudioRig* rig_ = nullptr;
+  SessionSetup setup_;
+  std::uint64_t recording_demo_ = 0;  // the task demo the episode in progress records
+  bool recording_ = false;
 };
 
 }  // namespace seedumi::studio

@@ -97,6 +97,38 @@ class StartupProbe {
   std::string marks_;
 };
 
+TeleopLatencyFigure figure(const LatencySummary& l) {
+  return {l.count, l.p50_ms, l.p99_ms};
+}
+
+std::optional<TeleopHealth> teleop_health(StudioRig& rig) {
+  TeleopLoop* loop = rig.teleop();
+  if (loop == nullptr) return std::nullopt;
+  const TeleopStats s = loop->stats();
+  TeleopHealth h;
+  h.state = QString::fromStdString(std::string(teleop_state_name(s.state)));
+  h.mapping = QString::fromStdString(s.mapping_uid + " (" +
+                                     std::string(teleop_mapping_name(s.mapping)) + ")");
+  h.level = s.state == TeleopState::Running           ? HealthRowLevel::Ok
+            : s.state == TeleopState::HumanStreamLost ? HealthRowLevel::Warning
+                                                      : HealthRowLevel::Error;
+  h.sample_to_command = figure(s.sample_to_command);
+  h.command_to_response = figure(s.command_to_response);
+  h.studio_added = figure(s.studio_added);
+  h.stream_losses = s.stream_losses;
+  h.resumes = s.resumes;
+  const GuardCounters& c = s.guard.counters;
+  h.guard_clamped = c.clamped;
+  h.guard_step_limited = c.step_limited;
+  h.guard_holds = c.holds;
+  h.guard_faults = c.faults;
+  h.guard_estops = c.estops;
+  h.guard_text = QString::fromStdString(format_guard_status(s.guard));
+  if (!s.stop_reason.empty())
+    h.state += QStringLiteral(": ") + QString::fromStdString(s.stop_reason);
+  return h;
+}
+
 }  // namespace
 
 int run_studio(int argc, char** argv) {
@@ -162,7 +194,9 @@ int run_studio(int argc, char** argv) {
   // File > Export…: datasets from this data root (outlives the window; its destructor stops an
   // export in progress).
   StudioExportBackend exporter(session->root(), session->catalog());
+  session->attach_rig(&rig);
   MainWindow window(rig.hub(), *session, layout, &episodes);
+  window.setTeleopHealthSource([&rig] { return teleop_health(rig); });
   window.setExportBackend(&exporter);
   if (window.episodeBrowser() != nullptr)
     window.episodeBrowser()->setReplayLauncher(&replay_launcher);
@@ -170,6 +204,7 @@ int run_studio(int argc, char** argv) {
   window.addMappingDock(mappings, rig.name(), &calibration);
   window.sessionPanel()->setCountdownSeconds(options.countdown_s);
   window.sessionPanel()->setOperatorName(QString::fromStdString(options.operator_name));
+  window.sessionPanel()->reloadSetupChoices();
   window.setStatusLine(QObject::tr("Rig: %1   \u00B7   Data: %2   \u00B7   Session: %3")
                            .arg(QString::fromStdString(rig.name()),
                                 QString::fromStdString(session->root().path().string()),

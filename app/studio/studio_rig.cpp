@@ -1,10 +1,24 @@
 #include "app/studio/studio_rig.hpp"
 
+#include "core/errors.hpp"
+#include "drivers/registry/all_drivers.hpp"
 #include "drivers/rig/rig_factory.hpp"
 
 namespace seedumi::studio {
+namespace {
 
-StudioRig::StudioRig(const std::string& rig_argument) : rig_(rig_argument, hub_, CameraUse::On) {}
+bool is_sim_config(const RigConfig& config) {
+  const auto human = config.roles.find(RigRole::HumanEncoders);
+  return human != config.roles.end() && human->second.driver == "sim";
+}
+
+}  // namespace
+
+StudioRig::StudioRig(const std::string& rig_argument) : base_argument_(rig_argument) {
+  RigConfig config = rig_config_for(rig_argument);
+  sim_base_ = is_sim_config(config);
+  rig_ = std::make_unique<LiveRig>(std::move(config), tap_, CameraUse::On);
+}
 
 // The rig must stop pushing before the hub it pushes into goes away.
 StudioRig::~StudioRig() {
@@ -12,15 +26,75 @@ StudioRig::~StudioRig() {
 }
 
 void StudioRig::start() {
-  rig_.start();
+  rig_->start();
+  started_ = true;
 }
 
 void StudioRig::stop() {
-  rig_.stop();
+  stop_teleop();
+  rig_->stop();
+  release_teleop();
+  started_ = false;
+}
+
+void StudioRig::rebuild(const std::string& sim_task, StudioRobotDrive drive) {
+  if (!sim_base_) throw ConfigError("sim tasks and teleoperation need the sim rig (--rig sim)");
+  RigConfig config = rig_config_for(sim_task.empty() ? base_argument_ : "sim-task-" + sim_task);
+  for (auto& [role, spec] : config.roles) {
+    if (spec.driver != "sim") continue;
+    nlohmann::json p = spec.params.json();
+    p["robot_drive"] = drive == StudioRobotDrive::Teleoperation ? "external" : "mirror_human";
+    const std::string context = spec.params.context();
+    spec.params = DriverParams(p, context);
+  }
+  const bool was_started = started_;
+  // Built before the old one goes, so a bad file leaves the studio on the rig it had; the new
+  // one pushes nothing until started.
+  auto next = std::make_unique<LiveRig>(std::move(config), tap_, CameraUse::On);
+  stop_teleop();
+  rig_->stop();
+  release_teleop();  // nothing calls into the loop once the rig has stopped
+  rig_ = std::move(next);
+  if (was_started) start();
+}
+
+SimRig* StudioRig::sim_rig() {
+  Rig* rig = rig_->rig();
+  if (rig == nullptr) return nullptr;
+  auto* device = dynamic_cast<SimRigDevice*>(rig->encoders(EncoderSide::Human).get());
+  return device != nullptr ? &device->sim_rig() : nullptr;
+}
+
+void StudioRig::start_teleop(std::unique_ptr<TeleopMapper> mapper) {
+  if (loop_) throw ConfigError("teleoperation already set up; rebuild the rig first");
+  Rig* rig = rig_->rig();
+  if (rig == nullptr || !rig->hand() || !rig->encoders(EncoderSide::Human))
+    throw ConfigError("rig '" + name() + "' has no robot hand or no human exoskeleton");
+  mapper_ = std::move(mapper);
+  loop_ = std::make_unique<TeleopLoop>(*mapper_, *rig->hand(), rig->arm().get());
+  tap_.attach(loop_.get());
+  runner_ = std::make_unique<TeleopRunner>(*loop_);
+  try {
+    runner_->start();
+  } catch (...) {
+    stop_teleop();  // the loop itself stays until the rig stops (release_teleop)
+    throw;
+  }
+}
+
+void StudioRig::stop_teleop() {
+  if (runner_) runner_->stop();
+  tap_.attach(nullptr);
+}
+
+void StudioRig::release_teleop() {
+  runner_.reset();
+  loop_.reset();
+  mapper_.reset();
 }
 
 std::optional<FisheyeLens> StudioRig::fisheye_lens() {
-  Rig* rig = rig_.rig();
+  Rig* rig = rig_->rig();
   if (rig == nullptr || rig->camera() == nullptr) return std::nullopt;
   const CameraIntrinsics in = rig->camera()->intrinsics();
   return FisheyeLens{in.width, in.height, in.fx, in.fy, in.cx, in.cy, in.k, in.fov_deg};
