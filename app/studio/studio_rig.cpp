@@ -15,9 +15,9 @@ bool is_sim_config(const RigConfig& config) {
 }  // namespace
 
 StudioRig::StudioRig(const std::string& rig_argument) : base_argument_(rig_argument) {
-  RigConfig config = rig_config_for(rig_argument);
-  sim_base_ = is_sim_config(config);
-  rig_ = std::make_unique<LiveRig>(std::move(config), tap_, CameraUse::On);
+  // "synthetic" is no rig file: LiveRig builds the stand-in itself.
+  sim_base_ = rig_argument != "synthetic" && is_sim_config(rig_config_for(rig_argument));
+  rig_ = std::make_unique<LiveRig>(rig_argument, tap_, CameraUse::On);
 }
 
 // The rig must stop pushing before the hub it pushes into goes away.
