@@ -3,6 +3,7 @@
 #include "core/errors.hpp"
 #include "drivers/registry/all_drivers.hpp"
 #include "drivers/rig/rig_factory.hpp"
+#include "drivers/sim/tasks/task_spec.hpp"
 
 namespace seedumi::studio {
 namespace {
@@ -39,7 +40,11 @@ void StudioRig::stop() {
 
 void StudioRig::rebuild(const std::string& sim_task, StudioRobotDrive drive) {
   if (!sim_base_) throw ConfigError("sim tasks and teleoperation need the sim rig (--rig sim)");
-  RigConfig config = rig_config_for(sim_task.empty() ? base_argument_ : "sim-task-" + sim_task);
+  // The task's rig file sits beside its task file: resources/rigs/sim-task-<name>.json.
+  const std::filesystem::path task_rig =
+      default_task_file(sim_task).parent_path().parent_path().parent_path() / "rigs" /
+      ("sim-task-" + sim_task + ".json");
+  RigConfig config = rig_config_for(sim_task.empty() ? base_argument_ : task_rig.string());
   for (auto& [role, spec] : config.roles) {
     if (spec.driver != "sim") continue;
     nlohmann::json p = spec.params.json();
