@@ -139,15 +139,31 @@ TASKS = {
              '    <body name="basket" mocap="true" pos="0.50 -0.12 0">\n'
              + basket_walls((0.075, 0.075), 0.07, 0.006) +
              '    </body>\n'),
-    "wipe": ("grasp a soft pad and wipe the marked table region under sustained contact.",
+    "wipe": ("press a soft pad flat on the table with the palm and drag it over the marked region.",
              '    <body name="wipe_region" mocap="true" pos="0.45 0 0">\n'
              '      <geom name="wipe_region" class="scenery" type="box" size="0.09 0.07 0.0005" '
              'rgba="0.30 0.45 0.75 1"/>\n    </body>\n'
              '    <body name="wipe_pad" pos="0.40 -0.16 0.02">\n'
              '      <freejoint name="wipe_pad"/>\n'
              '      <geom name="wipe_pad" class="task" type="box" size="0.03 0.045 0.02" mass="0.03" '
-             'solref="0.05 1" solimp="0.3 0.5 0.012 0.5 2" friction="1.0 0.01 0.0005" rgba="0.95 0.80 0.25 1"/>\n'
+             'solref="0.02 1" solimp="0.3 0.5 0.012 0.5 2" friction="0.3 0.01 0.0005" rgba="0.95 0.80 0.25 1"/>\n'
              '    </body>\n'),
+}
+
+
+# Contact overrides of a task scene. The wiping pad slides on the table with
+# less friction (0.3: felt on laminate) than the palm grips it (0.9), so the
+# pressing hand drags it; the explicit pairs replace the pad's contacts with
+# the table and the palm. The palm pair is stiffer in its impedance than the
+# pad's own soft default (which lets a sliding palm creep over the pad).
+TASK_CONTACTS = {
+    "wipe": ('  <contact>\n'
+             '    <exclude body1="world" body2="wipe_pad"/>\n'
+             '    <exclude body1="palm" body2="wipe_pad"/>\n'
+             '    <pair geom1="wipe_pad" geom2="table" condim="3" friction="0.3 0.3 0.005 0.0001 0.0001"/>\n'
+             '    <pair geom1="wipe_pad" geom2="palm" condim="3" friction="0.9 0.9 0.005 0.0001 0.0001" '
+             'solref="0.01 1" solimp="0.9 0.99 0.012 0.5 2"/>\n'
+             '  </contact>\n'),
 }
 
 
@@ -447,8 +463,16 @@ def scene_xml(task=None):
         s.append(f'    <site name="grasp_free" pos="{fmt(*FREE_SITE)}" size="0.003"/>\n')
     g = OBJECTS[0]
     home = (g[1][0] - g[5][0], g[1][1] - g[5][1], object_half_height(g[2], g[3]) - g[5][2])
-    s.append(f'    <body name="hand_mount" mocap="true" pos="{fmt(*home)}">\n')
-    s.append('      <body name="palm">\n')
+    if task:
+        # In a task scene the palm is a free body that a stiff soft weld holds to
+        # the operator's mocap wrist: a mocap body has no velocity, so a palm
+        # riding it directly could press on a body but never drag it by friction.
+        s.append(f'    <body name="hand_mount" mocap="true" pos="{fmt(*home)}"/>\n')
+        s.append(f'    <body name="palm" pos="{fmt(*home)}">\n')
+        s.append('      <freejoint name="hand_float"/>\n')
+    else:
+        s.append(f'    <body name="hand_mount" mocap="true" pos="{fmt(*home)}">\n')
+        s.append('      <body name="palm">\n')
     s.append(f'        <geom name="palm" class="phalanx" type="box" size="{fmt(px, py, pz)}" mass="0.25"/>\n')
     s.append('        <geom class="exo" mesh="exo_palm"/>\n')
     # The fisheye looks from the ventral wrist toward the fingertips (camera
@@ -463,7 +487,13 @@ def scene_xml(task=None):
         for link in links:
             by_parent.setdefault(link[1], []).append(link)
     s.extend(mjcf_body(by_parent, "palm", 8))
-    s.append('      </body>\n    </body>\n  </worldbody>\n  <actuator>\n')
+    s.append('    </body>\n  </worldbody>\n' if task else '      </body>\n    </body>\n  </worldbody>\n')
+    if task:
+        s.append('  <equality>\n    <weld name="hand_wrist" body1="hand_mount" body2="palm" '
+                 'solref="0.004 1" solimp="0.95 0.99 0.001"/>\n  </equality>\n')
+    if task in TASK_CONTACTS:
+        s.append(TASK_CONTACTS[task])
+    s.append('  <actuator>\n')
     for finger, _ in chains():
         for jname in joint_names(finger):
             lo, hi = LIMITS[kind(jname)]

@@ -92,6 +92,16 @@ void HandSim::set_mount_pose(const MountPose& pose) {
     d.mocap_quat[4 * id + k] = pose.orientation_wxyz[static_cast<std::size_t>(k)];
 }
 
+void HandSim::place_hand_at_mount() {
+  if (scene_.index.hand_float_qpos < 0) return;
+  mjData& d = *scene_.data;
+  const int id = scene_.index.mocap;
+  double* q = d.qpos + scene_.index.hand_float_qpos;
+  for (int k = 0; k < 3; ++k) q[k] = d.mocap_pos[3 * id + k];
+  for (int k = 0; k < 4; ++k) q[3 + k] = d.mocap_quat[4 * id + k];
+  for (int k = 0; k < 6; ++k) d.qvel[scene_.index.hand_float_dof + k] = 0.0;
+}
+
 void HandSim::reset(const JointVector& q0_rad) {
   const mjModel& m = *scene_.model;
   mjData& d = *scene_.data;
@@ -103,6 +113,7 @@ void HandSim::reset(const JointVector& q0_rad) {
   }
   last_setpoint_ = reset_posture_;
   set_mount_pose(grasp_pose(object_));
+  place_hand_at_mount();
   mj_forward(&m, &d);
   contacts_ = ContactState{};
 }
@@ -133,6 +144,7 @@ void HandSim::step(const JointVector& setpoint_rad) {
          d.mocap_quat[4 * scene_.index.mocap + 2], d.mocap_quat[4 * scene_.index.mocap + 3]}};
     reset(reset_posture_);
     set_mount_pose(mount);
+    place_hand_at_mount();
     d.time = t;
     return;
   }
@@ -197,10 +209,11 @@ void HandSim::set_contact_bodies(std::vector<int> body_ids) {
 }
 
 bool HandSim::is_hand_body(int body) const {
-  // Bodies under the mount: the palm and every phalanx (MuJoCo orders parents first).
+  // The palm and every phalanx (MuJoCo orders parents first), whether the
+  // palm rides the mount or floats (welded to it).
   const mjModel& m = *scene_.model;
   for (int b = body; b > 0; b = m.body_parentid[b]) {
-    if (m.body_mocapid[b] == scene_.index.mocap) return true;
+    if (b == scene_.index.palm_body || m.body_mocapid[b] == scene_.index.mocap) return true;
   }
   return false;
 }

@@ -52,6 +52,10 @@ class HandSim {
   MountPose grasp_pose(SimObject object) const;
   // Moves the hand mount (the wrist); physics takes it from the next step.
   void set_mount_pose(const MountPose& pose);
+  // A floating hand (task scenes) is put at the mount pose, at rest; the weld
+  // then keeps it there. Call after a jump of the mount (a reset, a new start);
+  // nothing to do for a hand that rides the mount directly.
+  void place_hand_at_mount();
 
   // Joint positions (clamped to limits), zero velocity, time zero.
   void reset(const JointVector& q0_rad);

@@ -163,6 +163,15 @@ SceneIndex index_scene(const mjModel& m, const std::filesystem::path& path) {
     throw ConfigError(where + "scene has no mocap body 'hand_mount' carrying the hand");
   }
   idx.mocap = m.body_mocapid[mount];
+  idx.palm_body = find(m, mjOBJ_BODY, "palm");
+  if (idx.palm_body < 0) throw ConfigError(where + "scene has no body 'palm'");
+  if (m.body_parentid[idx.palm_body] != mount) {
+    const int jnt = m.body_jntadr[idx.palm_body];
+    if (jnt < 0 || m.jnt_type[jnt] != mjJNT_FREE)
+      throw ConfigError(where + "body 'palm' is neither under 'hand_mount' nor a free body");
+    idx.hand_float_qpos = m.jnt_qposadr[jnt];
+    idx.hand_float_dof = m.jnt_dofadr[jnt];
+  }
   idx.fisheye_site = find(m, mjOBJ_SITE, "fisheye_mount");
   if (idx.fisheye_site < 0) throw ConfigError(where + "scene has no site 'fisheye_mount'");
   return idx;

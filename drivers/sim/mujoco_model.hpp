@@ -52,6 +52,13 @@ struct SceneIndex {
   std::array<int, kObjectCount> object_geom{};
   std::array<int, kObjectCount> grasp_site{};  // index kFreeSpace: the free-space site
   int mocap = -1;
+  // The hand's root body: the palm. In a task scene it is a free body held to
+  // the mocap 'hand_mount' by a soft weld (so it has a velocity and its
+  // friction can drag what it presses on); hand_float_qpos / _dof are then
+  // its free joint's addresses, else -1 (the palm rides the mocap directly).
+  int palm_body = -1;
+  int hand_float_qpos = -1;
+  int hand_float_dof = -1;
   int fisheye_site = -1;
   // Per body: the finger it belongs to (-1: palm or not on the hand) and the
   // deepest hand joint (HandLayout index) that moves it (-1: none).

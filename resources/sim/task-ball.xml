@@ -52,8 +52,9 @@
       <geom class="prop" type="box" pos="0 0.078 0.035" size="0.075 0.003 0.035" rgba="0.55 0.38 0.22 1"/>
     </body>
     <site name="grasp_free" pos="0.3 -0.35 0.25" size="0.003"/>
-    <body name="hand_mount" mocap="true" pos="0.38 -0.024 0.066">
-      <body name="palm">
+    <body name="hand_mount" mocap="true" pos="0.38 -0.024 0.066"/>
+    <body name="palm" pos="0.38 -0.024 0.066">
+      <freejoint name="hand_float"/>
         <geom name="palm" class="phalanx" type="box" size="0.045 0.042 0.011" mass="0.25"/>
         <geom class="exo" mesh="exo_palm"/>
         <site name="fisheye_mount" pos="-0.049 0 -0.023" xyaxes="0 -1 0 0 0 1" size="0.004"/>
@@ -158,9 +159,11 @@
             </body>
           </body>
         </body>
-      </body>
     </body>
   </worldbody>
+  <equality>
+    <weld name="hand_wrist" body1="hand_mount" body2="palm" solref="0.004 1" solimp="0.95 0.99 0.001"/>
+  </equality>
   <actuator>
     <position name="thumb_cmc_flex" joint="thumb_cmc_flex" kp="8.0" ctrlrange="-1.187 1.291" forcerange="-0.9 0.9"/>
     <position name="thumb_cmc_abd" joint="thumb_cmc_abd" kp="8.0" ctrlrange="-1.484 0.698" forcerange="-0.8 0.8"/>

@@ -95,6 +95,7 @@ TaskEngine::TaskEngine(TaskSpec spec, std::uint64_t seed, std::uint64_t exo_seed
   human_->set_object(SimObject::FreeSpace, relaxed_posture());
   place_bodies();  // set_object resets the data
   human_->hand().set_mount_pose(wrist_);
+  human_->hand().place_hand_at_mount();
   mj_forward(&human_->hand().model(), &human_->hand().mutable_data());
   total_ticks_ = static_cast<std::uint64_t>(std::llround(spec_.duration_s * 1000.0));
 }
@@ -305,8 +306,11 @@ void TaskEngine::script_ball(const WristPose& grasp, const WristPose& hover) {
 }
 
 void TaskEngine::script_wipe(const WristPose& grasp, const WristPose& hover) {
-  const double squeeze =
-      draw_normal("squeeze", spec_.op("squeeze_mean"), spec_.op("squeeze_sd"), 0.2, 2.0);
+  // A wiping pad is not picked up: the flat hand presses down on it and the
+  // palm's friction (higher against the pad than the pad's against the
+  // table) drags it along, so the pad stays on the table from start to end
+  // and the contact is what the task stresses. `grasp` is the palm resting
+  // on the pad's top; the press goes below it.
   const double press =
       draw_normal("press_m", spec_.op("press_mean_m"), spec_.op("press_sd_m"), -0.01, 0.02);
   const double pitch =
@@ -323,64 +327,69 @@ void TaskEngine::script_wipe(const WristPose& grasp, const WristPose& hover) {
   std::array<double, 3> centre{m.body_pos[3 * rb], m.body_pos[3 * rb + 1], 0.0};
   if (region) centre = region->position_m;
   const double pad_half_x = m.geom_size[3 * pad_geom];
+  const double pad_half_y = m.geom_size[3 * pad_geom + 1];
   const double half_x = spec_.success("region_half_x_m");
-  // The palm stays where it grasped the pad, relative to it: moving the pad
-  // centre to P puts the palm at P + (grasp - pad start).
+  const double half_y = spec_.success("region_half_y_m");
+  // On the way to the region the operator turns the hand (and the pad under
+  // it) square to the region's edges.
+  WristPose square = grasp;
+  square.orientation_wxyz = spec_.palm_quat_wxyz;
   const TaskStartPose* pad = start_of(spec_.grasp_body);
   const int pb = mj_name2id(&m, mjOBJ_BODY, spec_.grasp_body.c_str());
   std::array<double, 3> pad_at{m.body_pos[3 * pb], m.body_pos[3 * pb + 1], m.body_pos[3 * pb + 2]};
   if (pad) pad_at = pad->position_m;
-  const auto palm_at = [&](double x, double y, double dz) {
-    return shifted(grasp, x - pad_at[0], y - pad_at[1], dz);
+  // The palm keeps its place on the pad: the pad centre at (x, y) puts the
+  // palm at (x, y) + the palm offset, pressed by `press`.
+  const auto palm_at = [&](double x, double y) {
+    WristPose p = square;
+    p.position_m = {x + spec_.palm_offset_m[0], y + spec_.palm_offset_m[1],
+                    grasp.position_m[2] - press};
+    return p;
   };
   const double reach = std::max(0.0, half_x - pad_half_x + margin);
   const double x0 = centre[0] - reach;
   const double x1 = centre[0] + reach;
-  const double y0 = centre[1] - pitch / 2.0;
-  const double y1 = centre[1] + pitch / 2.0;
-  const JointVector open = task_preshape(grasp_);
-  const JointVector closed = task_closed(grasp_, squeeze);
+  // Enough rows at this pitch for the pad's width to span the region's.
+  const double span_y = std::max(0.0, 2.0 * (half_y - pad_half_y));
+  const int rows = pitch > 1e-3 ? 1 + static_cast<int>(std::ceil(span_y / pitch - 1e-6)) : 1;
+  draws_["rows"] = rows;
+  const double y_first = centre[1] - 0.5 * pitch * (rows - 1);
+  const JointVector flat = relaxed_posture();
+  WristPose pressed_on_pad = grasp;
+  pressed_on_pad.position_m[2] -= press;
   double t = 0.0;
   wrist_keys_ = {{0.0, hover}};
-  finger_keys_ = {{0.0, relaxed_posture()}};
-  actions_ = {{0.0, MotionPhase::Approach, "preshape"}};
-  t += jittered(0.4);
-  finger_keys_.push_back({t, open});
-  wrist_keys_.push_back({t, hover});
-  actions_.push_back({t, MotionPhase::Approach, "approach"});
-  t += jittered(0.9);
+  finger_keys_ = {{0.0, flat}};
+  actions_ = {{0.0, MotionPhase::Approach, "approach"}};
+  t += jittered(1.0);
   wrist_keys_.push_back({t, grasp});
-  finger_keys_.push_back({t, open});
-  actions_.push_back({t, MotionPhase::Close, "grasp"});
-  t += jittered(0.7);
-  finger_keys_.push_back({t, closed});
-  wrist_keys_.push_back({t, grasp});
-  actions_.push_back({t, MotionPhase::Hold, "carry to region"});
+  actions_.push_back({t, MotionPhase::Close, "press"});
   t += jittered(0.4);
-  wrist_keys_.push_back({t, shifted(grasp, 0, 0, 0.03)});
-  t += jittered(0.8);
-  wrist_keys_.push_back({t, palm_at(x0, y0, 0.03)});
+  wrist_keys_.push_back({t, pressed_on_pad});
+  actions_.push_back({t, MotionPhase::Hold, "drag to region"});
+  const double to_region_m = std::hypot(x0 - pad_at[0], y_first - pad_at[1]);
+  t += jittered(0.3 + to_region_m / speed);
+  wrist_keys_.push_back({t, palm_at(x0, y_first)});
   actions_.push_back({t, MotionPhase::Hold, "wipe"});
-  t += jittered(0.4);
-  wrist_keys_.push_back({t, palm_at(x0, y0, -press)});
   const double sweep_s = (x1 - x0) / speed;
-  t += jittered(sweep_s);
-  wrist_keys_.push_back({t, palm_at(x1, y0, -press)});
+  for (int r = 0; r < rows; ++r) {
+    const double y = y_first + pitch * r;
+    const bool forward = r % 2 == 0;
+    if (r > 0) {
+      t += jittered(0.3);
+      wrist_keys_.push_back({t, palm_at(forward ? x0 : x1, y)});
+    }
+    t += jittered(sweep_s);
+    wrist_keys_.push_back({t, palm_at(forward ? x1 : x0, y)});
+  }
+  const WristPose last = wrist_keys_.back().pose;
+  actions_.push_back({t, MotionPhase::Release, "lift off"});
   t += jittered(0.4);
-  wrist_keys_.push_back({t, palm_at(x1, y1, -press)});
-  t += jittered(sweep_s);
-  wrist_keys_.push_back({t, palm_at(x0, y1, -press)});
-  actions_.push_back({t, MotionPhase::Hold, "lift"});
-  t += jittered(0.4);
-  wrist_keys_.push_back({t, palm_at(x0, y1, 0.02)});
-  finger_keys_.push_back({t, closed});
-  actions_.push_back({t, MotionPhase::Release, "release"});
-  t += jittered(0.5);
-  finger_keys_.push_back({t, open});
+  wrist_keys_.push_back({t, shifted(last, 0, 0, press + 0.02)});
   actions_.push_back({t, MotionPhase::Rest, "retreat"});
   t += jittered(0.6);
-  wrist_keys_.push_back({t, palm_at(x0, y1, 0.02 + spec_.approach_m)});
-  finger_keys_.push_back({t, relaxed_posture()});
+  wrist_keys_.push_back({t, shifted(last, 0, 0, press + 0.02 + spec_.approach_m)});
+  finger_keys_.push_back({t, flat});
 }
 
 WristPose TaskEngine::wrist_at(double t_s) const {
