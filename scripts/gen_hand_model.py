@@ -145,7 +145,7 @@ TASKS = {
              'rgba="0.30 0.45 0.75 1"/>\n    </body>\n'
              '    <body name="wipe_pad" pos="0.40 -0.16 0.02">\n'
              '      <freejoint name="wipe_pad"/>\n'
-             '      <geom name="wipe_pad" class="task" type="box" size="0.03 0.045 0.02" mass="0.03" '
+             '      <geom name="wipe_pad" class="task" type="box" size="0.03 0.045 0.02" mass="0.12" '
              'solref="0.02 1" solimp="0.3 0.5 0.012 0.5 2" friction="0.3 0.01 0.0005" rgba="0.95 0.80 0.25 1"/>\n'
              '    </body>\n'),
 }

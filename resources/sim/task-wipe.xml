@@ -45,7 +45,7 @@
     </body>
     <body name="wipe_pad" pos="0.40 -0.16 0.02">
       <freejoint name="wipe_pad"/>
-      <geom name="wipe_pad" class="task" type="box" size="0.03 0.045 0.02" mass="0.03" solref="0.02 1" solimp="0.3 0.5 0.012 0.5 2" friction="0.3 0.01 0.0005" rgba="0.95 0.80 0.25 1"/>
+      <geom name="wipe_pad" class="task" type="box" size="0.03 0.045 0.02" mass="0.12" solref="0.02 1" solimp="0.3 0.5 0.012 0.5 2" friction="0.3 0.01 0.0005" rgba="0.95 0.80 0.25 1"/>
     </body>
     <site name="grasp_free" pos="0.3 -0.35 0.25" size="0.003"/>
     <body name="hand_mount" mocap="true" pos="0.38 -0.024 0.066"/>
