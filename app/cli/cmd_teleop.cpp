@@ -101,7 +101,7 @@ void print_text(const TeleopStats& s, double seconds) {
   if (!s.stop_reason.empty()) std::printf("  stopped: %s\n", s.stop_reason.c_str());
 }
 
-int run_teleop(GlobalOptions global, const TeleopCliOptions& o) {
+void check_flags(const TeleopCliOptions& o) {
   if (!(o.duration_s > 0) || !std::isfinite(o.duration_s))
     throw ConfigError("--duration-s must be > 0");
   if (o.mapping_uid.empty() && !o.sim_ideal_debug)
@@ -109,6 +109,75 @@ int run_teleop(GlobalOptions global, const TeleopCliOptions& o) {
   if (!o.mapping_uid.empty() && o.sim_ideal_debug)
     throw ConfigError("--mapping and --debug-sim-ideal-mapping exclude each other");
   if (!(o.stream_timeout_ms > 0)) throw ConfigError("--stream-timeout-ms must be > 0");
+}
+
+struct RunOutcome {
+  double ran_s = 0;
+  bool interrupted = false;
+};
+
+// Until the duration ends, Ctrl-C, an e-stop, the guard stopping or the recorder failing;
+// a one-line report every second on stderr.
+RunOutcome wait_for_end(const TeleopLoop& loop, const RecordingController* controller,
+                        double duration_s) {
+  const TimeNs start_ns = monotonic_now_ns();
+  const TimeNs end_ns = start_ns + static_cast<TimeNs>(duration_s * 1e9);
+  TimeNs next_report = start_ns + kNsPerSecond;
+  RunOutcome out;
+  while (monotonic_now_ns() < end_ns) {
+    if (interrupted_within(20)) {
+      out.interrupted = true;
+      std::cerr << "interrupted: stopping teleoperation cleanly\n";
+      break;
+    }
+    const TeleopState s = loop.state();
+    if (s == TeleopState::EStopped || s == TeleopState::GuardStopped) break;
+    if (controller && !controller->recorder_failure().empty()) break;
+    if (monotonic_now_ns() >= next_report) {
+      std::cerr << "[teleop " << (monotonic_now_ns() - start_ns) / kNsPerSecond << " s] "
+                << format_teleop_stats(loop.stats()) << std::endl;
+      next_report += kNsPerSecond;
+    }
+  }
+  out.ran_s = static_cast<double>(monotonic_now_ns() - start_ns) * 1e-9;
+  return out;
+}
+
+nlohmann::json report_json(const TeleopStats& s, const std::string& rig, const RunOutcome& run,
+                           const std::optional<SimLatencyParams>& latency,
+                           const nlohmann::json& episode) {
+  nlohmann::json configured = nullptr;
+  if (latency)
+    configured = {{"hand_transport_delay_ms", latency->hand_transport_delay_ms},
+                  {"servo_delay_ms", latency->servo_delay_ms}};
+  return {{"rig", rig},
+          {"mapping_uid", s.mapping_uid},
+          {"mapping", std::string(teleop_mapping_name(s.mapping))},
+          {"duration_s", run.ran_s},
+          {"state", std::string(teleop_state_name(s.state))},
+          {"stop_reason", s.stop_reason},
+          {"configured_latency", configured},
+          {"latency",
+           {{"sample_to_command", to_json(s.sample_to_command)},
+            {"inference", to_json(s.inference)},
+            {"studio_added", to_json(s.studio_added)},
+            {"command_to_response", to_json(s.command_to_response)},
+            {"sample_to_response", to_json(s.sample_to_response)}}},
+          {"human_samples", s.human_samples},
+          {"robot_samples", s.robot_samples},
+          {"mapped_commands", s.mapped_commands},
+          {"unmapped_samples", s.unmapped_samples},
+          {"commands_sent", s.commands_sent},
+          {"arm_targets_sent", s.arm_targets_sent},
+          {"stream_losses", s.stream_losses},
+          {"resumes", s.resumes},
+          {"guard", to_json(s.guard)},
+          {"episode", episode},
+          {"interrupted", run.interrupted}};
+}
+
+int run_teleop(GlobalOptions global, const TeleopCliOptions& o) {
+  check_flags(o);
   if (!o.catalog_dir.empty()) global.data_dir = o.catalog_dir;
   install_stop_signals();
   CliContext ctx(global);
@@ -153,27 +222,8 @@ int run_teleop(GlobalOptions global, const TeleopCliOptions& o) {
     episode_uid = controller->start_episode(req);
     std::cerr << "recording teleoperation episode " << episode_uid << std::endl;
   }
-  const TimeNs start_ns = monotonic_now_ns();
-  const TimeNs end_ns = start_ns + static_cast<TimeNs>(o.duration_s * 1e9);
-  TimeNs next_report = start_ns + kNsPerSecond;
-  bool interrupted = false;
-  while (monotonic_now_ns() < end_ns) {
-    if (interrupted_within(20)) {
-      interrupted = true;
-      std::cerr << "interrupted: stopping teleoperation cleanly\n";
-      break;
-    }
-    const TeleopState s = loop.state();
-    if (s == TeleopState::EStopped || s == TeleopState::GuardStopped) break;
-    if (controller && !controller->recorder_failure().empty()) break;
-    if (monotonic_now_ns() >= next_report) {
-      std::cerr << "[teleop " << (monotonic_now_ns() - start_ns) / kNsPerSecond << " s] "
-                << format_teleop_stats(loop.stats()) << std::endl;
-      next_report += kNsPerSecond;
-    }
-  }
-  const double ran_s = static_cast<double>(monotonic_now_ns() - start_ns) * 1e-9;
-  runner.stop(interrupted ? "interrupted" : "duration reached");
+  const RunOutcome run = wait_for_end(loop, controller ? &*controller : nullptr, o.duration_s);
+  runner.stop(run.interrupted ? "interrupted" : "duration reached");
   nlohmann::json episode = nullptr;
   int exit_code = 0;
   if (controller) {
@@ -190,38 +240,9 @@ int run_teleop(GlobalOptions global, const TeleopCliOptions& o) {
   if (s.state == TeleopState::GuardStopped || s.state == TeleopState::EStopped) exit_code = 2;
 
   if (global.json) {
-    nlohmann::json configured = nullptr;
-    if (latency)
-      configured = {{"hand_transport_delay_ms", latency->hand_transport_delay_ms},
-                    {"servo_delay_ms", latency->servo_delay_ms}};
-    std::cout << nlohmann::json{{"rig", live.name()},
-                                {"mapping_uid", s.mapping_uid},
-                                {"mapping", std::string(teleop_mapping_name(s.mapping))},
-                                {"duration_s", ran_s},
-                                {"state", std::string(teleop_state_name(s.state))},
-                                {"stop_reason", s.stop_reason},
-                                {"configured_latency", configured},
-                                {"latency",
-                                 {{"sample_to_command", to_json(s.sample_to_command)},
-                                  {"inference", to_json(s.inference)},
-                                  {"studio_added", to_json(s.studio_added)},
-                                  {"command_to_response", to_json(s.command_to_response)},
-                                  {"sample_to_response", to_json(s.sample_to_response)}}},
-                                {"human_samples", s.human_samples},
-                                {"robot_samples", s.robot_samples},
-                                {"mapped_commands", s.mapped_commands},
-                                {"unmapped_samples", s.unmapped_samples},
-                                {"commands_sent", s.commands_sent},
-                                {"arm_targets_sent", s.arm_targets_sent},
-                                {"stream_losses", s.stream_losses},
-                                {"resumes", s.resumes},
-                                {"guard", to_json(s.guard)},
-                                {"episode", episode},
-                                {"interrupted", interrupted}}
-                     .dump(2)
-              << std::endl;
+    std::cout << report_json(s, live.name(), run, latency, episode).dump(2) << std::endl;
   } else {
-    print_text(s, ran_s);
+    print_text(s, run.ran_s);
     if (latency)
       std::printf("  configured: hand transport %.1f ms, servo %.1f ms\n",
                   latency->hand_transport_delay_ms, latency->servo_delay_ms);

@@ -123,6 +123,23 @@ TeleopState TeleopLoop::step(TimeNs now_ns) {
       entry == TeleopState::Finished)
     return entry;
 
+  const std::optional<PoseSample> pose = drain_inbox();
+  honour_resume(now_ns);
+  map_human_samples(now_ns);
+  watch_human_stream(now_ns);
+  tick_guard(now_ns);
+  if (pose && arm_ && options_.arm == ArmFollow::WristPose &&
+      state_.load() == TeleopState::Running) {
+    arm_->set_pose_target(*pose);
+    ++work_.arm_targets_sent;
+  }
+  publish_stats(state_.load() == entry ? PublishLatency::WhenDue : PublishLatency::Now);
+  return state_.load();
+}
+
+// Takes what the driver threads delivered since the last step; robot joint states feed the
+// response detector at once.
+std::optional<PoseSample> TeleopLoop::drain_inbox() {
   std::optional<PoseSample> pose;
   {
     std::lock_guard lock(inbox_mutex_);
@@ -136,30 +153,34 @@ TeleopState TeleopLoop::step(TimeNs now_ns) {
   human_in_.clear();
   robot_in_.clear();
   state_in_.clear();
-
   for (const JointStateSample& r : state_batch_)
     detector_.on_robot_position(r.position_rad, r.t.host_ns);
   state_batch_.clear();
   robot_batch_.clear();
+  return pose;
+}
 
-  // The operator's resume is honoured only on a live stream, and only from a loss.
-  if (resume_requested_.exchange(false)) {
-    const TimeNs newest = human_batch_.empty()
-                              ? last_human_ns_
-                              : std::max(last_human_ns_, human_batch_.back().t.host_ns);
-    if (state_.load() == TeleopState::HumanStreamLost &&
-        now_ns - newest <= options_.human_stream_timeout_ns) {
-      mapper_.reset();
-      has_mapped_t_ = false;
-      state_.store(TeleopState::Running);
-      work_.state = TeleopState::Running;
-      work_.stop_reason.clear();
-      ++work_.resumes;
-    } else {
-      resume_refusals_.fetch_add(1);
-    }
+// The operator's resume is honoured only on a live stream, and only from a loss.
+void TeleopLoop::honour_resume(TimeNs now_ns) {
+  if (!resume_requested_.exchange(false)) return;
+  const TimeNs newest = human_batch_.empty()
+                            ? last_human_ns_
+                            : std::max(last_human_ns_, human_batch_.back().t.host_ns);
+  if (state_.load() == TeleopState::HumanStreamLost &&
+      now_ns - newest <= options_.human_stream_timeout_ns) {
+    mapper_.reset();
+    has_mapped_t_ = false;
+    state_.store(TeleopState::Running);
+    work_.state = TeleopState::Running;
+    work_.stop_reason.clear();
+    ++work_.resumes;
+  } else {
+    resume_refusals_.fetch_add(1);
   }
+}
 
+// Each new human sample through the mapping into the guard, timing the inference.
+void TeleopLoop::map_human_samples(TimeNs now_ns) {
   const bool running = state_.load() == TeleopState::Running;
   for (const EncoderSample& s : human_batch_) {
     last_human_ns_ = std::max(last_human_ns_, s.t.host_ns);
@@ -191,48 +212,45 @@ TeleopState TeleopLoop::step(TimeNs now_ns) {
     fresh_inference_ns_ = inference_ns;
   }
   human_batch_.clear();
+}
 
-  if (state_.load() == TeleopState::Running &&
-      now_ns - last_human_ns_ > options_.human_stream_timeout_ns) {
-    ++work_.stream_losses;
-    leave_running(TeleopState::HumanStreamLost,
-                  "no human sample for " + std::to_string((now_ns - last_human_ns_) / kNsPerMs) +
-                      " ms: holding the last command until the operator resumes");
-  }
+// No human sample for longer than the timeout: hold the last command until the operator resumes.
+void TeleopLoop::watch_human_stream(TimeNs now_ns) {
+  if (state_.load() != TeleopState::Running ||
+      now_ns - last_human_ns_ <= options_.human_stream_timeout_ns)
+    return;
+  ++work_.stream_losses;
+  leave_running(TeleopState::HumanStreamLost,
+                "no human sample for " + std::to_string((now_ns - last_human_ns_) / kNsPerMs) +
+                    " ms: holding the last command until the operator resumes");
+}
 
-  // One guard tick per step; tick times must strictly increase.
-  if (!has_tick_ || now_ns > last_tick_ns_) {
-    has_tick_ = true;
-    last_tick_ns_ = now_ns;
-    const GuardOutput out = guarded_.tick(now_ns);
-    if (out.send()) {
-      const TimeNs issued_ns = clock_();
-      ++work_.commands_sent;
-      if (fresh_command_) {
-        const TimeNs latency_ns = issued_ns - origin_ns_;
-        sample_to_command_.add(latency_ns);
-        studio_added_.add(std::max<TimeNs>(latency_ns - fresh_inference_ns_, 0));
-        fresh_command_ = false;
-      }
-      detector_.on_command(out.command_rad, issued_ns, origin_ns_);
+// One guard tick per step (tick times must strictly increase); a sent command is timed from the
+// human sample that caused it.
+void TeleopLoop::tick_guard(TimeNs now_ns) {
+  if (has_tick_ && now_ns <= last_tick_ns_) return;
+  has_tick_ = true;
+  last_tick_ns_ = now_ns;
+  const GuardOutput out = guarded_.tick(now_ns);
+  if (out.send()) {
+    const TimeNs issued_ns = clock_();
+    ++work_.commands_sent;
+    if (fresh_command_) {
+      const TimeNs latency_ns = issued_ns - origin_ns_;
+      sample_to_command_.add(latency_ns);
+      studio_added_.add(std::max<TimeNs>(latency_ns - fresh_inference_ns_, 0));
+      fresh_command_ = false;
     }
-    if ((out.state == GuardState::Faulted || out.state == GuardState::EStopped) &&
-        state_.load() != TeleopState::GuardStopped) {
-      if (estop_requested_.load())
-        leave_running(TeleopState::EStopped, "e-stop");
-      else
-        leave_running(TeleopState::GuardStopped,
-                      "the command guard stopped: " + format_guard_status(guarded_.status()));
-    }
+    detector_.on_command(out.command_rad, issued_ns, origin_ns_);
   }
-
-  if (pose && arm_ && options_.arm == ArmFollow::WristPose &&
-      state_.load() == TeleopState::Running) {
-    arm_->set_pose_target(*pose);
-    ++work_.arm_targets_sent;
+  if ((out.state == GuardState::Faulted || out.state == GuardState::EStopped) &&
+      state_.load() != TeleopState::GuardStopped) {
+    if (estop_requested_.load())
+      leave_running(TeleopState::EStopped, "e-stop");
+    else
+      leave_running(TeleopState::GuardStopped,
+                    "the command guard stopped: " + format_guard_status(guarded_.status()));
   }
-  publish_stats(state_.load() == entry ? PublishLatency::WhenDue : PublishLatency::Now);
-  return state_.load();
 }
 
 void TeleopLoop::publish_stats(PublishLatency latency) {

@@ -88,6 +88,12 @@ class TeleopLoop {
 
  private:
   void leave_running(TeleopState next, std::string reason);
+  // The phases of one step, in order.
+  std::optional<PoseSample> drain_inbox();
+  void honour_resume(TimeNs now_ns);
+  void map_human_samples(TimeNs now_ns);
+  void watch_human_stream(TimeNs now_ns);
+  void tick_guard(TimeNs now_ns);
   // Latency summaries scan the histograms: at most every kSummaryEveryNs on the hot path.
   enum class PublishLatency : std::uint8_t { WhenDue = 0, Now };
   static constexpr TimeNs kSummaryEveryNs = 100 * kNsPerMs;
