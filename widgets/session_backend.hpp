@@ -15,6 +15,10 @@ namespace seedumi {
 struct SessionChoice {
   QString name;   // identifier stored in the catalog, e.g. airpods_insertion
   QString title;  // what the operator reads; the name is shown when empty
+  // Sim tasks only: the catalog task and object the task records as (its episodes carry these
+  // whatever the Task and Object pickers say, so the panel shows them there).
+  QString catalog_task{};
+  QString catalog_object{};
 };
 
 struct SessionEpisodeRequest {
@@ -97,6 +101,9 @@ class SessionBackend {
   // plain human demo.
   virtual std::vector<SessionChoice> sim_tasks() const { return {}; }
   virtual std::vector<SessionMappingChoice> teleop_mappings() const { return {}; }
+  // What the rig runs now: the studio may start on a task rig file or with --task/--method, so
+  // the panel reads this instead of assuming the plain human demo.
+  virtual SessionSetup current_setup() const { return {}; }
   // Rebuilds the rig for the setup; only called while no episode is recorded.
   virtual void apply_setup(const SessionSetup& setup) {
     if (!setup.sim_task.isEmpty() || setup.method != CollectionMethod::HumanDemo)

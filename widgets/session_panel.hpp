@@ -51,7 +51,7 @@ class SessionPanel : public QWidget {
   void setOperatorName(const QString& name);
   // Re-reads tasks and objects from the backend, keeping the current choice when it still exists.
   void reloadChoices();
-  // Re-reads the sim tasks and mappings from the backend.
+  // Re-reads the sim tasks and mappings from the backend, and the setup it runs now.
   void reloadSetupChoices();
   // Selects and applies a setup as if the operator had picked it (scripts, tests).
   void chooseSetup(const SessionSetup& setup);
@@ -133,6 +133,7 @@ class SessionPanel : public QWidget {
   void selectSetupInCombos(const SessionSetup& setup);
   void chargeMethodTime();  // adds the time since the last charge to the selected method
   void refreshTeleop();
+  void followSimTask();  // the Task and Object pickers show what the sim task records as
 
   SessionBackend& backend_;
   Clock clock_;
@@ -176,6 +177,7 @@ class SessionPanel : public QWidget {
   QPushButton* estop_ = nullptr;
   QPushButton* resume_ = nullptr;
   QLabel* teleop_state_label_ = nullptr;
+  std::vector<SessionChoice> sim_task_choices_;
   bool applying_ = false;
 };
 

@@ -124,13 +124,12 @@ void SessionPanel::buildTeleopUi(QVBoxLayout* layout) {
 }
 
 void SessionPanel::reloadSetupChoices() {
-  const QString keep_task = sim_task_->currentData().toString();
   sim_task_->clear();
   sim_task_->addItem(tr("none (calibration schedule)"), QString());
-  for (const auto& c : backend_.sim_tasks())
+  sim_task_choices_ = backend_.sim_tasks();
+  for (const auto& c : sim_task_choices_)
     sim_task_->addItem(c.title.isEmpty() ? c.name : QStringLiteral("%1  (%2)").arg(c.title, c.name),
                        c.name);
-  const QString keep_mapping = mapping_->currentData().toString();
   mapping_->clear();
   for (const auto& m : backend_.teleop_mappings()) {
     const QString text = m.kind == MappingChoiceKind::SimIdealDebug
@@ -139,8 +138,31 @@ void SessionPanel::reloadSetupChoices() {
     mapping_->addItem(text, mapping_key(m.kind, m.uid));
   }
   if (mapping_->count() == 0) mapping_->addItem(tr("no validated mapping in the catalog"), {});
-  sim_task_->setCurrentIndex(std::max(0, sim_task_->findData(keep_task)));
-  mapping_->setCurrentIndex(std::max(0, mapping_->findData(keep_mapping)));
+  // The rig may already run a task or teleoperation (a task rig file, --task, --method): the
+  // pickers show that, not the first entry, or the operator reads a setup the rig does not run.
+  applied_ = backend_.current_setup();
+  mapping_->setCurrentIndex(0);
+  selectSetupInCombos(applied_);
+  pollBackend();
+  refreshDisplay();
+}
+
+void SessionPanel::followSimTask() {
+  const QString tip = tr("Set by the sim task %1: its episodes are recorded as this.");
+  for (const SessionChoice& c : sim_task_choices_) {
+    if (c.name != applied_.sim_task) continue;
+    const int t = task_->findData(c.catalog_task);
+    if (t >= 0) task_->setCurrentIndex(t);
+    const int o = object_->findData(c.catalog_object);
+    if (!c.catalog_object.isEmpty() && o >= 0) object_->setCurrentIndex(o);
+    task_->setEnabled(false);
+    object_->setEnabled(c.catalog_object.isEmpty() && state_ == State::Idle);
+    task_->setToolTip(tip.arg(c.name));
+    object_->setToolTip(c.catalog_object.isEmpty() ? QString() : tip.arg(c.name));
+    return;
+  }
+  task_->setToolTip(QString());
+  object_->setToolTip(QString());
 }
 
 void SessionPanel::selectSetupInCombos(const SessionSetup& s) {
@@ -317,6 +339,7 @@ void SessionPanel::refreshTeleop() {
   sim_task_->setEnabled(idle);
   method_->setEnabled(idle);
   mapping_->setEnabled(idle);
+  followSimTask();
 }
 
 }  // namespace seedumi

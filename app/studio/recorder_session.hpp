@@ -42,7 +42,9 @@ class RecorderSession final : public SessionBackend {
 
   // Sim tasks and teleoperation on the studio's rig (recorder_session_task.cpp); without a rig
   // (tests) the SessionBackend defaults apply.
-  void attach_rig(StudioRig* rig) { rig_ = rig; }
+  // The setup starts as what the rig runs: a task rig file runs its task.
+  void attach_rig(StudioRig* rig);
+  SessionSetup current_setup() const override { return setup_; }
   std::vector<SessionChoice> sim_tasks() const override;
   std::vector<SessionMappingChoice> teleop_mappings() const override;
   void apply_setup(const SessionSetup& setup) override;

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <thread>
 
+#include <QCoreApplication>
+
 #include "app/pipelines/teleop/teleop_mapper.hpp"
 #include "app/studio/recorder_session.hpp"
 #include "app/studio/studio_rig.hpp"
@@ -33,6 +35,10 @@ std::vector<TaskSpec> installed_tasks() {
   return out;
 }
 
+QString tr_failed_validation() {
+  return QCoreApplication::translate("seedumi::studio", "  \u2014 FAILED validation (--mapping)");
+}
+
 QString start_line(const TaskStartPose& p) {
   return QStringLiteral("%1  x %2 m  y %3 m  yaw %4\u00B0")
       .arg(q(p.body))
@@ -43,23 +49,34 @@ QString start_line(const TaskStartPose& p) {
 
 }  // namespace
 
+void RecorderSession::attach_rig(StudioRig* rig) {
+  rig_ = rig;
+  setup_ = SessionSetup{};
+  if (rig_ != nullptr) setup_.sim_task = q(rig_->running_task());
+}
+
 std::vector<SessionChoice> RecorderSession::sim_tasks() const {
   std::vector<SessionChoice> out;
   if (rig_ == nullptr || !rig_->is_sim()) return out;
   for (const TaskSpec& t : installed_tasks())
-    out.push_back({q(t.name), q(std::string(task_kind_name(t.kind)) + " task")});
+    out.push_back({q(t.name), q(std::string(task_kind_name(t.kind)) + " task"), q(t.catalog_task),
+                   q(t.object)});
   return out;
 }
 
 std::vector<SessionMappingChoice> RecorderSession::teleop_mappings() const {
   std::vector<SessionMappingChoice> out;
   for (const MappingRecord& m : catalog_->mappings()) {
-    if (m.validation != MappingValidation::Passed) continue;
     if (m.kind != "p_plus" && m.kind != "p_minus") continue;
-    out.push_back({q(m.uid),
-                   QStringLiteral("%1 %2").arg(
-                       m.kind == "p_plus" ? QStringLiteral("P+") : QStringLiteral("P-"), q(m.uid)),
-                   MappingChoiceKind::Learned});
+    // One that failed validation only when the session was started on it by name (--mapping):
+    // the operator then reads that it failed instead of a mapping the robot does not follow.
+    const bool named =
+        setup_.mapping_kind == MappingChoiceKind::Learned && setup_.mapping_uid == q(m.uid);
+    if (m.validation != MappingValidation::Passed && !named) continue;
+    QString title = QStringLiteral("%1 %2").arg(
+        m.kind == "p_plus" ? QStringLiteral("P+") : QStringLiteral("P-"), q(m.uid));
+    if (m.validation != MappingValidation::Passed) title += tr_failed_validation();
+    out.push_back({q(m.uid), title, MappingChoiceKind::Learned});
   }
   if (rig_ != nullptr && rig_->is_sim())
     out.push_back({QStringLiteral("sim-ideal-debug"), QString(), MappingChoiceKind::SimIdealDebug});
@@ -97,7 +114,9 @@ void RecorderSession::prepare_task_episode(EpisodeRequest& r) {
   }
   SimRig* sim = rig_ != nullptr ? rig_->sim_rig() : nullptr;
   if (setup_.sim_task.isEmpty() || sim == nullptr || !sim->config().task_file) return;
-  r.task = load_task_spec(*sim->config().task_file).catalog_task;
+  const TaskSpec spec = load_task_spec(*sim->config().task_file);
+  r.task = spec.catalog_task;
+  if (!spec.object.empty()) r.object = spec.object;
   // A fresh demo from its own randomised start; wait (briefly) for the physics thread to begin it.
   const std::uint64_t before = sim->task_status().episode;
   sim->restart_task();

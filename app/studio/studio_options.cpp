@@ -36,6 +36,10 @@ std::string studio_usage() {
          "  --rig RIG              sim (default: the MuJoCo rig), synthetic, or a rig file\n"
          "  --data DIR             data root (default: $SEEDUMI_DATA, then "
          "$XDG_DATA_HOME/seedumi)\n"
+         "  --task TASK            start on a sim task: spray, ball or wipe (needs the sim rig)\n"
+         "  --method METHOD        human (human demo, default) or teleop (teleoperation)\n"
+         "  --mapping UID          with --method teleop: the validated mapping to drive the\n"
+         "                         robot through (default: the catalog's first)\n"
          "  --operator NAME        operator name to pre-fill\n"
          "  --countdown SECONDS    countdown before an episode starts (default 3, 0 disables)\n"
          "  --screenshot FILE      grab the main window after --screenshot-delay, write PNG\n"
@@ -73,6 +77,24 @@ StudioOptions parse_studio_options(const std::vector<std::string>& args) {
       o.rig = rig;
     } else if (arg == "--data") {
       o.data_dir = std::filesystem::path(value());
+    } else if (arg == "--task") {
+      const std::string task = value();
+      if (task != "spray" && task != "ball" && task != "wipe")
+        throw ConfigError("--task wants spray, ball or wipe, not '" + task + "'");
+      o.sim_task = task;
+    } else if (arg == "--method") {
+      const std::string method = value();
+      if (method == "human") {
+        o.method = StudioMethod::HumanDemo;
+      } else if (method == "teleop") {
+        o.method = StudioMethod::Teleoperation;
+      } else {
+        throw ConfigError("--method wants human or teleop, not '" + method + "'");
+      }
+    } else if (arg == "--mapping") {
+      std::string uid = value();
+      if (uid.empty()) throw ConfigError("--mapping wants a mapping uid, not an empty string");
+      o.mapping_uid = std::move(uid);
     } else if (arg == "--operator") {
       o.operator_name = value();
     } else if (arg == "--countdown") {
@@ -102,6 +124,11 @@ StudioOptions parse_studio_options(const std::vector<std::string>& args) {
       throw ConfigError("unknown option '" + args[i] + "' (see --help)");
     }
   }
+  if (o.mapping_uid && o.method != StudioMethod::Teleoperation)
+    throw ConfigError("--mapping only applies to --method teleop");
+  if ((o.sim_task || o.method == StudioMethod::Teleoperation) && o.rig == "synthetic")
+    throw ConfigError(std::string(o.sim_task ? "--task" : "--method teleop") +
+                      " needs the sim rig, not --rig synthetic");
   return o;
 }
 

@@ -13,6 +13,9 @@ namespace seedumi::studio {
 // Screen: a display exists or the user picked a Qt platform; Headless: neither.
 enum class DisplayMode : std::uint8_t { Screen = 0, Headless };
 
+// --method: how the session's demonstrations are made (paper: H and T).
+enum class StudioMethod : std::uint8_t { HumanDemo = 0, Teleoperation };
+
 struct StudioOptions {
   std::string rig = "sim";  // sim | synthetic | a rig file (resources/rigs/*.json)
   std::optional<std::filesystem::path> data_dir;  // --data; empty: SEEDUMI_DATA, then XDG
@@ -22,6 +25,12 @@ struct StudioOptions {
   std::optional<double> quit_after_s;
   // --show-dock, repeatable: docks (object name or title) raised before screenshots, in order.
   std::vector<std::string> show_docks;
+  // The setup the session starts in, as if picked in the Session panel: --task spray|ball|wipe,
+  // --method human|teleop, --mapping UID (teleop only; default: the catalog's first validated
+  // mapping). Unset: what the rig runs (a task rig file runs its task).
+  std::optional<std::string> sim_task;
+  std::optional<StudioMethod> method;
+  std::optional<std::string> mapping_uid;
   bool demo_session = false;
   bool reset_layout = false;
   int countdown_s = 3;

@@ -19,6 +19,7 @@ StudioRig::StudioRig(const std::string& rig_argument) : base_argument_(rig_argum
   // "synthetic" is no rig file: LiveRig builds the stand-in itself.
   sim_base_ = rig_argument != "synthetic" && is_sim_config(rig_config_for(rig_argument));
   rig_ = std::make_unique<LiveRig>(rig_argument, tap_, CameraUse::On);
+  base_task_ = running_task();
 }
 
 // The rig must stop pushing before the hub it pushes into goes away.
@@ -44,7 +45,12 @@ void StudioRig::rebuild(const std::string& sim_task, StudioRobotDrive drive) {
   const std::filesystem::path task_rig =
       default_task_file(sim_task).parent_path().parent_path().parent_path() / "rigs" /
       ("sim-task-" + sim_task + ".json");
-  RigConfig config = rig_config_for(sim_task.empty() ? base_argument_ : task_rig.string());
+  // The rig file the studio was started on when it runs what is asked (it may carry the
+  // operator's own latencies); "none" on a task rig file is the plain sim rig.
+  const std::string argument = sim_task == base_task_ ? base_argument_
+                               : sim_task.empty()     ? std::string("sim")
+                                                      : task_rig.string();
+  RigConfig config = rig_config_for(argument);
   for (auto& [role, spec] : config.roles) {
     if (spec.driver != "sim") continue;
     nlohmann::json p = spec.params.json();
@@ -68,6 +74,12 @@ SimRig* StudioRig::sim_rig() {
   if (rig == nullptr) return nullptr;
   auto* device = dynamic_cast<SimRigDevice*>(rig->encoders(EncoderSide::Human).get());
   return device != nullptr ? &device->sim_rig() : nullptr;
+}
+
+std::string StudioRig::running_task() {
+  SimRig* sim = sim_rig();
+  if (sim == nullptr || !sim->config().task_file) return {};
+  return load_task_spec(*sim->config().task_file).name;
 }
 
 void StudioRig::start_teleop(std::unique_ptr<TeleopMapper> mapper) {

@@ -43,6 +43,9 @@ class StudioRig {
   // (the old rig kept) when the task's rig file cannot be opened.
   void rebuild(const std::string& sim_task, StudioRobotDrive drive);
   SimRig* sim_rig();  // null off the sim
+  // The name of the sim task the rig runs now (resources/sim/tasks/<name>.json); empty: none,
+  // the calibration schedule, or no sim.
+  std::string running_task();
 
   // Teleoperation through `mapper` over the rig's hand and arm (the rig must be rebuilt with
   // StudioRobotDrive::Teleoperation). Error when the loop cannot arm.
@@ -59,6 +62,7 @@ class StudioRig {
   TeleopTap tap_{&hub_};
   std::string base_argument_;
   bool sim_base_ = false;
+  std::string base_task_;  // the task the rig file the studio was started on runs, if any
   bool started_ = false;
   std::unique_ptr<LiveRig> rig_;
   std::unique_ptr<TeleopMapper> mapper_;
