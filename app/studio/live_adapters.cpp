@@ -2,6 +2,7 @@
 
 #include <QString>
 
+#include "app/studio/studio_rig.hpp"
 #include "core/hand/hand_layout.hpp"
 
 namespace seedumi::studio {
@@ -89,6 +90,42 @@ FisheyeFeed::Update FisheyeFeed::poll(const StreamHub& hub, const HealthReport& 
     shown_frames_received_ = latest.frames_received;
   }
   return u;
+}
+
+namespace {
+
+TeleopLatencyFigure figure(const LatencySummary& l) {
+  return {l.count, l.p50_ms, l.p99_ms};
+}
+
+}  // namespace
+
+std::optional<TeleopHealth> teleop_health(StudioRig& rig) {
+  TeleopLoop* loop = rig.teleop();
+  if (loop == nullptr) return std::nullopt;
+  const TeleopStats s = loop->stats();
+  TeleopHealth h;
+  h.state = QString::fromStdString(std::string(teleop_state_name(s.state)));
+  h.mapping = QString::fromStdString(s.mapping_uid + " (" +
+                                     std::string(teleop_mapping_name(s.mapping)) + ")");
+  h.level = s.state == TeleopState::Running           ? HealthRowLevel::Ok
+            : s.state == TeleopState::HumanStreamLost ? HealthRowLevel::Warning
+                                                      : HealthRowLevel::Error;
+  h.sample_to_command = figure(s.sample_to_command);
+  h.command_to_response = figure(s.command_to_response);
+  h.studio_added = figure(s.studio_added);
+  h.stream_losses = s.stream_losses;
+  h.resumes = s.resumes;
+  const GuardCounters& c = s.guard.counters;
+  h.guard_clamped = c.clamped;
+  h.guard_step_limited = c.step_limited;
+  h.guard_holds = c.holds;
+  h.guard_faults = c.faults;
+  h.guard_estops = c.estops;
+  h.guard_text = QString::fromStdString(format_guard_status(s.guard));
+  if (!s.stop_reason.empty())
+    h.state += QStringLiteral(": ") + QString::fromStdString(s.stop_reason);
+  return h;
 }
 
 }  // namespace seedumi::studio

@@ -2,6 +2,7 @@
 // Adapters from core types to the widgets' small data interfaces. The widgets
 // never see a hub or a report; these functions are the only place that does.
 #include <cstdint>
+#include <optional>
 
 #include <QImage>
 
@@ -11,6 +12,8 @@
 #include "widgets/trace_source.hpp"
 
 namespace seedumi::studio {
+
+class StudioRig;
 
 // Encoder traces of both exoskeleton units, straight from the hub's live histories.
 class HubTraceSource final : public TraceSource {
@@ -44,5 +47,8 @@ class FisheyeFeed {
  private:
   std::uint64_t shown_frames_received_ = 0;
 };
+
+// The Health panel's teleoperation block, from the loop's stats; none when not teleoperating.
+std::optional<TeleopHealth> teleop_health(StudioRig& rig);
 
 }  // namespace seedumi::studio

@@ -327,6 +327,21 @@ bool MainWindow::raiseDock(const QString& name) {
   return false;
 }
 
+bool MainWindow::splitDock(const QString& name) {
+  for (QDockWidget* dock : findChildren<QDockWidget*>()) {
+    if (dock->windowTitle() != name && dock->objectName() != name) continue;
+    dock->show();
+    const QList<QDockWidget*> tabbed = tabifiedDockWidgets(dock);
+    if (tabbed.isEmpty()) return true;  // already on its own
+    QDockWidget* neighbour = tabbed.first();
+    neighbour->show();
+    splitDockWidget(neighbour, dock, Qt::Horizontal);
+    resizeDocks({neighbour, dock}, {1, 1}, Qt::Horizontal);  // half each
+    return true;
+  }
+  return false;
+}
+
 QStringList MainWindow::dockNames() const {
   QStringList names;
   for (const QDockWidget* dock : findChildren<QDockWidget*>())

@@ -95,6 +95,10 @@ class MainWindow : public QMainWindow {
   // Shows and raises the dock whose title or object name is `name` (its tab
   // comes to the front); false when no dock is called that.
   bool raiseDock(const QString& name);
+  // Takes that dock out of its tab group and shows it beside the tab it shared (the fisheye and
+  // the 3D hands at once, e.g. to compare the task scene in both); false when no dock is called
+  // that.
+  bool splitDock(const QString& name);
   // Every dock as "Title (object_name)", for the error about an unknown name.
   QStringList dockNames() const;
   // Grabs the window as it is now; IoError naming the file when it cannot be written.

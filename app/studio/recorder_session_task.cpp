@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <thread>
 
 #include <QCoreApplication>
@@ -58,9 +59,14 @@ void RecorderSession::attach_rig(StudioRig* rig) {
 std::vector<SessionChoice> RecorderSession::sim_tasks() const {
   std::vector<SessionChoice> out;
   if (rig_ == nullptr || !rig_->is_sim()) return out;
-  for (const TaskSpec& t : installed_tasks())
-    out.push_back({q(t.name), q(std::string(task_kind_name(t.kind)) + " task"), q(t.catalog_task),
-                   q(t.object)});
+  // Titled with the catalog task it records as: that is what the operator knows it by.
+  std::map<std::string, std::string> titles;
+  for (const TaskRecord& t : catalog_->tasks()) titles[t.name] = t.title;
+  for (const TaskSpec& t : installed_tasks()) {
+    const auto title = titles.find(t.catalog_task);
+    out.push_back({q(t.name), q(title != titles.end() ? title->second : t.catalog_task),
+                   q(t.catalog_task), q(t.object)});
+  }
   return out;
 }
 

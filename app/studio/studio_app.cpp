@@ -13,6 +13,7 @@
 #include "app/studio/catalog_episode_backend.hpp"
 #include "app/studio/catalog_mapping_registry.hpp"
 #include "app/studio/demo_session.hpp"
+#include "app/studio/live_adapters.hpp"
 #include "app/studio/main_window.hpp"
 #include "app/studio/recorder_session.hpp"
 #include "app/studio/replay_launcher.hpp"
@@ -96,38 +97,6 @@ class StartupProbe {
   std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
   std::string marks_;
 };
-
-TeleopLatencyFigure figure(const LatencySummary& l) {
-  return {l.count, l.p50_ms, l.p99_ms};
-}
-
-std::optional<TeleopHealth> teleop_health(StudioRig& rig) {
-  TeleopLoop* loop = rig.teleop();
-  if (loop == nullptr) return std::nullopt;
-  const TeleopStats s = loop->stats();
-  TeleopHealth h;
-  h.state = QString::fromStdString(std::string(teleop_state_name(s.state)));
-  h.mapping = QString::fromStdString(s.mapping_uid + " (" +
-                                     std::string(teleop_mapping_name(s.mapping)) + ")");
-  h.level = s.state == TeleopState::Running           ? HealthRowLevel::Ok
-            : s.state == TeleopState::HumanStreamLost ? HealthRowLevel::Warning
-                                                      : HealthRowLevel::Error;
-  h.sample_to_command = figure(s.sample_to_command);
-  h.command_to_response = figure(s.command_to_response);
-  h.studio_added = figure(s.studio_added);
-  h.stream_losses = s.stream_losses;
-  h.resumes = s.resumes;
-  const GuardCounters& c = s.guard.counters;
-  h.guard_clamped = c.clamped;
-  h.guard_step_limited = c.step_limited;
-  h.guard_holds = c.holds;
-  h.guard_faults = c.faults;
-  h.guard_estops = c.estops;
-  h.guard_text = QString::fromStdString(format_guard_status(s.guard));
-  if (!s.stop_reason.empty())
-    h.state += QStringLiteral(": ") + QString::fromStdString(s.stop_reason);
-  return h;
-}
 
 // The setup --task/--method/--mapping ask for; none when neither --task nor --method was given
 // (the rig keeps what it runs). ConfigError naming the flag when it cannot be had.
@@ -246,11 +215,21 @@ int run_studio(int argc, char** argv) {
   window.sessionPanel()->setCountdownSeconds(options.countdown_s);
   window.sessionPanel()->setOperatorName(QString::fromStdString(options.operator_name));
   window.sessionPanel()->reloadSetupChoices();
-  window.setStatusLine(QObject::tr("Rig: %1   \u00B7   Data: %2   \u00B7   Session: %3")
-                           .arg(QString::fromStdString(rig.name()),
-                                QString::fromStdString(session->root().path().string()),
-                                QString::fromStdString(session->session_uid())));
+  const auto show_status_line = [&] {
+    window.setStatusLine(QObject::tr("Rig: %1   \u00B7   Data: %2   \u00B7   Session: %3")
+                             .arg(QString::fromStdString(rig.name()),
+                                  QString::fromStdString(session->root().path().string()),
+                                  QString::fromStdString(session->session_uid())));
+  };
+  show_status_line();
   window.fisheyeView()->setLens(rig.fisheye_lens());
+  for (const std::string& dock : options.split_docks) {
+    if (!window.splitDock(QString::fromStdString(dock))) {
+      report_error(mode, "--split-dock: no dock called '" + dock + "'; the docks are: " +
+                             window.dockNames().join(QStringLiteral(", ")).toStdString());
+      return 2;
+    }
+  }
   for (const std::string& dock : options.show_docks) {
     if (!window.raiseDock(QString::fromStdString(dock))) {
       report_error(mode, "--show-dock: no dock called '" + dock + "'; the docks are: " +
@@ -266,6 +245,7 @@ int run_studio(int argc, char** argv) {
       session->apply_setup(*setup);
       window.sessionPanel()->reloadSetupChoices();
       window.fisheyeView()->setLens(rig.fisheye_lens());
+      show_status_line();  // the rig was rebuilt: a task scene has its own name
     }
   } catch (const std::exception& e) {
     report_error(mode, e.what());

@@ -48,6 +48,8 @@ std::string studio_usage() {
          "  --quit-after SECONDS   quit after this long (the demo session quits when done)\n"
          "  --show-dock NAME       raise this dock (title or object name, e.g. \"3D hands\");\n"
          "                         repeatable, for screenshots of docks that start behind a tab\n"
+         "  --split-dock NAME      show this dock beside the one it shares a tab group with\n"
+         "                         (e.g. \"3D hands\": the fisheye and the 3D view at once)\n"
          "  --demo-session         scripted short session: two episodes, one labelled success\n"
          "  --reset-layout         ignore the saved window layout\n"
          "Without a display (no DISPLAY, no WAYLAND_DISPLAY, no QT_QPA_PLATFORM) the studio\n"
@@ -114,6 +116,10 @@ StudioOptions parse_studio_options(const std::vector<std::string>& args) {
       std::string name = value();
       if (name.empty()) throw ConfigError("--show-dock wants a dock name, not an empty string");
       o.show_docks.push_back(std::move(name));
+    } else if (arg == "--split-dock") {
+      std::string name = value();
+      if (name.empty()) throw ConfigError("--split-dock wants a dock name, not an empty string");
+      o.split_docks.push_back(std::move(name));
     } else if (arg == "--demo-session" && !inline_value) {
       o.demo_session = true;
     } else if (arg == "--reset-layout" && !inline_value) {

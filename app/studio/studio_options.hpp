@@ -25,6 +25,8 @@ struct StudioOptions {
   std::optional<double> quit_after_s;
   // --show-dock, repeatable: docks (object name or title) raised before screenshots, in order.
   std::vector<std::string> show_docks;
+  // --split-dock, repeatable: docks taken out of their tab group, shown beside their neighbour.
+  std::vector<std::string> split_docks;
   // The setup the session starts in, as if picked in the Session panel: --task spray|ball|wipe,
   // --method human|teleop, --mapping UID (teleop only; default: the catalog's first validated
   // mapping). Unset: what the rig runs (a task rig file runs its task).
