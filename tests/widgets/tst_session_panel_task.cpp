@@ -21,9 +21,16 @@ constexpr std::int64_t kSecond = 1'000'000'000;
 
 class TaskBackend final : public SessionBackend {
  public:
-  std::vector<SessionChoice> tasks() const override { return {{"air_freshener_spray", ""}}; }
-  std::vector<SessionChoice> objects() const override { return {{"", "none"}}; }
-  QString start_episode(const SessionEpisodeRequest&) override {
+  std::vector<SessionChoice> tasks() const override {
+    return {{"screw_driving", "Screw Driving"},
+            {"air_freshener_spray", ""},
+            {"ball_throwing", "Ball Basket Throwing"}};
+  }
+  std::vector<SessionChoice> objects() const override {
+    return {{"", "none"}, {"spray_can", "Spray can"}};
+  }
+  QString start_episode(const SessionEpisodeRequest& r) override {
+    last_request = r;
     recording = true;
     finished = false;
     return QStringLiteral("ep-%1").arg(++started);
@@ -43,7 +50,9 @@ class TaskBackend final : public SessionBackend {
   void set_success(const QString&, std::optional<bool>) override {}
   void discard(const QString&) override {}
   std::vector<SessionChoice> sim_tasks() const override {
-    return {{"spray", "Spray can"}, {"ball", "Ball into basket"}, {"wipe", "Wipe the table"}};
+    return {{"spray", "Spray can", "air_freshener_spray", "spray_can"},
+            {"ball", "Ball into basket", "ball_throwing", ""},
+            {"wipe", "Wipe the table", "table_cleaning", ""}};
   }
   std::vector<SessionMappingChoice> teleop_mappings() const override {
     return {{"p_plus-1", "P+ p_plus-1", MappingChoiceKind::Learned},
@@ -62,6 +71,7 @@ class TaskBackend final : public SessionBackend {
     return SessionTaskStart{setup.sim_task, 3, 12345, {QStringLiteral("spray_can  x 0.452 m")}};
   }
   bool task_demo_finished() const override { return finished; }
+  SessionSetup current_setup() const override { return setup; }
   TeleopLinkState teleop_state() const override { return state; }
   void estop() override {
     ++estops;
@@ -73,6 +83,7 @@ class TaskBackend final : public SessionBackend {
   }
 
   SessionSetup setup;
+  SessionEpisodeRequest last_request;
   int applied = 0;
   int started = 0;
   int estops = 0;
@@ -117,6 +128,45 @@ SessionSetup teleop_setup(const char* task) {
 class TstSessionPanelTask : public QObject {
   Q_OBJECT
  private slots:
+  void pickers_show_what_the_rig_runs_and_the_catalog_task_follows() {
+    // The rig already runs spray in teleoperation (a task rig file, --task, --method).
+    TaskBackend backend;
+    backend.setup = teleop_setup("spray");
+    SessionPanel panel(backend);
+    auto* sim_task = panel.findChild<QComboBox*>(QStringLiteral("simTaskCombo"));
+    auto* method = panel.findChild<QComboBox*>(QStringLiteral("methodCombo"));
+    auto* mapping = panel.findChild<QComboBox*>(QStringLiteral("mappingCombo"));
+    auto* task = panel.findChild<QComboBox*>(QStringLiteral("taskCombo"));
+    auto* object = panel.findChild<QComboBox*>(QStringLiteral("objectCombo"));
+    QCOMPARE(backend.applied, 0);  // shown, not rebuilt
+    QCOMPARE(sim_task->currentData().toString(), QStringLiteral("spray"));
+    QCOMPARE(method->currentData().toInt(), int(CollectionMethod::Teleoperation));
+    QCOMPARE(mapping->currentText(), QStringLiteral("P+ p_plus-1"));
+    QCOMPARE(panel.setup().sim_task, QStringLiteral("spray"));
+    // The sim task records as its catalog task and object: the pickers say so and are locked.
+    QCOMPARE(task->currentData().toString(), QStringLiteral("air_freshener_spray"));
+    QVERIFY(!task->isEnabled());
+    QVERIFY(task->toolTip().contains(QStringLiteral("spray")));
+    QCOMPARE(object->currentData().toString(), QStringLiteral("spray_can"));
+    QVERIFY(!object->isEnabled());
+    // Another sim task moves the catalog task with it; a task without an object frees Object.
+    SessionSetup ball;
+    ball.sim_task = QStringLiteral("ball");
+    panel.chooseSetup(ball);
+    QCOMPARE(task->currentData().toString(), QStringLiteral("ball_throwing"));
+    QVERIFY(!task->isEnabled());
+    QVERIFY(object->isEnabled());
+    // None: the operator picks the catalog task again.
+    panel.chooseSetup(SessionSetup{});
+    QVERIFY(task->isEnabled());
+    QCOMPARE(task->toolTip(), QString());
+    task->setCurrentIndex(task->findData(QStringLiteral("screw_driving")));
+    panel.setCountdownSeconds(0);
+    panel.requestStart();
+    QCOMPARE(backend.last_request.task, QStringLiteral("screw_driving"));
+    panel.requestStop();
+  }
+
   void task_and_method_choice_reach_the_backend() {
     Fixture f;
     QComboBox* task = f.combo("simTaskCombo");

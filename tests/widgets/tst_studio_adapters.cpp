@@ -168,6 +168,41 @@ class TstStudioAdapters : public QObject {
     QVERIFY_THROWS_EXCEPTION(ConfigError, parse_studio_options({"s", "--frobnicate"}));
   }
 
+  void parsesSessionSetupOptions() {
+    const auto o = parse_studio_options(
+        {"s", "--task", "wipe", "--method", "teleop", "--mapping", "map-1", "--split-dock", "Fx"});
+    QCOMPARE(*o.sim_task, std::string("wipe"));
+    QCOMPARE(*o.method, StudioMethod::Teleoperation);
+    QCOMPARE(*o.mapping_uid, std::string("map-1"));
+    QCOMPARE(o.split_docks, std::vector<std::string>{"Fx"});
+    QCOMPARE(*parse_studio_options({"s", "--method=human"}).method, StudioMethod::HumanDemo);
+    const auto plain = parse_studio_options({"s"});
+    QVERIFY(!plain.sim_task && !plain.method && !plain.mapping_uid);
+    // Each bad value is refused with the flag named.
+    const auto error = [](std::vector<std::string> args) {
+      try {
+        parse_studio_options(args);
+      } catch (const ConfigError& e) {
+        return std::string(e.what());
+      }
+      return std::string("accepted");
+    };
+    QVERIFY(error({"s", "--task", "juggle"}).find("--task") != std::string::npos);
+    QVERIFY(error({"s", "--task", "juggle"}).find("juggle") != std::string::npos);
+    QVERIFY(error({"s", "--task"}).find("--task needs a value") != std::string::npos);
+    QVERIFY(error({"s", "--method", "telepathy"}).find("--method") != std::string::npos);
+    QVERIFY(error({"s", "--mapping", "m"}).find("--mapping only applies to --method teleop") !=
+            std::string::npos);
+    QVERIFY(error({"s", "--method", "human", "--mapping", "m"}).find("--mapping") !=
+            std::string::npos);
+    QVERIFY(error({"s", "--mapping", ""}).find("--mapping") != std::string::npos);
+    QVERIFY(error({"s", "--rig", "synthetic", "--task", "ball"}).find("--task needs the sim") !=
+            std::string::npos);
+    QVERIFY(error({"s", "--rig", "synthetic", "--method", "teleop"}).find("--method teleop") !=
+            std::string::npos);
+    QCOMPARE(error({"s", "--rig", "synthetic", "--method", "human"}), std::string("accepted"));
+  }
+
   void headlessOnlyWithoutAnyDisplay() {
     const auto env = [](std::map<std::string, std::string> vars) {
       return [vars](const char* name) -> const char* {
