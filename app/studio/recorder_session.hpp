@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "app/studio/studio_options.hpp"
 #include "core/catalog/catalog.hpp"
 #include "core/recorder/recording_controller.hpp"
 #include "core/recorder/recovery.hpp"
@@ -70,5 +71,13 @@ class RecorderSession final : public SessionBackend {
   std::uint64_t recording_demo_ = 0;  // the task demo the episode in progress records
   bool recording_ = false;
 };
+
+// The setup --task/--method/--mapping ask for, to apply before the session starts; none when
+// neither --task nor --method was given (the rig keeps what it runs). --method teleop without
+// --mapping takes the catalog's first validated mapping; --mapping may name one that failed
+// validation (said on stderr, and in the Session panel). ConfigError naming the flag when the
+// setup cannot be had.
+std::optional<SessionSetup> session_setup_from_options(const StudioOptions& options,
+                                                       RecorderSession& session);
 
 }  // namespace seedumi::studio

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iostream>
 #include <map>
 #include <thread>
 
@@ -205,6 +206,46 @@ void RecorderSession::estop() {
 
 void RecorderSession::request_resume() {
   if (TeleopLoop* loop = rig_ != nullptr ? rig_->teleop() : nullptr) loop->request_resume();
+}
+
+std::optional<SessionSetup> session_setup_from_options(const StudioOptions& o,
+                                                       RecorderSession& session) {
+  if (!o.sim_task && !o.method) return std::nullopt;
+  SessionSetup setup = session.current_setup();
+  if (o.sim_task) setup.sim_task = QString::fromStdString(*o.sim_task);
+  setup.method = o.method == StudioMethod::Teleoperation ? CollectionMethod::Teleoperation
+                                                         : CollectionMethod::HumanDemo;
+  if (setup.method != CollectionMethod::Teleoperation) return setup;
+  const std::vector<SessionMappingChoice> mappings = session.teleop_mappings();
+  QStringList offered;
+  for (const SessionMappingChoice& m : mappings) {
+    offered << m.uid;
+    if (o.mapping_uid ? m.uid.toStdString() == *o.mapping_uid
+                      : m.kind == MappingChoiceKind::Learned) {
+      setup.mapping_uid = m.uid;
+      setup.mapping_kind = m.kind;
+      return setup;
+    }
+  }
+  if (o.mapping_uid) {
+    // Named on purpose (e.g. a tiny calibration to try the loop): allowed, and said.
+    for (const MappingRecord& m : session.catalog().mappings()) {
+      if (m.uid != *o.mapping_uid || (m.kind != "p_plus" && m.kind != "p_minus")) continue;
+      std::cerr << "seedumi-studio: warning: mapping " << m.uid
+                << " failed validation; teleoperating through it because --mapping names it\n";
+      setup.mapping_uid = QString::fromStdString(m.uid);
+      setup.mapping_kind = MappingChoiceKind::Learned;
+      return setup;
+    }
+  }
+  if (o.mapping_uid)
+    throw ConfigError("--mapping: no P+ or P- mapping '" + *o.mapping_uid + "' in " +
+                      session.root().path().string() +
+                      " (offered: " + offered.join(QStringLiteral(", ")).toStdString() + ")");
+  throw ConfigError("--method teleop needs a validated mapping and " +
+                    session.root().path().string() +
+                    " has none: make one with `seedumi calibrate all --save`, or pass "
+                    "--mapping sim-ideal-debug to debug with the sim's ideal mapping");
 }
 
 }  // namespace seedumi::studio

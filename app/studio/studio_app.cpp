@@ -98,47 +98,6 @@ class StartupProbe {
   std::string marks_;
 };
 
-// The setup --task/--method/--mapping ask for; none when neither --task nor --method was given
-// (the rig keeps what it runs). ConfigError naming the flag when it cannot be had.
-std::optional<SessionSetup> startup_setup(const StudioOptions& o, RecorderSession& session) {
-  if (!o.sim_task && !o.method) return std::nullopt;
-  SessionSetup setup = session.current_setup();
-  if (o.sim_task) setup.sim_task = QString::fromStdString(*o.sim_task);
-  setup.method = o.method == StudioMethod::Teleoperation ? CollectionMethod::Teleoperation
-                                                         : CollectionMethod::HumanDemo;
-  if (setup.method != CollectionMethod::Teleoperation) return setup;
-  const std::vector<SessionMappingChoice> mappings = session.teleop_mappings();
-  QStringList offered;
-  for (const SessionMappingChoice& m : mappings) {
-    offered << m.uid;
-    if (o.mapping_uid ? m.uid.toStdString() == *o.mapping_uid
-                      : m.kind == MappingChoiceKind::Learned) {
-      setup.mapping_uid = m.uid;
-      setup.mapping_kind = m.kind;
-      return setup;
-    }
-  }
-  if (o.mapping_uid) {
-    // Named on purpose (e.g. a tiny calibration to try the loop): allowed, and said.
-    for (const MappingRecord& m : session.catalog().mappings()) {
-      if (m.uid != *o.mapping_uid || (m.kind != "p_plus" && m.kind != "p_minus")) continue;
-      std::cerr << "seedumi-studio: warning: mapping " << m.uid
-                << " failed validation; teleoperating through it because --mapping names it\n";
-      setup.mapping_uid = QString::fromStdString(m.uid);
-      setup.mapping_kind = MappingChoiceKind::Learned;
-      return setup;
-    }
-  }
-  if (o.mapping_uid)
-    throw ConfigError("--mapping: no P+ or P- mapping '" + *o.mapping_uid + "' in " +
-                      session.root().path().string() +
-                      " (offered: " + offered.join(QStringLiteral(", ")).toStdString() + ")");
-  throw ConfigError("--method teleop needs a validated mapping and " +
-                    session.root().path().string() +
-                    " has none: make one with `seedumi calibrate all --save`, or pass "
-                    "--mapping sim-ideal-debug to debug with the sim's ideal mapping");
-}
-
 }  // namespace
 
 int run_studio(int argc, char** argv) {
@@ -241,7 +200,7 @@ int run_studio(int argc, char** argv) {
   rig.start();
   probe.mark("rig_started");
   try {
-    if (const std::optional<SessionSetup> setup = startup_setup(options, *session)) {
+    if (const std::optional<SessionSetup> setup = session_setup_from_options(options, *session)) {
       session->apply_setup(*setup);
       window.sessionPanel()->reloadSetupChoices();
       window.fisheyeView()->setLens(rig.fisheye_lens());

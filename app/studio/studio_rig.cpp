@@ -45,6 +45,8 @@ void StudioRig::rebuild(const std::string& sim_task, StudioRobotDrive drive) {
   const std::filesystem::path task_rig =
       default_task_file(sim_task).parent_path().parent_path().parent_path() / "rigs" /
       ("sim-task-" + sim_task + ".json");
+  if (!sim_task.empty() && !std::filesystem::is_regular_file(task_rig))
+    throw ConfigError("no sim task '" + sim_task + "': there is no " + task_rig.string());
   // The rig file the studio was started on when it runs what is asked (it may carry the
   // operator's own latencies); "none" on a task rig file is the plain sim rig.
   const std::string argument = sim_task == base_task_ ? base_argument_

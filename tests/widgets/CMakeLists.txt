@@ -17,7 +17,8 @@ seedumi_add_tests(widgets KIND qttest NAMES ${panel_tests} LIBS seedumi_widgets
 seedumi_add_tests(widgets KIND qttest NAMES ${studio_tests} LIBS seedumi_studio_app
                   SOURCES widget_test_util.hpp
                   DEFINITIONS SEEDUMI_STUDIO="$<TARGET_FILE:seedumi-studio>"
-                  DEPENDS seedumi-studio)
+                              SEEDUMI_CLI="$<TARGET_FILE:seedumi>"
+                  DEPENDS seedumi-studio seedumi)
 
 foreach(feature exo browser review mapping export)
   add_subdirectory(${feature})
