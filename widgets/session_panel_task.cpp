@@ -324,7 +324,11 @@ void SessionPanel::refreshTeleop() {
       style = QStringLiteral("color: white; background: #b71c1c; font-weight: bold; padding: 3px;");
       break;
   }
-  teleop_state_label_->setText(detail.isEmpty() ? text : text + QStringLiteral("\n") + detail);
+  // While running the figures are the Health panel's (a second copy here only crowds the
+  // E-STOP); when the robot holds or stopped, the loop's reason is what the operator needs.
+  const bool show_detail = !detail.isEmpty() && teleop_state_ != TeleopLinkState::Running;
+  teleop_state_label_->setText(show_detail ? text + QStringLiteral("\n") + detail : text);
+  teleop_state_label_->setToolTip(detail);
   teleop_state_label_->setStyleSheet(style);
 
   method_throughput_->setText(

@@ -1,5 +1,7 @@
 #include "app/studio/main_window.hpp"
 
+#include <algorithm>
+
 #include "widgets/export/export_dialog.hpp"
 
 #include <QAction>
@@ -336,7 +338,9 @@ bool MainWindow::splitDock(const QString& name) {
     QDockWidget* neighbour = tabbed.first();
     neighbour->show();
     splitDockWidget(neighbour, dock, Qt::Horizontal);
-    resizeDocks({neighbour, dock}, {1, 1}, Qt::Horizontal);  // half each
+    // Half each, and wide enough to read both: the column grows at the expense of the traces.
+    const int each = std::max(320, neighbour->width() / 2);
+    resizeDocks({neighbour, dock}, {each, each}, Qt::Horizontal);
     return true;
   }
   return false;
