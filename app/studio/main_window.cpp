@@ -338,7 +338,8 @@ bool MainWindow::splitDock(const QString& name) {
     QDockWidget* neighbour = tabbed.first();
     neighbour->show();
     splitDockWidget(neighbour, dock, Qt::Horizontal);
-    // Half each, and wide enough to read both: the column grows at the expense of the traces.
+    // Half each, asking for 320 px apiece: the column grows at the expense of the traces as far
+    // as their minimum width lets it (about 290 px each in the default 1280 px window).
     const int each = std::max(320, neighbour->width() / 2);
     resizeDocks({neighbour, dock}, {each, each}, Qt::Horizontal);
     return true;

@@ -101,6 +101,33 @@ class TstStudioShowDock : public QObject {
     }
   }
 
+  void splitDockShowsTheFisheyeAndThe3dHandsAtOnce() {
+    QTemporaryDir data;
+    QVERIFY(data.isValid());
+    StudioRig rig("synthetic");
+    RecorderSession session(std::filesystem::path(data.path().toStdString()), rig.hub(),
+                            rig.name());
+    MainWindow window(rig.hub(), session, LayoutPersistence::Default);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QDockWidget* exo = dock_named(window, QStringLiteral("dock_exo"));
+    QDockWidget* fisheye = dock_named(window, QStringLiteral("dock_fisheye"));
+    QVERIFY(shown(fisheye) && !shown(exo));
+    QVERIFY(window.splitDock(QStringLiteral("3D hands")));
+    QVERIFY(shown(fisheye) && shown(exo));
+    QVERIFY(window.tabifiedDockWidgets(exo).isEmpty());
+    // Beside each other, wider than half the column they had (about 255 px each).
+    QVERIFY(exo->geometry().left() >= fisheye->geometry().right());
+    QVERIFY2(fisheye->width() >= 270 && exo->width() >= 270,
+             qPrintable(QStringLiteral("%1 / %2 px").arg(fisheye->width()).arg(exo->width())));
+    QVERIFY(window.splitDock(QStringLiteral("dock_exo")));  // already alone: nothing to do
+    QVERIFY(shown(fisheye) && shown(exo));
+    QVERIFY(!window.splitDock(QStringLiteral("Nope")));
+    const auto o = parse_studio_options({"s", "--split-dock", "3D hands"});
+    QCOMPARE(o.split_docks, std::vector<std::string>{"3D hands"});
+    QVERIFY_THROWS_EXCEPTION(ConfigError, parse_studio_options({"s", "--split-dock", ""}));
+  }
+
   void studioRefusesAnUnknownDockAndNamesTheValidOnes() {
     QTemporaryDir data;
     QVERIFY(data.isValid());
