@@ -1,5 +1,7 @@
 #include "app/studio/main_window.hpp"
 
+#include <algorithm>
+
 #include "widgets/export/export_dialog.hpp"
 
 #include <QAction>
@@ -322,6 +324,24 @@ bool MainWindow::raiseDock(const QString& name) {
     if (dock->windowTitle() != name && dock->objectName() != name) continue;
     dock->show();
     dock->raise();
+    return true;
+  }
+  return false;
+}
+
+bool MainWindow::splitDock(const QString& name) {
+  for (QDockWidget* dock : findChildren<QDockWidget*>()) {
+    if (dock->windowTitle() != name && dock->objectName() != name) continue;
+    dock->show();
+    const QList<QDockWidget*> tabbed = tabifiedDockWidgets(dock);
+    if (tabbed.isEmpty()) return true;  // already on its own
+    QDockWidget* neighbour = tabbed.first();
+    neighbour->show();
+    splitDockWidget(neighbour, dock, Qt::Horizontal);
+    // Half each, asking for 320 px apiece: the column grows at the expense of the traces as far
+    // as their minimum width lets it (about 290 px each in the default 1280 px window).
+    const int each = std::max(320, neighbour->width() / 2);
+    resizeDocks({neighbour, dock}, {each, each}, Qt::Horizontal);
     return true;
   }
   return false;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "app/studio/studio_options.hpp"
 #include "core/catalog/catalog.hpp"
 #include "core/recorder/recording_controller.hpp"
 #include "core/recorder/recovery.hpp"
@@ -42,7 +43,9 @@ class RecorderSession final : public SessionBackend {
 
   // Sim tasks and teleoperation on the studio's rig (recorder_session_task.cpp); without a rig
   // (tests) the SessionBackend defaults apply.
-  void attach_rig(StudioRig* rig) { rig_ = rig; }
+  // The setup starts as what the rig runs: a task rig file runs its task.
+  void attach_rig(StudioRig* rig);
+  SessionSetup current_setup() const override { return setup_; }
   std::vector<SessionChoice> sim_tasks() const override;
   std::vector<SessionMappingChoice> teleop_mappings() const override;
   void apply_setup(const SessionSetup& setup) override;
@@ -68,5 +71,13 @@ class RecorderSession final : public SessionBackend {
   std::uint64_t recording_demo_ = 0;  // the task demo the episode in progress records
   bool recording_ = false;
 };
+
+// The setup --task/--method/--mapping ask for, to apply before the session starts; none when
+// neither --task nor --method was given (the rig keeps what it runs). --method teleop without
+// --mapping takes the catalog's first validated mapping; --mapping may name one that failed
+// validation (said on stderr, and in the Session panel). ConfigError naming the flag when the
+// setup cannot be had.
+std::optional<SessionSetup> session_setup_from_options(const StudioOptions& options,
+                                                       RecorderSession& session);
 
 }  // namespace seedumi::studio

@@ -5,7 +5,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iostream>
+#include <map>
 #include <thread>
+
+#include <QCoreApplication>
 
 #include "app/pipelines/teleop/teleop_mapper.hpp"
 #include "app/studio/recorder_session.hpp"
@@ -33,6 +37,10 @@ std::vector<TaskSpec> installed_tasks() {
   return out;
 }
 
+QString tr_failed_validation() {
+  return QCoreApplication::translate("seedumi::studio", "  \u2014 FAILED validation (--mapping)");
+}
+
 QString start_line(const TaskStartPose& p) {
   return QStringLiteral("%1  x %2 m  y %3 m  yaw %4\u00B0")
       .arg(q(p.body))
@@ -43,23 +51,39 @@ QString start_line(const TaskStartPose& p) {
 
 }  // namespace
 
+void RecorderSession::attach_rig(StudioRig* rig) {
+  rig_ = rig;
+  setup_ = SessionSetup{};
+  if (rig_ != nullptr) setup_.sim_task = q(rig_->running_task());
+}
+
 std::vector<SessionChoice> RecorderSession::sim_tasks() const {
   std::vector<SessionChoice> out;
   if (rig_ == nullptr || !rig_->is_sim()) return out;
-  for (const TaskSpec& t : installed_tasks())
-    out.push_back({q(t.name), q(std::string(task_kind_name(t.kind)) + " task")});
+  // Titled with the catalog task it records as: that is what the operator knows it by.
+  std::map<std::string, std::string> titles;
+  for (const TaskRecord& t : catalog_->tasks()) titles[t.name] = t.title;
+  for (const TaskSpec& t : installed_tasks()) {
+    const auto title = titles.find(t.catalog_task);
+    out.push_back({q(t.name), q(title != titles.end() ? title->second : t.catalog_task),
+                   q(t.catalog_task), q(t.object)});
+  }
   return out;
 }
 
 std::vector<SessionMappingChoice> RecorderSession::teleop_mappings() const {
   std::vector<SessionMappingChoice> out;
   for (const MappingRecord& m : catalog_->mappings()) {
-    if (m.validation != MappingValidation::Passed) continue;
     if (m.kind != "p_plus" && m.kind != "p_minus") continue;
-    out.push_back({q(m.uid),
-                   QStringLiteral("%1 %2").arg(
-                       m.kind == "p_plus" ? QStringLiteral("P+") : QStringLiteral("P-"), q(m.uid)),
-                   MappingChoiceKind::Learned});
+    // One that failed validation only when the session was started on it by name (--mapping):
+    // the operator then reads that it failed instead of a mapping the robot does not follow.
+    const bool named =
+        setup_.mapping_kind == MappingChoiceKind::Learned && setup_.mapping_uid == q(m.uid);
+    if (m.validation != MappingValidation::Passed && !named) continue;
+    QString title = QStringLiteral("%1 %2").arg(
+        m.kind == "p_plus" ? QStringLiteral("P+") : QStringLiteral("P-"), q(m.uid));
+    if (m.validation != MappingValidation::Passed) title += tr_failed_validation();
+    out.push_back({q(m.uid), title, MappingChoiceKind::Learned});
   }
   if (rig_ != nullptr && rig_->is_sim())
     out.push_back({QStringLiteral("sim-ideal-debug"), QString(), MappingChoiceKind::SimIdealDebug});
@@ -97,7 +121,9 @@ void RecorderSession::prepare_task_episode(EpisodeRequest& r) {
   }
   SimRig* sim = rig_ != nullptr ? rig_->sim_rig() : nullptr;
   if (setup_.sim_task.isEmpty() || sim == nullptr || !sim->config().task_file) return;
-  r.task = load_task_spec(*sim->config().task_file).catalog_task;
+  const TaskSpec spec = load_task_spec(*sim->config().task_file);
+  r.task = spec.catalog_task;
+  if (!spec.object.empty()) r.object = spec.object;
   // A fresh demo from its own randomised start; wait (briefly) for the physics thread to begin it.
   const std::uint64_t before = sim->task_status().episode;
   sim->restart_task();
@@ -180,6 +206,46 @@ void RecorderSession::estop() {
 
 void RecorderSession::request_resume() {
   if (TeleopLoop* loop = rig_ != nullptr ? rig_->teleop() : nullptr) loop->request_resume();
+}
+
+std::optional<SessionSetup> session_setup_from_options(const StudioOptions& o,
+                                                       RecorderSession& session) {
+  if (!o.sim_task && !o.method) return std::nullopt;
+  SessionSetup setup = session.current_setup();
+  if (o.sim_task) setup.sim_task = QString::fromStdString(*o.sim_task);
+  setup.method = o.method == StudioMethod::Teleoperation ? CollectionMethod::Teleoperation
+                                                         : CollectionMethod::HumanDemo;
+  if (setup.method != CollectionMethod::Teleoperation) return setup;
+  const std::vector<SessionMappingChoice> mappings = session.teleop_mappings();
+  QStringList offered;
+  for (const SessionMappingChoice& m : mappings) {
+    offered << m.uid;
+    if (o.mapping_uid ? m.uid.toStdString() == *o.mapping_uid
+                      : m.kind == MappingChoiceKind::Learned) {
+      setup.mapping_uid = m.uid;
+      setup.mapping_kind = m.kind;
+      return setup;
+    }
+  }
+  if (o.mapping_uid) {
+    // Named on purpose (e.g. a tiny calibration to try the loop): allowed, and said.
+    for (const MappingRecord& m : session.catalog().mappings()) {
+      if (m.uid != *o.mapping_uid || (m.kind != "p_plus" && m.kind != "p_minus")) continue;
+      std::cerr << "seedumi-studio: warning: mapping " << m.uid
+                << " failed validation; teleoperating through it because --mapping names it\n";
+      setup.mapping_uid = QString::fromStdString(m.uid);
+      setup.mapping_kind = MappingChoiceKind::Learned;
+      return setup;
+    }
+  }
+  if (o.mapping_uid)
+    throw ConfigError("--mapping: no P+ or P- mapping '" + *o.mapping_uid + "' in " +
+                      session.root().path().string() +
+                      " (offered: " + offered.join(QStringLiteral(", ")).toStdString() + ")");
+  throw ConfigError("--method teleop needs a validated mapping and " +
+                    session.root().path().string() +
+                    " has none: make one with `seedumi calibrate all --save`, or pass "
+                    "--mapping sim-ideal-debug to debug with the sim's ideal mapping");
 }
 
 }  // namespace seedumi::studio
