@@ -11,6 +11,7 @@ seedumi_add_tests(drivers/replay KIND gtest LIBS seedumi_drivers LABEL drivers)
 seedumi_add_tests(drivers/rig KIND gtest LIBS seedumi_drivers LABEL drivers)
 seedumi_add_tests(drivers/uvc KIND gtest LIBS seedumi_drivers LABEL drivers)
 seedumi_add_tests(drivers/serial KIND gtest LIBS seedumi_drivers_serial util LABEL drivers)
+seedumi_add_tests(drivers/policy KIND gtest LIBS seedumi_drivers_policy LABEL drivers TIMEOUT 120)
 seedumi_add_tests(drivers/sim KIND gtest LIBS seedumi_drivers_sim mujoco::mujoco)
 seedumi_add_tests(drivers/sim_camera KIND gtest LIBS seedumi_drivers_sim_camera OpenCV::imgcodecs)
 
