@@ -20,6 +20,7 @@ seedumi_add_tests(drivers/sim_camera KIND gtest LIBS seedumi_drivers_sim_camera 
 seedumi_add_tests(app/pipelines/calibration KIND gtest LIBS seedumi_pipelines LABEL calibration)
 seedumi_add_tests(app/pipelines/teleop KIND gtest LIBS seedumi_pipelines LABEL teleop)
 seedumi_add_tests(app/pipelines/collect KIND gtest LIBS seedumi_pipelines LABEL collect)
+seedumi_add_tests(app/pipelines/rollout KIND gtest LIBS seedumi_pipelines LABEL rollout)
 # The CLI's commands in-process: `seedumi encoders` against a pty, `calibrate replay` over the
 # pipeline it drives.
 seedumi_add_tests(app/cli KIND gtest LIBS seedumi_cli_calibrate util LABEL cli)
