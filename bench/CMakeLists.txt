@@ -53,3 +53,10 @@ add_executable(bench_teleop teleop_bench.cpp)
 seedumi_layer(bench_teleop bench)
 target_link_libraries(bench_teleop PRIVATE seedumi_pipelines seedumi_core)
 seedumi_warnings(bench_teleop)
+
+# The openpi policy client's per-step overhead against the local Python server (drivers/policy).
+add_executable(bench_policy policy_bench.cpp)
+seedumi_layer(bench_policy bench)
+target_link_libraries(bench_policy PRIVATE seedumi_drivers_policy seedumi_core)
+target_compile_definitions(bench_policy PRIVATE SEEDUMI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+seedumi_warnings(bench_policy)

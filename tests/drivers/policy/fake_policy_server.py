@@ -31,8 +31,23 @@ FORMATS = {"|u1": "B", "|i1": "b", "|b1": "?", "<u2": "H", "<i2": "h", "<u4": "I
 
 
 class Array:
-    def __init__(self, dtype, shape, values):
-        self.dtype, self.shape, self.values = dtype, tuple(shape), list(values)
+    """An array as numpy would hold it: dtype, shape, and the raw bytes, decoded on demand
+    (like np.frombuffer, receiving a 224x224 image costs no per-element work)."""
+
+    def __init__(self, dtype, shape, values=None, data=None):
+        self.dtype, self.shape, self._values, self._data = dtype, tuple(shape), values, data
+
+    @property
+    def values(self):
+        if self._values is None:
+            size = struct.calcsize(FORMATS[self.dtype])
+            self._values = list(struct.unpack(
+                "<%d%s" % (len(self._data) // size, FORMATS[self.dtype]), self._data))
+        return self._values
+
+    @values.setter
+    def values(self, v):
+        self._values = list(v)
 
 
 def pack_array(obj):
@@ -45,10 +60,7 @@ def pack_array(obj):
 
 def unpack_array(obj):
     if b"__ndarray__" in obj:
-        dtype, data, shape = obj[b"dtype"], obj[b"data"], obj[b"shape"]
-        size = struct.calcsize(FORMATS[dtype])
-        values = struct.unpack("<%d%s" % (len(data) // size, FORMATS[dtype]), data)
-        return Array(dtype, shape, values)
+        return Array(obj[b"dtype"], obj[b"shape"], data=obj[b"data"])
     return obj
 
 
