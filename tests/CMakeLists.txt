@@ -31,3 +31,11 @@ add_subdirectory(widgets)
 
 # The layering and the one clang-format style (tests/layering/CMakeLists.txt).
 add_subdirectory(layering)
+
+# The TorchScript policy test writes its tiny module with libtorch's C++ API: it needs torch's
+# headers, which seedumi_learn keeps private.
+if(TARGET learn_test_torchscript_policy)
+  find_package(Torch REQUIRED)
+  target_include_directories(learn_test_torchscript_policy SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
+  target_link_libraries(learn_test_torchscript_policy PRIVATE ${TORCH_LIBRARIES})
+endif()

@@ -11,7 +11,9 @@ add_library(seedumi_learn STATIC
   mlp_regressor.cpp
   mapping_model.cpp
   mapping_finetune.cpp
-  artifact_regressor.cpp)
+  artifact_regressor.cpp
+  # Rollouts (issue 13): a torch.jit-exported ACT or DP policy run in process.
+  torchscript_policy.cpp)
 seedumi_layer(seedumi_learn core)
 # Torch is PRIVATE so users compile without its headers; its libs still propagate for linking
 # because the library is static.
