@@ -24,7 +24,9 @@ add_library(seedumi_pipelines STATIC
   teleop/teleop_mapper.cpp
   teleop/teleop_runner.cpp
   # Task demonstrations on the sim rig, in lockstep with the fisheye (issue 12).
-  collect/collect_task.cpp)
+  collect/collect_task.cpp
+  # Policy rollouts on the sim robot hand (issue 13).
+  rollout/sim_rollout.cpp)
 seedumi_layer(seedumi_pipelines pipelines)
 target_link_libraries(seedumi_pipelines PUBLIC seedumi_calibration_types seedumi_drivers_sim
                                                seedumi_drivers_sim_camera
