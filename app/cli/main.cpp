@@ -7,6 +7,7 @@
 #include "app/cli/cmd_export.hpp"
 #include "app/cli/cmd_mapping.hpp"
 #include "app/cli/cmd_rig.hpp"
+#include "app/cli/cmd_rollout.hpp"
 #include "app/cli/cmd_teleop.hpp"
 #include "core/errors.hpp"
 
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
   add_inspect_command(app, run);
   add_label_commands(app, run);
   add_collect_command(app, run);
+  add_rollout_command(app, run);
   add_encoders_command(app, run);
   add_rig_command(app, run);
   add_mapping_command(app, run);

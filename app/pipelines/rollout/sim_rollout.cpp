@@ -261,6 +261,12 @@ RolloutReport run_sim_rollouts(EpisodeStore& store, Catalog& catalog, Policy& po
       js.t = stamp(ts);
       if (tick % 1024 == 0) wait_for_room(rec, StreamKind::RobotJointState);
       rec.on_joint_state(js);
+      if (tick % 10 == 0) {  // the (fixed) wrist at 100 Hz, so a rollout exports and replays
+        PoseSample ps;
+        ps.t = stamp(t);
+        wait_for_room(rec, StreamKind::WristPose);
+        rec.on_pose(ps);
+      }
       live.push_encoders(ts, s.encoder_rad, 0);
       live.push_pose(ts, identity);
       while (next_frame_ns <= ts) {
