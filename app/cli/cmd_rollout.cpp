@@ -10,8 +10,10 @@
 #include <cmath>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "app/cli/cancel_watch.hpp"
+#include "app/pipelines/rollout/dataset_contract.hpp"
 #include "app/pipelines/rollout/sim_rollout.hpp"
 #include "core/errors.hpp"
 #include "core/learn/torchscript_policy.hpp"
@@ -34,8 +36,8 @@ struct RolloutCliOptions {
   std::size_t execute_steps = 8;
   double decay = 0.01;
   std::size_t horizon = 16;
-  double fps = 30.0;
-  int image_size = 224;
+  std::optional<double> fps;
+  std::optional<int> image_size;
 };
 
 std::unique_ptr<Policy> make_policy(const RolloutCliOptions& o, CliContext& ctx,
@@ -90,12 +92,25 @@ int run_rollout(const GlobalOptions& global, const RolloutCliOptions& o) {
   RolloutOptions ro;
   ro.task = o.task;
   ro.condition = o.condition;
+  if (!o.dataset.empty()) {
+    // The dataset's own contract: what the policy was trained on.
+    if (o.fps || o.image_size)
+      throw ConfigError("--fps and --image-size come from --dataset's manifest.json; drop them");
+    const DatasetContract c = read_dataset_contract(o.dataset);
+    ro.sample = c.sample;
+    ro.mapping = c.mapping_uid;
+    if (ro.condition.empty()) ro.condition = c.condition;
+    if (ro.condition != c.condition)
+      throw ConfigError("--condition " + ro.condition + ", but the dataset " + o.dataset +
+                        " was exported for condition " + c.condition);
+  } else {
+    ro.sample.fps = o.fps.value_or(30.0);
+    ro.sample.image_width = ro.sample.image_height = o.image_size.value_or(224);
+  }
   ro.prompt = o.prompt;
   ro.episodes = o.episodes;
   ro.seed = o.seed;
   ro.duration_s = o.duration_s;
-  ro.sample.fps = o.fps;
-  ro.sample.image_width = ro.sample.image_height = o.image_size;
   if (o.execution == "ensemble")
     ro.chunks.mode = ChunkExecution::TemporalEnsemble;
   else if (o.execution == "receding")
@@ -158,7 +173,9 @@ void add_rollout_command(CLI::App& app, Runner& run) {
   auto* cmd = app.add_subcommand("rollout", "run a policy on the sim robot hand, recorded");
   cmd->add_option("--policy", opts->policy, "ws://HOST:PORT (openpi server), FILE.pt, replay:UID")
       ->required();
-  cmd->add_option("--dataset", opts->dataset, "exported LeRobot dataset (FILE.pt: its stats)");
+  cmd->add_option("--dataset", opts->dataset,
+                  "the exported dataset: its manifest.json sets the observation, its stats.json "
+                  "normalises FILE.pt");
   cmd->add_option("--task", opts->task, "catalog task the rollout is for (recorded)");
   cmd->add_option("--condition", opts->condition, "T, P- or P+: the training data's condition");
   cmd->add_option("--prompt", opts->prompt, "task text for language-conditioned policies");
@@ -170,8 +187,9 @@ void add_rollout_command(CLI::App& app, Runner& run) {
   cmd->add_option("--execute-steps", opts->execute_steps, "receding: steps of each chunk");
   cmd->add_option("--decay", opts->decay, "ensemble: m in w_i = exp(-m i)");
   cmd->add_option("--horizon", opts->horizon, "replay: chunk length");
-  cmd->add_option("--fps", opts->fps, "policy steps per second (the dataset's fps)");
-  cmd->add_option("--image-size", opts->image_size, "observation image side (the dataset's)");
+  cmd->add_option("--fps", opts->fps, "policy steps per second, without --dataset (default 30)");
+  cmd->add_option("--image-size", opts->image_size,
+                  "observation image side, without --dataset (default 224)");
   cmd->callback(
       [opts, &run] { run = [opts](const GlobalOptions& g) { return run_rollout(g, *opts); }; });
 }

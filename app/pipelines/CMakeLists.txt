@@ -26,6 +26,7 @@ add_library(seedumi_pipelines STATIC
   # Task demonstrations on the sim rig, in lockstep with the fisheye (issue 12).
   collect/collect_task.cpp
   # Policy rollouts on the sim robot hand (issue 13).
+  rollout/dataset_contract.cpp
   rollout/sim_rollout.cpp)
 seedumi_layer(seedumi_pipelines pipelines)
 target_link_libraries(seedumi_pipelines PUBLIC seedumi_calibration_types seedumi_drivers_sim
