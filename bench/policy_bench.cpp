@@ -18,9 +18,11 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/export/sample_contract.hpp"
+#include "core/policy/policy_executor.hpp"
 #include "drivers/policy/openpi_policy.hpp"
 
 extern char** environ;
@@ -127,7 +129,44 @@ int main(int argc, char** argv) {
       server_ms.push_back(infer);
       overhead_ms.push_back(b + rt - infer);
     }
+    // The control loop while inference runs: a 1 kHz loop (sleep_until each 1 ms deadline)
+    // calls command_at() every tick and observe() every policy step, against a server that
+    // takes 30 ms per chunk ("slow:30"). Lateness = when the tick's work finished - its deadline.
+    std::vector<double> late_ms, call_ms;
+    std::size_t holding = 0;
+    std::size_t chunks = 0;
+    {
+      seedumi::PolicyExecutor executor(
+          policy, {{seedumi::ChunkExecution::TemporalEnsemble, 0.01, 1}, options.fps});
+      const int ticks = 3000;
+      const auto start = Clock::now();
+      std::int64_t next_k = 0;
+      for (int t = 0; t < ticks; ++t) {
+        const auto due = start + std::chrono::milliseconds(t);
+        std::this_thread::sleep_until(due);
+        const auto c0 = Clock::now();
+        const seedumi::TimeNs t_ns = static_cast<seedumi::TimeNs>(t) * seedumi::kNsPerMs;
+        if (static_cast<double>(t) >= static_cast<double>(next_k) * 1000.0 / options.fps) {
+          seedumi::PolicyObservation o = obs;
+          o.step = next_k++;
+          o.prompt = "slow:30";
+          executor.observe(std::move(o), t_ns);
+        }
+        const seedumi::ExecutorCommand c = executor.command_at(t_ns);
+        if (c.state == seedumi::ExecutorState::Holding) ++holding;
+        call_ms.push_back(ms_since(c0));
+        late_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - due).count());
+      }
+      chunks = executor.take_records().size();
+    }
     report = {{"benchmark", "policy_client"},
+              {"control_loop_1khz_while_inferring",
+               {{"server_infer_ms", 30},
+                {"ticks", late_ms.size()},
+                {"chunks", chunks},
+                {"holding_ticks", holding},
+                {"tick_lateness", summary(late_ms)},
+                {"control_thread_work", summary(call_ms)}}},
               {"steps", steps},
               {"image", std::to_string(size) + "x" + std::to_string(size)},
               {"horizon", horizon},
