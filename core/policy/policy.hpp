@@ -74,6 +74,10 @@ class Policy {
   virtual PolicyReply infer(const PolicyObservation& observation) = 0;
   // A new episode begins: forget any state kept between calls.
   virtual void reset() = 0;
+  // Any thread: makes an infer() in progress end soon with PolicyError(Disconnected), for a
+  // rollout that is being stopped while a server hangs. The policy may be unusable afterwards
+  // (openpi: the connection is closed). Default: nothing (in-process policies return soon).
+  virtual void interrupt() {}
 };
 
 }  // namespace seedumi

@@ -76,6 +76,10 @@ OpenpiPolicy::OpenpiPolicy(OpenpiConfig config) : config_(std::move(config)) {
 
 OpenpiPolicy::~OpenpiPolicy() = default;
 
+void OpenpiPolicy::interrupt() {
+  connection_->abort("interrupted by the studio (the rollout was stopped)");
+}
+
 std::string OpenpiPolicy::pack_observation(const PolicyObservation& obs) {
   const ObservationSample& s = obs.sample;
   const std::size_t expected =

@@ -61,6 +61,7 @@ class OpenpiPolicy final : public Policy {
   const nlohmann::json& server_metadata() const { return server_metadata_; }
   PolicyReply infer(const PolicyObservation& observation) override;
   void reset() override {}
+  void interrupt() override;
 
   // One raw request / reply: the packed map in, the decoded reply out, with
   // the protocol's error handling. For tests and the benchmark.

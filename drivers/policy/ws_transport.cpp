@@ -109,6 +109,12 @@ class WsppConnection final : public Connection {
     return state_ == State::Closed ? ReceiveStatus::Closed : ReceiveStatus::TimedOut;
   }
 
+  void abort(const std::string& reason) override {
+    set_state(State::Closed, reason);
+    websocketpp::lib::error_code ec;
+    client_.close(hdl_, websocketpp::close::status::going_away, reason, ec);
+  }
+
   std::string close_reason() const override {
     std::lock_guard<std::mutex> lock(mutex_);
     return state_ == State::Closed ? reason_ : std::string();

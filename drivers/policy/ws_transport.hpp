@@ -40,6 +40,8 @@ class Connection {
   virtual ReceiveStatus receive(Frame& out, std::chrono::milliseconds timeout) = 0;
   // "closed by the server with code 1011 (reason)", "connection lost (...)"; empty while open.
   virtual std::string close_reason() const = 0;
+  // Any thread: closes the connection now; a receive() waiting returns Closed.
+  virtual void abort(const std::string& reason) = 0;
 };
 
 struct HttpReply {

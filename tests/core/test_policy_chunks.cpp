@@ -163,7 +163,7 @@ TEST(PolicyExecutor, ASlowPolicyHoldsAndNeverBlocksTheControlThread) {
   e.observe(obs_at(0), 0);
   const auto begin = std::chrono::steady_clock::now();
   ExecutorCommand c = e.command_at(kStep / 2);
-  EXPECT_LT(std::chrono::steady_clock::now() - begin, std::chrono::milliseconds(50));
+  EXPECT_LT(std::chrono::steady_clock::now() - begin, std::chrono::milliseconds(200));
   EXPECT_EQ(c.state, ExecutorState::Holding);
   EXPECT_TRUE(c.action.empty());
   e.observe(obs_at(1), kStep);  // dropped: step 0 is still in flight

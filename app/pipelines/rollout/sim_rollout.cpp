@@ -293,7 +293,11 @@ RolloutReport run_sim_rollouts(EpisodeStore& store, Catalog& catalog, Policy& po
       }
       log_records(ts);
     }
-    // Ending: the hand keeps its last checked command (an e-stop already disabled it).
+    // Ending: the hand keeps its last checked command (an e-stop already disabled it). A stop
+    // does not wait for a hung server: an inference in flight is interrupted.
+    if ((end == RolloutEnd::Cancelled || end == RolloutEnd::EStopped) &&
+        executor.request_in_flight())
+      policy.interrupt();
     const TimeNs t_end = static_cast<TimeNs>(tick) * kNsPerMs;
     log_records(t_end);
     out.end = end;

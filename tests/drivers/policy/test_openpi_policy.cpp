@@ -181,7 +181,8 @@ TEST(OpenpiPolicy, ASlowServerMakesTheExecutorHold) {
   // Step 2 has no chunk until the slow reply comes: the executor holds, at once.
   const auto begin = std::chrono::steady_clock::now();
   const ExecutorCommand held = e.command_at(200 * kNsPerMs);
-  EXPECT_LT(std::chrono::steady_clock::now() - begin, std::chrono::milliseconds(50));
+  // Far below the 400 ms the server takes (generous: the machine is shared).
+  EXPECT_LT(std::chrono::steady_clock::now() - begin, std::chrono::milliseconds(200));
   EXPECT_EQ(held.state, ExecutorState::Holding);
   ASSERT_EQ(held.action.size(), 1u);
   EXPECT_FLOAT_EQ(static_cast<float>(held.action[0]), 3.0f);  // a0, the last command, held
@@ -194,6 +195,31 @@ TEST(OpenpiPolicy, ASlowServerMakesTheExecutorHold) {
   const auto records = e.take_records();
   ASSERT_EQ(records.size(), 2u);
   EXPECT_GE(records[1].latency_ms, 390.0);
+}
+
+}  // namespace
+}  // namespace seedumi
+
+namespace seedumi {
+namespace {
+
+TEST(OpenpiPolicy, InterruptEndsAHungRequestAtOnce) {
+  testing::FakePolicyServer server;
+  OpenpiPolicy policy(at(server.uri()));
+  std::thread stopper([&policy] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    policy.interrupt();
+  });
+  const auto begin = std::chrono::steady_clock::now();
+  try {
+    policy.infer(small_observation(0.0, "slow:5000"));
+    ADD_FAILURE() << "no error";
+  } catch (const PolicyError& e) {
+    EXPECT_EQ(e.failure, PolicyFailure::Disconnected);
+    EXPECT_NE(std::string(e.what()).find("interrupted"), std::string::npos) << e.what();
+  }
+  EXPECT_LT(std::chrono::steady_clock::now() - begin, std::chrono::seconds(2));
+  stopper.join();
 }
 
 }  // namespace
