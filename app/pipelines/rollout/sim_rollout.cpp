@@ -195,7 +195,7 @@ RolloutReport run_sim_rollouts(EpisodeStore& store, Catalog& catalog, Policy& po
     const RobotStep& rest = robot.step(robot.last().position_rad);
     measured.position_rad = rest.position_rad;
     measured.effort_nm = rest.effort_nm;
-    guard.arm(measured);
+    const ArmResult armed = guard.arm(measured);
     // The reading at t = 0, so tick 0 has an encoder sample at (not only after) its time.
     live.push_encoders(0, rest.encoder_rad, 0);
     live.push_pose(0, identity);
@@ -207,6 +207,12 @@ RolloutReport run_sim_rollouts(EpisodeStore& store, Catalog& catalog, Policy& po
     std::uint64_t hold_ticks = 0;
     RolloutEnd end = RolloutEnd::Completed;
     std::uint64_t tick = 0;
+    if (armed != ArmResult::Armed) {  // nothing would reach the hand: say so, do not pretend
+      end = RolloutEnd::GuardFault;
+      out.reason = "the guard did not arm (" + std::string(arm_result_name(armed)) + ": " +
+                   guard.last_fault_reason() + ")";
+      tick = total_ticks;
+    }
     for (; tick < total_ticks && !rec.failed(); ++tick) {
       const TimeNs t = static_cast<TimeNs>(tick) * kNsPerMs;
       // Never ahead of the wall clock: inference latency costs sim time as it costs robot time.
@@ -298,7 +304,7 @@ RolloutReport run_sim_rollouts(EpisodeStore& store, Catalog& catalog, Policy& po
     if ((end == RolloutEnd::Cancelled || end == RolloutEnd::EStopped) &&
         executor.request_in_flight())
       policy.interrupt();
-    const TimeNs t_end = static_cast<TimeNs>(tick) * kNsPerMs;
+    const TimeNs t_end = armed == ArmResult::Armed ? static_cast<TimeNs>(tick) * kNsPerMs : 0;
     log_records(t_end);
     out.end = end;
     event(EventKind::Label, t_end,
