@@ -11,6 +11,7 @@ seedumi_add_tests(drivers/replay KIND gtest LIBS seedumi_drivers LABEL drivers)
 seedumi_add_tests(drivers/rig KIND gtest LIBS seedumi_drivers LABEL drivers)
 seedumi_add_tests(drivers/uvc KIND gtest LIBS seedumi_drivers LABEL drivers)
 seedumi_add_tests(drivers/serial KIND gtest LIBS seedumi_drivers_serial util LABEL drivers)
+seedumi_add_tests(drivers/policy KIND gtest LIBS seedumi_drivers_policy LABEL drivers TIMEOUT 120)
 seedumi_add_tests(drivers/sim KIND gtest LIBS seedumi_drivers_sim mujoco::mujoco)
 seedumi_add_tests(drivers/sim_camera KIND gtest LIBS seedumi_drivers_sim_camera OpenCV::imgcodecs)
 
@@ -19,6 +20,7 @@ seedumi_add_tests(drivers/sim_camera KIND gtest LIBS seedumi_drivers_sim_camera 
 seedumi_add_tests(app/pipelines/calibration KIND gtest LIBS seedumi_pipelines LABEL calibration)
 seedumi_add_tests(app/pipelines/teleop KIND gtest LIBS seedumi_pipelines LABEL teleop)
 seedumi_add_tests(app/pipelines/collect KIND gtest LIBS seedumi_pipelines LABEL collect)
+seedumi_add_tests(app/pipelines/rollout KIND gtest LIBS seedumi_pipelines LABEL rollout)
 # The CLI's commands in-process: `seedumi encoders` against a pty, `calibrate replay` over the
 # pipeline it drives.
 seedumi_add_tests(app/cli KIND gtest LIBS seedumi_cli_calibrate util LABEL cli)
@@ -29,3 +31,11 @@ add_subdirectory(widgets)
 
 # The layering and the one clang-format style (tests/layering/CMakeLists.txt).
 add_subdirectory(layering)
+
+# The TorchScript policy test writes its tiny module with libtorch's C++ API: it needs torch's
+# headers, which seedumi_learn keeps private.
+if(TARGET learn_test_torchscript_policy)
+  find_package(Torch REQUIRED)
+  target_include_directories(learn_test_torchscript_policy SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
+  target_link_libraries(learn_test_torchscript_policy PRIVATE ${TORCH_LIBRARIES})
+endif()
