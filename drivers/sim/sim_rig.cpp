@@ -62,7 +62,9 @@ RobotArm& SimRig::arm() {
 }
 
 void SimRig::start() {
-  for (std::size_t s = 0; s < kStreams; ++s) start_stream(static_cast<Stream>(s));
+  // Every stream on before the thread's first tick, so all of them start on the same tick.
+  for (auto& s : streams_) s.store(true);
+  ensure_thread();
 }
 
 void SimRig::stop() {
@@ -77,6 +79,10 @@ void SimRig::stop() {
 
 void SimRig::start_stream(Stream stream) {
   streams_[static_cast<std::size_t>(stream)].store(true);
+  ensure_thread();
+}
+
+void SimRig::ensure_thread() {
   std::lock_guard lock(lifecycle_mutex_);
   if (running_.load()) return;
   if (thread_.joinable()) thread_.join();  // a thread that ended after its last stream stopped

@@ -95,6 +95,7 @@ class SimRig {
   std::uint64_t ignored_commands() const { return ignored_commands_.load(); }
 
  private:
+  void ensure_thread();  // starts the tick thread unless it runs
   void run();
   void publish(const RigTickOutput& out);
 
