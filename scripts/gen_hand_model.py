@@ -403,6 +403,15 @@ def object_half_height(shape, size):
     return size[2] if shape == "box" else size[0]
 
 
+# Task scenes only: MuJoCo's soft friction lets a held or pressed body creep
+# at a rate set by the force it transmits (traced on the wipe pad: under a
+# 60 N press and 18 N of table drag the palm slid 25-70 mm over it in a
+# 0.16 m drag). The noslip pass removes that creep after the main solve, so a
+# palm that does not slip by Coulomb's law does not slip at all. scene.xml
+# (fixed objects, calibrated grasps) is left as it is.
+TASK_NOSLIP = ' noslip_iterations="4"'
+
+
 def scene_xml(task=None):
     """The calibration scene, or (task given) a task scene: the same hand,
     table and servos with the task's bodies instead of the five fixed objects."""
@@ -415,7 +424,7 @@ def scene_xml(task=None):
          f'<mujoco model="{"seedumi_task_" + task if task else "seedumi_rig"}">\n',
          '  <compiler angle="radian" meshdir="../hand/meshes" autolimits="true"/>\n',
          '  <option timestep="0.001" integrator="Euler" cone="pyramidal" solver="Newton" iterations="20" '
-         'tolerance="1e-8"/>\n',
+         f'tolerance="1e-8"{TASK_NOSLIP if task else ""}/>\n',
          '  <size nconmax="200" njmax="600"/>\n',
          '  <visual><global offwidth="800" offheight="800"/><quality shadowsize="1024"/></visual>\n',
          '  <default>\n',

@@ -3,7 +3,7 @@
      scene.xml; resources/sim/tasks/ holds the task data file. -->
 <mujoco model="seedumi_task_wipe">
   <compiler angle="radian" meshdir="../hand/meshes" autolimits="true"/>
-  <option timestep="0.001" integrator="Euler" cone="pyramidal" solver="Newton" iterations="20" tolerance="1e-8"/>
+  <option timestep="0.001" integrator="Euler" cone="pyramidal" solver="Newton" iterations="20" tolerance="1e-8" noslip_iterations="4"/>
   <size nconmax="200" njmax="600"/>
   <visual><global offwidth="800" offheight="800"/><quality shadowsize="1024"/></visual>
   <default>
