@@ -96,6 +96,31 @@ TASK_DEFAULTS = (
     'group="0"/></default>\n')
 
 
+# The ball (a tennis ball: 65 mm, 55 g) waits on a low ring, as on a tee: a
+# sphere on a flat table has no rolling resistance in MuJoCo (condim 4), so
+# the first finger to touch it rolled it out of the others' reach. The ring
+# is a mocap body the engine puts under the ball's drawn start; its segments
+# collide with the ball (contype / conaffinity 1), not with the hand (bit 2),
+# whose fingers must reach below the ball's equator.
+TEE_RING_R = 0.020
+TEE_HEIGHT = 0.008
+TEE_SEGMENTS = 8
+BALL_ON_TEE_Z = TEE_HEIGHT + math.sqrt(0.0325 ** 2 - TEE_RING_R ** 2)
+
+
+def ball_tee():
+    half_len = TEE_RING_R * math.tan(math.pi / TEE_SEGMENTS)
+    out = ['    <body name="ball_tee" mocap="true" pos="0.40 0.12 0">\n']
+    for i in range(TEE_SEGMENTS):
+        a = 2 * math.pi * i / TEE_SEGMENTS
+        out.append(f'      <geom name="ball_tee_{i}" type="box" size="0.002 {half_len:.4f} {TEE_HEIGHT / 2:.4f}" '
+                   f'pos="{TEE_RING_R * math.cos(a):.4f} {TEE_RING_R * math.sin(a):.4f} {TEE_HEIGHT / 2:.4f}" '
+                   f'euler="0 0 {a:.4f}" contype="1" conaffinity="1" condim="4" friction="1.0 0.02 0.001" '
+                   'rgba="0.9 0.9 0.9 1"/>\n')
+    out.append('    </body>\n')
+    return ''.join(out)
+
+
 def basket_walls(inner, height, wall):
     x, y = inner
     g = [f'<geom class="prop" type="box" pos="0 0 {wall / 2:.4g}" size="{x + wall:.4g} {y + wall:.4g} {wall / 2:.4g}" '
@@ -132,9 +157,10 @@ TASKS = {
               'mass="0.003" rgba="0.85 0.15 0.15 1"/>\n'
               '      </body>\n    </body>\n'),
     "ball": ("grasp a ball, lift it and release it into the basket.",
-             '    <body name="ball" pos="0.40 0.12 0.0325">\n'
+             ball_tee() +
+             f'    <body name="ball" pos="0.40 0.12 {BALL_ON_TEE_Z:.4f}">\n'
              '      <freejoint name="ball"/>\n'
-             '      <geom name="ball" class="task" type="sphere" size="0.0325" mass="0.04" solref="0.03 1" friction="1.5 0.02 0.001" '
+             '      <geom name="ball" class="task" type="sphere" size="0.0325" mass="0.055" solref="0.03 1" friction="1.0 0.02 0.001" '
              'solimp="0.5 0.7 0.004 0.5 2" rgba="0.85 0.20 0.15 1"/>\n    </body>\n'
              '    <body name="basket" mocap="true" pos="0.50 -0.12 0">\n'
              + basket_walls((0.075, 0.075), 0.07, 0.006) +

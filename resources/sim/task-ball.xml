@@ -40,9 +40,19 @@
   <worldbody>
     <light pos="0.4 0 1.2" dir="0 0 -1" diffuse="0.8 0.8 0.8"/>
     <geom name="table" class="task_surface" type="box" pos="0.5 0 -0.01" size="0.35 0.5 0.01" material="table"/>
-    <body name="ball" pos="0.40 0.12 0.0325">
+    <body name="ball_tee" mocap="true" pos="0.40 0.12 0">
+      <geom name="ball_tee_0" type="box" size="0.002 0.0083 0.0040" pos="0.0200 0.0000 0.0040" euler="0 0 0.0000" contype="1" conaffinity="1" condim="4" friction="1.0 0.02 0.001" rgba="0.9 0.9 0.9 1"/>
+      <geom name="ball_tee_1" type="box" size="0.002 0.0083 0.0040" pos="0.0141 0.0141 0.0040" euler="0 0 0.7854" contype="1" conaffinity="1" condim="4" friction="1.0 0.02 0.001" rgba="0.9 0.9 0.9 1"/>
+      <geom name="ball_tee_2" type="box" size="0.002 0.0083 0.0040" pos="0.0000 0.0200 0.0040" euler="0 0 1.5708" contype="1" conaffinity="1" condim="4" friction="1.0 0.02 0.001" rgba="0.9 0.9 0.9 1"/>
+      <geom name="ball_tee_3" type="box" size="0.002 0.0083 0.0040" pos="-0.0141 0.0141 0.0040" euler="0 0 2.3562" contype="1" conaffinity="1" condim="4" friction="1.0 0.02 0.001" rgba="0.9 0.9 0.9 1"/>
+      <geom name="ball_tee_4" type="box" size="0.002 0.0083 0.0040" pos="-0.0200 0.0000 0.0040" euler="0 0 3.1416" contype="1" conaffinity="1" condim="4" friction="1.0 0.02 0.001" rgba="0.9 0.9 0.9 1"/>
+      <geom name="ball_tee_5" type="box" size="0.002 0.0083 0.0040" pos="-0.0141 -0.0141 0.0040" euler="0 0 3.9270" contype="1" conaffinity="1" condim="4" friction="1.0 0.02 0.001" rgba="0.9 0.9 0.9 1"/>
+      <geom name="ball_tee_6" type="box" size="0.002 0.0083 0.0040" pos="-0.0000 -0.0200 0.0040" euler="0 0 4.7124" contype="1" conaffinity="1" condim="4" friction="1.0 0.02 0.001" rgba="0.9 0.9 0.9 1"/>
+      <geom name="ball_tee_7" type="box" size="0.002 0.0083 0.0040" pos="0.0141 -0.0141 0.0040" euler="0 0 5.4978" contype="1" conaffinity="1" condim="4" friction="1.0 0.02 0.001" rgba="0.9 0.9 0.9 1"/>
+    </body>
+    <body name="ball" pos="0.40 0.12 0.0336">
       <freejoint name="ball"/>
-      <geom name="ball" class="task" type="sphere" size="0.0325" mass="0.04" solref="0.03 1" friction="1.5 0.02 0.001" solimp="0.5 0.7 0.004 0.5 2" rgba="0.85 0.20 0.15 1"/>
+      <geom name="ball" class="task" type="sphere" size="0.0325" mass="0.055" solref="0.03 1" friction="1.0 0.02 0.001" solimp="0.5 0.7 0.004 0.5 2" rgba="0.85 0.20 0.15 1"/>
     </body>
     <body name="basket" mocap="true" pos="0.50 -0.12 0">
       <geom class="prop" type="box" pos="0 0 0.003" size="0.081 0.081 0.003" rgba="0.45 0.30 0.18 1"/>

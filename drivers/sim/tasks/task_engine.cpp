@@ -125,6 +125,15 @@ void TaskEngine::place_bodies() {
     double* qvel = d.qvel + m.jnt_dofadr[joint];
     for (int k = 0; k < 6; ++k) qvel[k] = 0.0;
   }
+  // A scene may hold the grasped body on a rest (<body>_tee, a mocap ring the
+  // ball waits on): it goes under the body's drawn start.
+  const int tee = mj_name2id(&m, mjOBJ_BODY, (spec_.grasp_body + "_tee").c_str());
+  const TaskStartPose* held = start_of(spec_.grasp_body);
+  if (tee >= 0 && held && m.body_mocapid[tee] >= 0) {
+    const int mocap = m.body_mocapid[tee];
+    d.mocap_pos[3 * mocap] = held->position_m[0];
+    d.mocap_pos[3 * mocap + 1] = held->position_m[1];
+  }
 }
 
 const TaskStartPose* TaskEngine::start_of(const std::string& body) const {
@@ -269,6 +278,19 @@ void TaskEngine::script_ball(const WristPose& grasp, const WristPose& hover) {
   const WristPose over = shifted(lifted, dx - 0.0, dy, 0.0);
   const JointVector open = task_preshape(grasp_);
   const JointVector closed = task_closed(grasp_, squeeze);
+  // Index, middle and ring wrap the ball first and the thumb and little
+  // finger close on it later: closing all five together let the thumb and
+  // the little finger, which reach it first, push it toward the wrist out of
+  // the middle fingers' reach (docs/TASKS.md).
+  JointVector middle_three = open;
+  for (const Finger f : {Finger::Index, Finger::Middle, Finger::Ring}) {
+    for (std::size_t j = 0; j < kJointsPerFinger; ++j) {
+      const std::size_t i = HandLayout::index(f, j);
+      middle_three[i] = closed[i];
+    }
+  }
+  const double late_s = draw_normal("late_finger_delay_s", spec_.op("late_finger_delay_mean_s"),
+                                    spec_.op("late_finger_delay_sd_s"), 0.0, 1.0);
   double t = 0.0;
   wrist_keys_ = {{0.0, hover}};
   finger_keys_ = {{0.0, relaxed_posture()}};
@@ -281,12 +303,18 @@ void TaskEngine::script_ball(const WristPose& grasp, const WristPose& hover) {
   wrist_keys_.push_back({t, grasp});
   finger_keys_.push_back({t, open});
   actions_.push_back({t, MotionPhase::Close, "grasp"});
-  t += jittered(0.7);
+  t += jittered(0.5);
+  finger_keys_.push_back({t, middle_three});
+  t += late_s;
+  finger_keys_.push_back({t, middle_three});
+  t += jittered(0.4);
   finger_keys_.push_back({t, closed});
-  t += jittered(0.2);
+  // The operator lets the grip settle and lifts slowly, so the ball rises
+  // with the hand rather than being jerked out of the fingers.
+  t += jittered(0.3);
   wrist_keys_.push_back({t, grasp});
   actions_.push_back({t, MotionPhase::Hold, "lift"});
-  t += jittered(0.8);
+  t += jittered(spec_.op("lift_s"));
   wrist_keys_.push_back({t, lifted});
   actions_.push_back({t, MotionPhase::Hold, "carry"});
   t += jittered(1.0);

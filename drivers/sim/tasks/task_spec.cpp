@@ -31,11 +31,17 @@ const std::vector<Param>& operator_table(TaskKind kind) {
       {"press_mean", 0.8, 0.0, 3.0},       {"press_sd", 0.35, 0.0, 2.0},
       {"approach_sd_m", 0.004, 0.0, 0.05}, {"yaw_sd_rad", 0.05, 0.0, 1.0},
       {"timing_jitter", 0.15, 0.0, 0.5},   {"lift_m", 0.0, 0.0, 0.2}};
-  static const std::vector<Param> ball{
-      {"squeeze_mean", 1.0, 0.0, 3.0},        {"squeeze_sd", 0.2, 0.0, 1.0},
-      {"approach_sd_m", 0.004, 0.0, 0.05},    {"timing_jitter", 0.15, 0.0, 0.5},
-      {"carry_height_m", 0.19, 0.05, 0.5},    {"release_delay_mean_s", 0.15, -2.0, 2.0},
-      {"release_delay_sd_s", 0.25, 0.0, 2.0}, {"aim_sd_m", 0.015, 0.0, 0.2}};
+  static const std::vector<Param> ball{{"squeeze_mean", 1.0, 0.0, 3.0},
+                                       {"squeeze_sd", 0.2, 0.0, 1.0},
+                                       {"approach_sd_m", 0.004, 0.0, 0.05},
+                                       {"timing_jitter", 0.15, 0.0, 0.5},
+                                       {"carry_height_m", 0.19, 0.05, 0.5},
+                                       {"release_delay_mean_s", 0.15, -2.0, 2.0},
+                                       {"release_delay_sd_s", 0.25, 0.0, 2.0},
+                                       {"aim_sd_m", 0.015, 0.0, 0.2},
+                                       {"late_finger_delay_mean_s", 0.25, 0.0, 1.0},
+                                       {"late_finger_delay_sd_s", 0.08, 0.0, 0.5},
+                                       {"lift_s", 1.4, 0.2, 5.0}};
   static const std::vector<Param> wipe{
       {"squeeze_mean", 1.0, 0.0, 3.0},       {"squeeze_sd", 0.2, 0.0, 1.0},
       {"approach_sd_m", 0.004, 0.0, 0.05},   {"timing_jitter", 0.15, 0.0, 0.5},

@@ -42,5 +42,17 @@ TEST(SimTaskDemos, WipeWithThePalmHoveringOverThePadFails) {
   EXPECT_LT(v.metric, 0.1) << v.reason;
 }
 
+TEST(SimTaskDemos, NominalBallLandsInTheBasket) {
+  const TaskVerdict v = run_demo(nominal("ball"), 1);
+  EXPECT_EQ(v.outcome, TaskOutcome::Success) << v.reason;
+}
+
+TEST(SimTaskDemos, BallGraspedAtThinAirStaysOnItsTee) {
+  TaskSpec spec = nominal("ball");
+  spec.palm_offset_m[2] += 0.04;  // the hand closes 40 mm above where it should
+  const TaskVerdict v = run_demo(std::move(spec), 1);
+  EXPECT_EQ(v.outcome, TaskOutcome::Failure) << v.reason;
+}
+
 }  // namespace
 }  // namespace seedumi
