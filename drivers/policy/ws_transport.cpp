@@ -2,6 +2,7 @@
 #include "drivers/policy/ws_transport.hpp"
 
 #include <array>
+#include <chrono>
 #include <condition_variable>
 #include <cstdlib>
 #include <deque>
@@ -16,6 +17,8 @@ namespace seedumi::ws {
 namespace {
 
 using Client = websocketpp::client<websocketpp::config::asio_client>;
+// How long a failed send waits for a closing connection to report its close code.
+constexpr std::chrono::milliseconds kCloseGrace{500};
 
 class WsppConnection final : public Connection {
  public:
@@ -94,7 +97,15 @@ class WsppConnection final : public Connection {
     }
     websocketpp::lib::error_code ec;
     client_.send(hdl_, payload, websocketpp::frame::opcode::binary, ec);
-    if (ec) throw TransportError("sending to the policy server: " + ec.message());
+    if (ec) {
+      // A server that just closed (after an error frame, say) leaves the connection closing
+      // for a moment before its close handler records the code: wait for that, so the error
+      // names the server's close code rather than websocketpp's "invalid state".
+      std::unique_lock<std::mutex> lock(mutex_);
+      cv_.wait_for(lock, kCloseGrace, [this] { return state_ == State::Closed; });
+      if (state_ == State::Closed) throw TransportError("policy server connection " + reason_);
+      throw TransportError("sending to the policy server: " + ec.message());
+    }
   }
 
   ReceiveStatus receive(Frame& out, std::chrono::milliseconds timeout) override {
