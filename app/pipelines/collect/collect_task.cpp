@@ -3,25 +3,14 @@
 #include <chrono>
 #include <nlohmann/json.hpp>
 #include <random>
-#include <thread>
 
 #include "core/errors.hpp"
 #include "core/recorder/episode_lifecycle.hpp"
+#include "core/recorder/lockstep_recording.hpp"
 #include "drivers/sim_camera/fisheye_renderer.hpp"
 
 namespace seedumi {
 namespace {
-
-// Waits while a stream's queue is half full: lockstep means the producer
-// waits for the writer rather than the recorder dropping (its queues never
-// block, by design, for live capture).
-void wait_for_room(const Recorder& recorder, StreamKind kind) {
-  while (!recorder.failed()) {
-    const auto c = recorder.counters(kind);
-    if (c.queue_depth * 2 < c.queue_capacity) return;
-    std::this_thread::sleep_for(std::chrono::microseconds(200));
-  }
-}
 
 nlohmann::json start_json(const TaskEngine& engine) {
   nlohmann::json poses = nlohmann::json::array();
@@ -121,15 +110,9 @@ CollectReport collect_task_demos(EpisodeStore& store, Catalog& catalog, const Co
           return std::make_shared<Recorder>(dir, header, ropts);
         });
     Recorder& rec = *started.recorder;
-    const TimeNs anchor_ns = monotonic_now_ns();
-    const auto stamp = [&](TimeNs sim_ns) { return Timestamp{sim_ns, anchor_ns + sim_ns}; };
+    const SimClock clock{monotonic_now_ns()};
     const auto event = [&](EventKind kind, TimeNs sim_ns, const std::string& text) {
-      EventSample e;
-      e.t = stamp(sim_ns);
-      e.kind = kind;
-      e.text = text;
-      wait_for_room(rec, StreamKind::Events);
-      rec.on_event(e);
+      record_sim_event(rec, clock, kind, sim_ns, text);
     };
     event(EventKind::Start, 0, record.uid);
     event(EventKind::Mark, 0, "sim task " + o.task.name + " seed " + std::to_string(engine.seed()));
@@ -147,12 +130,12 @@ CollectReport collect_task_demos(EpisodeStore& store, Catalog& catalog, const Co
         auto pixels = std::make_shared<std::vector<std::uint8_t>>(
             bgr.data, bgr.data + bgr.total() * bgr.elemSize());
         FrameSample f;
-        f.t = stamp(engine.time_ns());
+        f.t = clock.at(engine.time_ns());
         f.frame_index = frame_index++;
         f.width = bgr.cols;
         f.height = bgr.rows;
         f.bgr = std::move(pixels);
-        wait_for_room(rec, StreamKind::Fisheye);
+        wait_for_queue_room(rec, StreamKind::Fisheye);
         rec.on_frame(f);
         next_frame_ns = static_cast<TimeNs>(frame_index) * frame_period_ns;
       }
@@ -166,13 +149,13 @@ CollectReport collect_task_demos(EpisodeStore& store, Catalog& catalog, const Co
       }
       const TaskTickOutput& t = engine.tick();
       EncoderSample h = t.human;
-      h.t = stamp(t.device_ns);
-      if (engine.ticks() % 1024 == 0) wait_for_room(rec, StreamKind::HumanEncoders);
+      h.t = clock.at(t.device_ns);
+      if (engine.ticks() % 1024 == 0) wait_for_queue_room(rec, StreamKind::HumanEncoders);
       rec.on_encoders(EncoderSide::Human, h);
       if (t.has_pose) {
         PoseSample p = t.pose;
-        p.t = stamp(t.device_ns);
-        if (engine.ticks() % 1000 == 0) wait_for_room(rec, StreamKind::WristPose);
+        p.t = clock.at(t.device_ns);
+        if (engine.ticks() % 1000 == 0) wait_for_queue_room(rec, StreamKind::WristPose);
         rec.on_pose(p);
       }
       if (t.phase_label) event(EventKind::Mark, t.device_ns, "operator: " + *t.phase_label);

@@ -11,6 +11,7 @@
 #include "core/policy/live_observation.hpp"
 #include "core/policy/policy_executor.hpp"
 #include "core/recorder/episode_lifecycle.hpp"
+#include "core/recorder/lockstep_recording.hpp"
 #include "core/recorder/recorder.hpp"
 #include "core/safety/command_guard.hpp"
 #include "drivers/sim/sim_robot.hpp"
@@ -20,15 +21,6 @@ namespace seedumi {
 namespace {
 
 using SteadyClock = std::chrono::steady_clock;
-
-// Waits while a stream's queue is half full: the sim waits for the writer (as collect does).
-void wait_for_room(const Recorder& recorder, StreamKind kind) {
-  while (!recorder.failed()) {
-    const auto c = recorder.counters(kind);
-    if (c.queue_depth * 2 < c.queue_capacity) return;
-    std::this_thread::sleep_for(std::chrono::microseconds(200));
-  }
-}
 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
@@ -156,15 +148,9 @@ RolloutReport run_sim_rollouts(EpisodeStore& store, Catalog& catalog, Policy& po
           return std::make_shared<Recorder>(dir, header, ropts);
         });
     Recorder& rec = *started.recorder;
-    const TimeNs anchor_ns = monotonic_now_ns();
-    const auto stamp = [&](TimeNs sim_ns) { return Timestamp{sim_ns, anchor_ns + sim_ns}; };
+    const SimClock clock{monotonic_now_ns()};
     const auto event = [&](EventKind kind, TimeNs sim_ns, const std::string& text) {
-      EventSample e;
-      e.t = stamp(sim_ns);
-      e.kind = kind;
-      e.text = text;
-      wait_for_room(rec, StreamKind::Events);
-      rec.on_event(e);
+      record_sim_event(rec, clock, kind, sim_ns, text);
     };
     event(EventKind::Start, 0, record.uid);
 
@@ -238,7 +224,7 @@ RolloutReport run_sim_rollouts(EpisodeStore& store, Catalog& catalog, Policy& po
       if (c.state == ExecutorState::Holding) ++hold_ticks;
       if (c.state == ExecutorState::Running)
         guard.submit(decode_action(c.action, identity, o.sample).hand_command_rad, t);
-      measured.t = stamp(t);
+      measured.t = clock.at(t);
       const GuardOutput g = guard.tick(t, measured);
       if (g.action == GuardAction::DisableHand || g.state == GuardState::Faulted) {
         end = g.state == GuardState::EStopped ? RolloutEnd::EStopped : RolloutEnd::GuardFault;
@@ -248,9 +234,9 @@ RolloutReport run_sim_rollouts(EpisodeStore& store, Catalog& catalog, Policy& po
       if (g.send()) {
         command = g.command_rad;
         JointCommandSample cs;
-        cs.t = stamp(t);
+        cs.t = clock.at(t);
         cs.position_rad = command;
-        if (tick % 1024 == 0) wait_for_room(rec, StreamKind::RobotCommands);
+        if (tick % 1024 == 0) wait_for_queue_room(rec, StreamKind::RobotCommands);
         rec.on_command(cs);
       }
       const RobotStep& s = robot.step(command);
@@ -258,19 +244,19 @@ RolloutReport run_sim_rollouts(EpisodeStore& store, Catalog& catalog, Policy& po
       measured.position_rad = s.position_rad;
       measured.effort_nm = s.effort_nm;
       EncoderSample e;
-      e.t = stamp(ts);
+      e.t = clock.at(ts);
       e.seq = static_cast<std::uint32_t>(tick);
       e.angle_rad = s.encoder_rad;
-      if (tick % 1024 == 0) wait_for_room(rec, StreamKind::RobotEncoders);
+      if (tick % 1024 == 0) wait_for_queue_room(rec, StreamKind::RobotEncoders);
       rec.on_encoders(EncoderSide::Robot, e);
       JointStateSample js = measured;
-      js.t = stamp(ts);
-      if (tick % 1024 == 0) wait_for_room(rec, StreamKind::RobotJointState);
+      js.t = clock.at(ts);
+      if (tick % 1024 == 0) wait_for_queue_room(rec, StreamKind::RobotJointState);
       rec.on_joint_state(js);
       if (tick % 10 == 0) {  // the (fixed) wrist at 100 Hz, so a rollout exports and replays
         PoseSample ps;
-        ps.t = stamp(t);
-        wait_for_room(rec, StreamKind::WristPose);
+        ps.t = clock.at(t);
+        wait_for_queue_room(rec, StreamKind::WristPose);
         rec.on_pose(ps);
       }
       live.push_encoders(ts, s.encoder_rad, 0);
@@ -278,14 +264,14 @@ RolloutReport run_sim_rollouts(EpisodeStore& store, Catalog& catalog, Policy& po
       while (next_frame_ns <= ts) {
         renderer.render(robot.hand().data(), bgr);
         FrameSample f;
-        f.t = stamp(next_frame_ns);
+        f.t = clock.at(next_frame_ns);
         f.frame_index = frame_index++;
         f.width = bgr.cols;
         f.height = bgr.rows;
         f.bgr = std::make_shared<std::vector<std::uint8_t>>(
             bgr.data, bgr.data + bgr.total() * bgr.elemSize());
         live.push_frame(next_frame_ns, {f.bgr->data(), f.width, f.height, 0, PixelOrder::Bgr});
-        wait_for_room(rec, StreamKind::Fisheye);
+        wait_for_queue_room(rec, StreamKind::Fisheye);
         rec.on_frame(f);
         next_frame_ns = static_cast<TimeNs>(frame_index) * frame_period_ns;
       }
