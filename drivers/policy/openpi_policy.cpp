@@ -44,18 +44,8 @@ OpenpiPolicy::OpenpiPolicy(OpenpiConfig config) : config_(std::move(config)) {
   } catch (const ws::TransportError& e) {
     throw PolicyError(PolicyFailure::Disconnected, e.what());
   }
-  ws::Frame frame;
-  const auto status = connection_->receive(frame, config_.connect_timeout);
-  if (status == ws::ReceiveStatus::TimedOut)
-    throw PolicyError(PolicyFailure::Protocol,
-                      "policy server " + config_.uri + ": no metadata within " +
-                          std::to_string(config_.connect_timeout.count()) + " ms of connecting");
-  if (status == ws::ReceiveStatus::Closed)
-    throw PolicyError(PolicyFailure::Disconnected,
-                      "policy server " + config_.uri + ": " + connection_->close_reason());
-  if (frame.kind == ws::FrameKind::Text)
-    throw PolicyError(PolicyFailure::ServerError,
-                      "policy server " + config_.uri + " failed:\n" + frame.payload);
+  const ws::Frame frame = receive_binary(config_.connect_timeout, PolicyFailure::Protocol,
+                                         "metadata (sent on connect)");
   const openpi::Message m = openpi::read_message(frame.payload, "policy server metadata");
   server_metadata_ = m.fields;
   for (const auto& [k, a] : m.arrays)
@@ -107,12 +97,18 @@ openpi::Message OpenpiPolicy::call(const std::string& packed) {
     throw PolicyError(PolicyFailure::Disconnected,
                       "policy server " + config_.uri + ": " + e.what());
   }
+  const ws::Frame frame =
+      receive_binary(config_.reply_timeout, PolicyFailure::Disconnected, "reply");
+  return openpi::read_message(frame.payload, "policy server reply");
+}
+
+ws::Frame OpenpiPolicy::receive_binary(std::chrono::milliseconds timeout, PolicyFailure on_timeout,
+                                       const std::string& waiting_for) {
   ws::Frame frame;
-  const auto status = connection_->receive(frame, config_.reply_timeout);
+  const auto status = connection_->receive(frame, timeout);
   if (status == ws::ReceiveStatus::TimedOut)
-    throw PolicyError(PolicyFailure::Disconnected,
-                      "policy server " + config_.uri + ": no reply within " +
-                          std::to_string(config_.reply_timeout.count()) + " ms");
+    throw PolicyError(on_timeout, "policy server " + config_.uri + ": no " + waiting_for +
+                                      " within " + std::to_string(timeout.count()) + " ms");
   if (status == ws::ReceiveStatus::Closed)
     throw PolicyError(PolicyFailure::Disconnected,
                       "policy server " + config_.uri + ": " + connection_->close_reason());
@@ -120,7 +116,7 @@ openpi::Message OpenpiPolicy::call(const std::string& packed) {
   if (frame.kind == ws::FrameKind::Text)
     throw PolicyError(PolicyFailure::ServerError,
                       "policy server " + config_.uri + " failed:\n" + frame.payload);
-  return openpi::read_message(frame.payload, "policy server reply");
+  return frame;
 }
 
 PolicyReply OpenpiPolicy::infer(const PolicyObservation& obs) {

@@ -22,7 +22,8 @@ namespace seedumi {
 
 namespace ws {
 class Connection;
-}
+struct Frame;
+}  // namespace ws
 
 struct OpenpiKeys {
   std::string image = "observation/image";  // uint8 (H, W, 3) RGB
@@ -70,6 +71,11 @@ class OpenpiPolicy final : public Policy {
   std::string pack_observation(const PolicyObservation& observation);
 
  private:
+  // The next binary frame within `timeout`: a text frame is the server's error, a close is a
+  // disconnect, and no frame is `on_timeout` with "no <waiting_for> within N ms".
+  ws::Frame receive_binary(std::chrono::milliseconds timeout, PolicyFailure on_timeout,
+                           const std::string& waiting_for);
+
   OpenpiConfig config_;
   std::unique_ptr<ws::Connection> connection_;
   PolicyMetadata metadata_;
