@@ -201,6 +201,23 @@ void TaskEngine::build_script() {
   }
 }
 
+double TaskEngine::script_approach(const WristPose& grasp, const WristPose& hover,
+                                   const JointVector& open) {
+  double t = 0.0;
+  wrist_keys_ = {{0.0, hover}};
+  finger_keys_ = {{0.0, relaxed_posture()}};
+  actions_ = {{0.0, MotionPhase::Approach, "preshape"}};
+  t += jittered(0.4);
+  finger_keys_.push_back({t, open});
+  wrist_keys_.push_back({t, hover});
+  actions_.push_back({t, MotionPhase::Approach, "approach"});
+  t += jittered(0.9);
+  wrist_keys_.push_back({t, grasp});
+  finger_keys_.push_back({t, open});
+  actions_.push_back({t, MotionPhase::Close, "grasp"});
+  return t;
+}
+
 void TaskEngine::script_spray(const WristPose& grasp, const WristPose& hover) {
   const double squeeze =
       draw_normal("squeeze", spec_.op("squeeze_mean"), spec_.op("squeeze_sd"), 0.2, 2.0);
@@ -215,18 +232,7 @@ void TaskEngine::script_spray(const WristPose& grasp, const WristPose& hover) {
   }
   const JointVector open = task_preshape(grasp_);
   const WristPose lifted = shifted(grasp, 0, 0, lift);
-  double t = 0.0;
-  wrist_keys_ = {{0.0, hover}};
-  finger_keys_ = {{0.0, relaxed_posture()}};
-  actions_ = {{0.0, MotionPhase::Approach, "preshape"}};
-  t += jittered(0.4);
-  finger_keys_.push_back({t, open});
-  wrist_keys_.push_back({t, hover});
-  actions_.push_back({t, MotionPhase::Approach, "approach"});
-  t += jittered(0.9);
-  wrist_keys_.push_back({t, grasp});
-  finger_keys_.push_back({t, open});
-  actions_.push_back({t, MotionPhase::Close, "grasp"});
+  double t = script_approach(grasp, hover, open);
   t += jittered(0.7);
   finger_keys_.push_back({t, closed});
   wrist_keys_.push_back({t, grasp});
@@ -291,18 +297,7 @@ void TaskEngine::script_ball(const WristPose& grasp, const WristPose& hover) {
   }
   const double late_s = draw_normal("late_finger_delay_s", spec_.op("late_finger_delay_mean_s"),
                                     spec_.op("late_finger_delay_sd_s"), 0.0, 1.0);
-  double t = 0.0;
-  wrist_keys_ = {{0.0, hover}};
-  finger_keys_ = {{0.0, relaxed_posture()}};
-  actions_ = {{0.0, MotionPhase::Approach, "preshape"}};
-  t += jittered(0.4);
-  finger_keys_.push_back({t, open});
-  wrist_keys_.push_back({t, hover});
-  actions_.push_back({t, MotionPhase::Approach, "approach"});
-  t += jittered(0.9);
-  wrist_keys_.push_back({t, grasp});
-  finger_keys_.push_back({t, open});
-  actions_.push_back({t, MotionPhase::Close, "grasp"});
+  double t = script_approach(grasp, hover, open);
   t += jittered(0.5);
   finger_keys_.push_back({t, middle_three});
   t += late_s;

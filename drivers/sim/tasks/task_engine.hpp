@@ -90,6 +90,9 @@ class TaskEngine {
   void script_spray(const WristPose& grasp, const WristPose& hover);
   void script_ball(const WristPose& grasp, const WristPose& hover);
   void script_wipe(const WristPose& grasp, const WristPose& hover);
+  // The grasping tasks' common opening: preshape over the object, approach, descend to the
+  // grasp with the hand open. Restarts the script; returns the time the hand reaches the grasp.
+  double script_approach(const WristPose& grasp, const WristPose& hover, const JointVector& open);
   double draw_normal(const std::string& name, double mean, double sd, double lo, double hi);
   double jittered(double duration_s);
   const TaskStartPose* start_of(const std::string& body) const;
