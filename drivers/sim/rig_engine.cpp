@@ -233,6 +233,25 @@ void RigEngine::update_wrist(double t_act_s) {
   }
 }
 
+JointVector RigEngine::robot_command(const JointVector& human_encoder_rad) {
+  if (config_.drive == RobotDrive::MirrorHuman) {
+    mirror_pipeline_.push_back(human_encoder_rad);
+    const auto latency_ticks = static_cast<std::size_t>(std::round(config_.mirror_latency_ms));
+    while (mirror_pipeline_.size() > latency_ticks + 1) mirror_pipeline_.pop_front();
+    const JointVector command =
+        guarded_mirror_command(robot_->exo().static_inverse(mirror_pipeline_.front()));
+    arm_.set_target(wrist_true_);
+    return command;
+  }
+  servo_pipeline_.push_back(external_targets_);
+  const auto servo_ticks =
+      static_cast<std::size_t>(std::round(std::max(config_.latency.servo_delay_ms, 0.0)));
+  while (servo_pipeline_.size() > servo_ticks + 1) servo_pipeline_.pop_front();
+  const JointVector command = servo_pipeline_.front();
+  arm_.set_target(external_arm_target_);
+  return command;
+}
+
 JointVector RigEngine::guarded_mirror_command(const JointVector& mapped_rad) {
   const RobotStep& previous = robot_->last();
   JointStateSample measured;
@@ -265,21 +284,7 @@ const RigTickOutput& RigEngine::tick() {
   const HumanSample& h = human_->step(human_target(t_act), phase_);
 
   // The robot: teleoperation through the ideal mapping, or external commands.
-  JointVector command = external_targets_;
-  if (config_.drive == RobotDrive::MirrorHuman) {
-    mirror_pipeline_.push_back(h.encoder_rad);
-    const auto latency_ticks = static_cast<std::size_t>(std::round(config_.mirror_latency_ms));
-    while (mirror_pipeline_.size() > latency_ticks + 1) mirror_pipeline_.pop_front();
-    command = guarded_mirror_command(robot_->exo().static_inverse(mirror_pipeline_.front()));
-    arm_.set_target(wrist_true_);
-  } else {
-    servo_pipeline_.push_back(external_targets_);
-    const auto servo_ticks =
-        static_cast<std::size_t>(std::round(std::max(config_.latency.servo_delay_ms, 0.0)));
-    while (servo_pipeline_.size() > servo_ticks + 1) servo_pipeline_.pop_front();
-    command = servo_pipeline_.front();
-    arm_.set_target(external_arm_target_);
-  }
+  const JointVector command = robot_command(h.encoder_rad);
   robot_->hand().set_mount_pose(arm_.step(kTickS));
   const RobotStep& r = robot_->step(command);
   ++ticks_;
@@ -344,21 +349,7 @@ const RigTickOutput& RigEngine::tick_task() {
   if (!task_status_.done) task_status_.elapsed_s = static_cast<double>(task_->ticks()) * kTickS;
   if (task_->done() && !task_status_.done) finish_task_demo();
 
-  JointVector command = external_targets_;
-  if (config_.drive == RobotDrive::MirrorHuman) {
-    mirror_pipeline_.push_back(h.human.angle_rad);
-    const auto latency_ticks = static_cast<std::size_t>(std::round(config_.mirror_latency_ms));
-    while (mirror_pipeline_.size() > latency_ticks + 1) mirror_pipeline_.pop_front();
-    command = guarded_mirror_command(robot_->exo().static_inverse(mirror_pipeline_.front()));
-    arm_.set_target(wrist_true_);
-  } else {
-    servo_pipeline_.push_back(external_targets_);
-    const auto servo_ticks =
-        static_cast<std::size_t>(std::round(std::max(config_.latency.servo_delay_ms, 0.0)));
-    while (servo_pipeline_.size() > servo_ticks + 1) servo_pipeline_.pop_front();
-    command = servo_pipeline_.front();
-    arm_.set_target(external_arm_target_);
-  }
+  const JointVector command = robot_command(h.human.angle_rad);
   robot_->hand().set_mount_pose(arm_.step(kTickS));
   const RobotStep& r = robot_->step(command);
   robot_detector_->update(robot_->hand().model(), robot_->hand().data(), r.contact);

@@ -118,6 +118,9 @@ class RigEngine {
   void update_wrist(double t_in_activity_s);
   JointVector human_target(double t_in_activity_s);
   JointVector guarded_mirror_command(const JointVector& mapped_rad);
+  // This tick's robot hand command and arm target: the human encoders through the ideal mapping
+  // after the mirror latency, or the external targets after the servo delay.
+  JointVector robot_command(const JointVector& human_encoder_rad);
   const RigTickOutput& tick_task();
   void start_task_demo();
   void finish_task_demo();
