@@ -3,7 +3,8 @@
 //                [--since ISO] [--until ISO] [--episodes UID...] [--fps F] [--image-size WxH]
 //                [--wrist-rotation axis-angle|rot6d] [--wrist-frame relative|absolute]
 //                [--wrist-in-state] [--skip-incomplete] [--act-equal-length keep|pad|crop]
-//                [--valid-fraction X] [--undistort [--rig RIG] [--undistort-fov-deg D]]
+//                [--act-images raw|jpeg [--act-jpeg-quality Q]] [--valid-fraction X]
+//                [--undistort [--rig RIG] [--undistort-fov-deg D]]
 //                --out DIR [--append] [--json]
 // seedumi exports [--json]
 #include "app/cli/cmd_export.hpp"
@@ -36,6 +37,8 @@ struct ExportFlags {
   bool wrist_in_state = false;
   bool skip_incomplete = false;
   std::string act_equal_length = "keep";
+  std::string act_images = "raw";
+  int act_jpeg_quality = 50;
   double valid_fraction = 0.1;
   std::uint64_t seed = 1;
   bool undistort = false;
@@ -110,6 +113,14 @@ DatasetExportOptions options_from(const ExportFlags& f) {
     throw ConfigError("--act-equal-length '" + f.act_equal_length +
                       "': expected keep, pad or crop");
   }
+  if (f.act_images == "raw") {
+    o.act_images = ActImageStorage::Raw;
+  } else if (f.act_images == "jpeg") {
+    o.act_images = ActImageStorage::Jpeg;
+  } else {
+    throw ConfigError("--act-images '" + f.act_images + "': expected raw or jpeg");
+  }
+  o.act_jpeg_quality = f.act_jpeg_quality;
   o.valid_fraction = f.valid_fraction;
   o.seed = f.seed;
   if (f.undistort) {
@@ -224,6 +235,11 @@ void add_export_commands(CLI::App& app, Runner& run) {
                 "leave out episodes missing a stream (listed) instead of refusing");
   cmd->add_option("--act-equal-length", f->act_equal_length,
                   "keep (act-plus-plus), pad or crop (plain ACT stacks equal lengths)");
+  cmd->add_option("--act-images", f->act_images,
+                  "raw (both ACT loaders, default) or jpeg (act-plus-plus: compress attr and "
+                  "compress_len)");
+  cmd->add_option("--act-jpeg-quality", f->act_jpeg_quality,
+                  "JPEG quality for --act-images jpeg (default 50, as ALOHA's tools)");
   cmd->add_option("--valid-fraction", f->valid_fraction, "robomimic mask/valid share (0.1)");
   cmd->add_option("--seed", f->seed, "the train / valid split's seed");
   cmd->add_flag("--undistort", f->undistort,

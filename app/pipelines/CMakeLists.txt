@@ -32,4 +32,6 @@ seedumi_layer(seedumi_pipelines pipelines)
 target_link_libraries(seedumi_pipelines PUBLIC seedumi_calibration_types seedumi_drivers_sim
                                                seedumi_drivers_sim_camera
                                                seedumi_drivers seedumi_learn seedumi_core)
+# The ACT export's JPEG frames (act-plus-plus decodes them with cv2.imdecode).
+target_link_libraries(seedumi_pipelines PRIVATE OpenCV::imgcodecs)
 seedumi_warnings(seedumi_pipelines)

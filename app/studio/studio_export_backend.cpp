@@ -18,6 +18,7 @@ DatasetExportOptions options_of(const ExportRequest& r) {
   o.mapping_uid = r.mapping_uid;
   o.selection.uids = r.uids;
   o.sample = r.sample;
+  o.act_images = r.act_images;
   o.out = r.out;
   return o;
 }

@@ -79,7 +79,8 @@ TEST(CliExportConditions, PPlusChangesOnlyTheHandActionsAndEqualLengthPadsOrCrop
            {"P+", "pplus", ""},
            {"P-", "pad", "--act-equal-length pad"},
            {"P-", "crop", "--act-equal-length crop"},
-           {"P-", "pinhole", "--undistort --undistort-fov-deg 100"}}) {
+           {"P-", "pinhole", "--undistort --undistort-fov-deg 100"},
+           {"P-", "jpeg", "--act-images jpeg --act-jpeg-quality 90"}}) {
     const auto report = export_act(m, condition, name, extra);
     ASSERT_EQ(report["status"], "complete") << name << report.dump();
     ASSERT_EQ(report["episodes"].size(), 2U) << name;
@@ -88,7 +89,7 @@ TEST(CliExportConditions, PPlusChangesOnlyTheHandActionsAndEqualLengthPadsOrCrop
       python_json("compare_act.py",
                   "'" + dataset("pminus").string() + "' '" + dataset("pplus").string() + "' '" +
                       dataset("pad").string() + "' '" + dataset("crop").string() + "' '" +
-                      dataset("pinhole").string() + "'",
+                      dataset("pinhole").string() + "' '" + dataset("jpeg").string() + "'",
                   data_dir().string() + ".py.stderr");
   ASSERT_TRUE(c.contains("base")) << c.dump();
   const auto& lengths = c["base"]["lengths"];
@@ -131,6 +132,30 @@ TEST(CliExportConditions, PPlusChangesOnlyTheHandActionsAndEqualLengthPadsOrCrop
     EXPECT_EQ(e["qpos_max"].get<double>(), 0.0);
     EXPECT_EQ(e["hand_max"].get<double>(), 0.0);
   }
+  // --act-images jpeg: act-plus-plus's layout (compress attr, compress_len), decoded with its own
+  // cv2.imdecode call back to the raw frames within JPEG's loss, channels in the same order.
+  const auto& jpeg = c["others"][4];
+  std::cerr << "act-plus-plus JPEG against raw: " << jpeg.dump() << "\n";
+  EXPECT_EQ(jpeg["lengths"], lengths);
+  EXPECT_EQ(jpeg["compressed"], nlohmann::json::array({true, true}));
+  EXPECT_EQ(c["base"]["compressed"], nlohmann::json::array({false, false}));
+  for (std::size_t i = 0; i < 2; ++i)
+    EXPECT_LT(jpeg["bytes"][i].get<double>(), 0.5 * c["base"]["bytes"][i].get<double>()) << i;
+  for (const auto& e : jpeg["vs_base"]) {
+    EXPECT_EQ(e["qpos_max"].get<double>(), 0.0);
+    EXPECT_EQ(e["hand_max"].get<double>(), 0.0);
+    EXPECT_GT(e["image_max"].get<int>(), 0);  // lossy: it did go through JPEG
+    for (const auto& channel : e["image_channel_mean"]) EXPECT_LT(channel.get<double>(), 4.0) << e;
+  }
+  EXPECT_EQ(
+      nlohmann::json::parse(read_all(dataset("jpeg") / "manifest.json"))["options"]["act_images"],
+      "jpeg");
+  const RunResult zarr_jpeg = cli("export --format zarr --condition P- --mapping " + m.p_minus +
+                                  " --act-images jpeg --out '" + dataset("zjpeg").string() + "'");
+  EXPECT_EQ(zarr_jpeg.exit_code, 2);
+  EXPECT_NE(zarr_jpeg.err.find("an ACT option, not zarr"), std::string::npos) << zarr_jpeg.err;
+  EXPECT_FALSE(fs::exists(dataset("zjpeg")));
+
   const auto manifest =
       nlohmann::json::parse(read_all(dataset("pinhole") / "manifest.json"))["options"];
   EXPECT_EQ(manifest["image_projection"]["kind"], "pinhole");

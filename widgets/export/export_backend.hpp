@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/catalog/catalog_types.hpp"
+#include "core/export/act_hdf5_writer.hpp"
 #include "core/export/sample_contract.hpp"
 
 namespace seedumi {
@@ -23,6 +24,7 @@ struct ExportRequest {
   std::string mapping_uid;        // P- / P+
   std::vector<std::string> uids;  // empty: every episode of the condition's kind
   SampleOptions sample;
+  ActImageStorage act_images = ActImageStorage::Raw;  // ACT only: Jpeg for act-plus-plus
   std::filesystem::path out;
 };
 

@@ -106,6 +106,17 @@ QWidget* ExportDialog::buildSettings() {
   frame_->addItem(tr("relative to the episode's first pose"), int(WristFrame::RelativeToFirst));
   frame_->addItem(tr("absolute (tracker frame)"), int(WristFrame::Absolute));
   form->addRow(tr("Wrist frame:"), frame_);
+  act_images_ = new QComboBox(page);
+  act_images_->setObjectName("export_act_images");
+  act_images_->addItem(tr("raw RGB (ACT and act-plus-plus)"), int(ActImageStorage::Raw));
+  act_images_->addItem(tr("JPEG (act-plus-plus only, several times smaller)"),
+                       int(ActImageStorage::Jpeg));
+  form->addRow(tr("ACT images:"), act_images_);
+  const auto show_act_row = [this, form] {
+    form->setRowVisible(act_images_,
+                        ExportFormat(format_->currentData().toInt()) == ExportFormat::Act);
+  };
+  show_act_row();
   auto* dest_row = new QHBoxLayout;
   destination_ = new QLineEdit(page);
   destination_->setObjectName("export_destination");
@@ -126,7 +137,10 @@ QWidget* ExportDialog::buildSettings() {
     refreshMappings();
     message_->clear();  // a refusal belongs to the settings it was about
   });
-  connect(format_, &QComboBox::currentIndexChanged, this, [this] { message_->clear(); });
+  connect(format_, &QComboBox::currentIndexChanged, this, [this, show_act_row] {
+    show_act_row();
+    message_->clear();
+  });
   connect(next, &QPushButton::clicked, this, [this] { showSummary(); });
   connect(browse, &QPushButton::clicked, this, [this] {
     const QString dir = QFileDialog::getSaveFileName(this, tr("New dataset folder"));
@@ -224,6 +238,8 @@ ExportRequest ExportDialog::request() const {
   r.sample.image_width = r.sample.image_height = image_size_->currentData().toInt();
   r.sample.wrist_rotation = WristRotation(rotation_->currentData().toInt());
   r.sample.wrist_frame = WristFrame(frame_->currentData().toInt());
+  if (r.format == ExportFormat::Act)
+    r.act_images = ActImageStorage(act_images_->currentData().toInt());
   r.out = destination_->text().toStdString();
   return r;
 }

@@ -40,6 +40,7 @@ class ExportDialog : public QDialog {
   QComboBox* formatBox() const { return format_; }
   QComboBox* conditionBox() const { return condition_; }
   QComboBox* mappingBox() const { return mapping_; }
+  QComboBox* actImagesBox() const { return act_images_; }
   QLineEdit* destinationEdit() const { return destination_; }
   QLabel* messageLabel() const { return message_; }
   QLabel* summaryLabel() const { return summary_; }
@@ -65,6 +66,7 @@ class ExportDialog : public QDialog {
   QComboBox* image_size_ = nullptr;
   QComboBox* rotation_ = nullptr;
   QComboBox* frame_ = nullptr;
+  QComboBox* act_images_ = nullptr;  // shown for ACT only
   QLineEdit* destination_ = nullptr;
   QLabel* message_ = nullptr;
   QLabel* summary_ = nullptr;

@@ -226,6 +226,10 @@ nlohmann::json options_json(const DatasetExportOptions& o) {
           {"act_equal_length", o.act_equal_length == ActEqualLength::Keep  ? "keep"
                                : o.act_equal_length == ActEqualLength::Pad ? "pad"
                                                                            : "crop"},
+          {"act_images", o.act_images == ActImageStorage::Jpeg ? "jpeg" : "raw"},
+          {"act_jpeg_quality", o.act_images == ActImageStorage::Jpeg
+                                   ? nlohmann::json(o.act_jpeg_quality)
+                                   : nlohmann::json(nullptr)},
           {"valid_fraction", o.valid_fraction},
           {"seed", o.seed},
           {"image_projection", image_projection_json(s)}};
@@ -297,6 +301,8 @@ std::uint64_t bytes_per_frame(const DatasetExportOptions& o) {
   const double vectors = 4.0 * static_cast<double>(state_width(o.sample) + action_width(o.sample));
   double stored = image;
   if (o.format == ExportFormat::Zarr) stored = image / 3.0;
+  // JPEG rows are padded to the longest frame's; a fisheye frame at quality 50 is about a tenth.
+  if (o.format == ExportFormat::Act && o.act_images == ActImageStorage::Jpeg) stored = image / 8.0;
   if (o.format == ExportFormat::LeRobot) stored = image / 50.0;
   if (o.format == ExportFormat::Robomimic) stored = 2.0 * image;  // obs and next_obs
   return static_cast<std::uint64_t>(stored + vectors);
@@ -382,6 +388,13 @@ DatasetExportReport export_dataset(const DataRoot& root, Catalog& catalog,
   if (o.out.empty()) throw ConfigError("export: --out DIR is required");
   if (!(o.valid_fraction >= 0.0 && o.valid_fraction < 1.0))
     throw ConfigError("export: --valid-fraction must be in [0, 1)");
+  if (o.act_images == ActImageStorage::Jpeg && o.format != ExportFormat::Act)
+    throw ConfigError("export: JPEG images (--act-images jpeg) are an ACT option, not " +
+                      std::string(export_format_name(o.format)));
+  if (o.act_images == ActImageStorage::Jpeg &&
+      !(o.act_jpeg_quality >= 1 && o.act_jpeg_quality <= 100))
+    throw ConfigError("export: --act-jpeg-quality " + std::to_string(o.act_jpeg_quality) +
+                      " is not in [1, 100]");
   Prepared prepared = prepare(root, catalog, o, cancel);
   const std::vector<Planned>& planned = prepared.planned;
   const std::optional<MappingChoice>& mapping_choice = prepared.choice;
@@ -418,6 +431,7 @@ DatasetExportReport export_dataset(const DataRoot& root, Catalog& catalog,
   layout.action_names = action_names(o.sample);
   layout.valid_fraction = o.valid_fraction;
   layout.seed = o.seed;
+  layout.act_jpeg_quality = o.act_images == ActImageStorage::Jpeg ? o.act_jpeg_quality : 0;
   if (append) {
     layout.mode = export_detail::SinkMode::Append;
     layout.tasks = prepared.target->tasks;

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "core/catalog/catalog.hpp"
+#include "core/export/act_hdf5_writer.hpp"
 #include "core/export/sample_contract.hpp"
 #include "core/jobs/cancel_token.hpp"
 #include "core/storage/data_root.hpp"
@@ -56,6 +57,10 @@ struct DatasetExportOptions {
   ExportDestination destination = ExportDestination::NewDataset;
   IncompleteEpisodes incomplete = IncompleteEpisodes::Refuse;
   ActEqualLength act_equal_length = ActEqualLength::Keep;
+  // ACT's images: raw RGB (both ACT loaders), or one JPEG per frame with the `compress` attribute
+  // and /compress_len, which only act-plus-plus decodes (cv2.imdecode).
+  ActImageStorage act_images = ActImageStorage::Raw;
+  int act_jpeg_quality = 50;    // cv2's IMWRITE_JPEG_QUALITY; 50 as ALOHA's compress_data.py
   double valid_fraction = 0.1;  // robomimic mask/valid
   std::uint64_t seed = 1;       // the train / valid split
 };

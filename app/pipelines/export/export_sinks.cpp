@@ -15,6 +15,7 @@
 #include "core/export/lerobot_writer.hpp"
 #include "core/export/robomimic_writer.hpp"
 #include "core/export/zarr_writer.hpp"
+#include "opencv2/imgcodecs.hpp"
 
 namespace seedumi::export_detail {
 namespace {
@@ -77,6 +78,7 @@ class ActSink final : public DatasetSink {
     // The sample contract aligns action t with observation t already (ActionTiming): the
     // loader's "real" mode would shift actions by one step more.
     layout.sim = true;
+    if (layout_.act_jpeg_quality > 0) layout.image_storage = ActImageStorage::Jpeg;
     writer_.emplace(ActEpisodeWriter::episode_path(root_, next_index_++), layout);
   }
   void append(const EpisodeSample& s) override {
@@ -84,7 +86,12 @@ class ActSink final : public DatasetSink {
     ActFrame f;
     f.qpos = qpos;
     f.action = s.action.values;
-    f.images = {image_of(s)};
+    if (layout_.act_jpeg_quality > 0) {
+      encode_jpeg(s);
+      f.images = {std::span<const std::uint8_t>(jpeg_)};
+    } else {
+      f.images = {image_of(s)};
+    }
     writer_->append(f);
   }
   void end_episode() override {
@@ -94,10 +101,24 @@ class ActSink final : public DatasetSink {
   void close() override {}
 
  private:
+  // act-plus-plus decodes with cv2.imdecode(row, 1), which returns the channels in the order
+  // cv2.imencode was given them; ALOHA's recorder encodes its RGB arrays as they are. So the RGB
+  // bytes go in unswapped and the trainer gets back the same RGB array the raw layout stores.
+  void encode_jpeg(const EpisodeSample& s) {
+    const std::vector<std::uint8_t>& rgb = s.observation.image_rgb;
+    const cv::Mat image(layout_.sample.image_height, layout_.sample.image_width, CV_8UC3,
+                        const_cast<std::uint8_t*>(rgb.data()));
+    jpeg_.clear();
+    if (!cv::imencode(".jpg", image, jpeg_, {cv::IMWRITE_JPEG_QUALITY, layout_.act_jpeg_quality}))
+      throw IoError("ACT export: the JPEG encoder refused a " + std::to_string(image.cols) + "x" +
+                    std::to_string(image.rows) + " frame");
+  }
+
   std::filesystem::path root_;
   SinkLayout layout_;
   std::size_t next_index_ = 0;
   std::optional<ActEpisodeWriter> writer_;
+  std::vector<std::uint8_t> jpeg_;
 };
 
 // robomimic rewards: 1 at the last step of a successful demo, else 0. The last step is known only

@@ -28,6 +28,8 @@ struct SinkLayout {
   std::string robot_type = "seedumi_wuji_hand";
   double valid_fraction = 0.1;
   std::uint64_t seed = 1;
+  // ACT only: 0 stores raw RGB; 1..100, one JPEG per frame at that quality (act-plus-plus).
+  int act_jpeg_quality = 0;
 };
 
 struct EpisodeMeta {

@@ -79,6 +79,7 @@ class TstExportDialog : public QObject {
  private slots:
   void settingsSummaryProgressResult();
   void cancelAsksTheBackendAndShowsNothingWritten();
+  void actJpegOnlyForAct();
 };
 
 void TstExportDialog::settingsSummaryProgressResult() {
@@ -123,6 +124,30 @@ void TstExportDialog::settingsSummaryProgressResult() {
   QVERIFY(dialog.resultLabel()->text().contains("2880 frames"));
   QVERIFY(dialog.resultLabel()->text().contains("ep-x"));
   shot(dialog, "studio-export-result.png");
+}
+
+// act-plus-plus's JPEG storage is offered with the ACT format only, and reaches the request.
+void TstExportDialog::actJpegOnlyForAct() {
+  FakeExportBackend backend;
+  ExportDialog dialog(backend, {"ep-a"});
+  dialog.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&dialog));
+  dialog.destinationEdit()->setText("/data/datasets/spray_act");
+  dialog.formatBox()->setCurrentIndex(dialog.formatBox()->findData(int(ExportFormat::LeRobot)));
+  QVERIFY(!dialog.actImagesBox()->isVisible());
+  dialog.formatBox()->setCurrentIndex(dialog.formatBox()->findData(int(ExportFormat::Act)));
+  QVERIFY(dialog.actImagesBox()->isVisible());
+  QCOMPARE(int(dialog.request().act_images), int(ActImageStorage::Raw));
+  dialog.actImagesBox()->setCurrentIndex(
+      dialog.actImagesBox()->findData(int(ActImageStorage::Jpeg)));
+  shot(dialog, "studio-export-act-jpeg.png");
+  QVERIFY(dialog.showSummary());
+  QCOMPARE(backend.last.format, ExportFormat::Act);
+  QCOMPARE(int(backend.last.act_images), int(ActImageStorage::Jpeg));
+  // Another format: the hidden choice does not leak into its request.
+  dialog.formatBox()->setCurrentIndex(dialog.formatBox()->findData(int(ExportFormat::Zarr)));
+  QVERIFY(!dialog.actImagesBox()->isVisibleTo(&dialog));
+  QCOMPARE(int(dialog.request().act_images), int(ActImageStorage::Raw));
 }
 
 void TstExportDialog::cancelAsksTheBackendAndShowsNothingWritten() {
