@@ -135,24 +135,34 @@ def basket_walls(inner, height, wall):
 
 
 # The spray can stands upright; its actuator is a spring-loaded button on the
-# shoulder, where the thumb lands in the power grasp (measured on the foam
-# cylinder's grasp, the same 60 mm diameter, turned upright), sliding toward
-# the can's axis. 400 N/m with 0.6 N preload: a firm thumb press.
-SPRAY_BUTTON_DIR = (-0.386, 0.922)
-SPRAY_BUTTON_Z = 0.018
+# can's side where the thumb pad lands in the task's power grasp (traced with
+# no button: azimuth 127-131 degrees, 18-20 mm above the can's centre),
+# sliding toward the can's axis. Its face stands 5 mm proud so the thumb
+# loads it before the can's wall; 4000 N/m with a 4 N preload (16 N at the
+# detector's 3 mm): the holding grip alone leaves it short of 3 mm, a
+# deliberate thumb press pushes it past.
+SPRAY_BUTTON_AZ_DEG = 128.0
+SPRAY_BUTTON_DIR = (round(math.cos(math.radians(SPRAY_BUTTON_AZ_DEG)), 4),
+                    round(math.sin(math.radians(SPRAY_BUTTON_AZ_DEG)), 4))
+SPRAY_BUTTON_Z = 0.019
+SPRAY_BUTTON_R = 0.030  # centre of the 10 mm thick button from the can's axis
+# Stiff contacts on the can and its button (the task class's soft solref
+# 0.02 let the thumb servo sink 20-28 mm into the can and tunnel through the
+# button, pushing it outward from behind).
+SPRAY_CONTACT = 'solref="0.004 1" solimp="0.95 0.99 0.001 0.5 2"'
 TASKS = {
     "spray": ("grasp a spray can and press its spring-loaded actuator with the thumb against the\n"
               "     fingers' support.",
               '    <body name="spray_can" pos="0.45 0 0.0855">\n'
               '      <freejoint name="spray_can"/>\n'
-              '      <geom name="spray_can" class="task" type="cylinder" size="0.03 0.085" mass="0.40" friction="1.2 0.02 0.001" '
-              'rgba="0.85 0.87 0.92 1"/>\n'
+              f'      <geom name="spray_can" class="task" {SPRAY_CONTACT} type="cylinder" size="0.03 0.085" mass="0.40" '
+              'friction="1.2 0.02 0.001" rgba="0.85 0.87 0.92 1"/>\n'
               '      <geom class="task" type="cylinder" size="0.02 0.008" pos="0 0 0.093" mass="0.005" '
               'rgba="0.20 0.60 0.30 1"/>\n'
-              f'      <body name="spray_button" pos="{fmt(0.032 * SPRAY_BUTTON_DIR[0], 0.032 * SPRAY_BUTTON_DIR[1], SPRAY_BUTTON_Z)}">\n'
+              f'      <body name="spray_button" pos="{fmt(SPRAY_BUTTON_R * SPRAY_BUTTON_DIR[0], SPRAY_BUTTON_R * SPRAY_BUTTON_DIR[1], SPRAY_BUTTON_Z)}">\n'
               f'        <joint name="spray_actuator" type="slide" axis="{fmt(-SPRAY_BUTTON_DIR[0], -SPRAY_BUTTON_DIR[1], 0)}" '
-              'range="0 0.006" stiffness="400" springref="-0.0005" damping="0.6" armature="0.001"/>\n'
-              f'        <geom name="spray_button" class="task" type="box" size="0.005 0.011 0.013" '
+              'range="0 0.006" solreflimit="0.004 1" stiffness="4000" springref="-0.001" damping="0.6" armature="0.001"/>\n'
+              f'        <geom name="spray_button" class="task" {SPRAY_CONTACT} type="box" size="0.005 0.011 0.013" '
               f'quat="{fmt(math.cos(math.atan2(SPRAY_BUTTON_DIR[1], SPRAY_BUTTON_DIR[0]) / 2), 0, 0, math.sin(math.atan2(SPRAY_BUTTON_DIR[1], SPRAY_BUTTON_DIR[0]) / 2))}" '
               'mass="0.003" rgba="0.85 0.15 0.15 1"/>\n'
               '      </body>\n    </body>\n'),

@@ -43,11 +43,11 @@
     <geom name="table" class="task_surface" type="box" pos="0.5 0 -0.01" size="0.35 0.5 0.01" material="table"/>
     <body name="spray_can" pos="0.45 0 0.0855">
       <freejoint name="spray_can"/>
-      <geom name="spray_can" class="task" type="cylinder" size="0.03 0.085" mass="0.40" friction="1.2 0.02 0.001" rgba="0.85 0.87 0.92 1"/>
+      <geom name="spray_can" class="task" solref="0.004 1" solimp="0.95 0.99 0.001 0.5 2" type="cylinder" size="0.03 0.085" mass="0.40" friction="1.2 0.02 0.001" rgba="0.85 0.87 0.92 1"/>
       <geom class="task" type="cylinder" size="0.02 0.008" pos="0 0 0.093" mass="0.005" rgba="0.20 0.60 0.30 1"/>
-      <body name="spray_button" pos="-0.012352 0.029504 0.018">
-        <joint name="spray_actuator" type="slide" axis="0.386 -0.922 0" range="0 0.006" stiffness="400" springref="-0.0005" damping="0.6" armature="0.001"/>
-        <geom name="spray_button" class="task" type="box" size="0.005 0.011 0.013" quat="0.553996 0 0 0.83252" mass="0.003" rgba="0.85 0.15 0.15 1"/>
+      <body name="spray_button" pos="-0.018471 0.02364 0.019">
+        <joint name="spray_actuator" type="slide" axis="0.6157 -0.788 0" range="0 0.006" solreflimit="0.004 1" stiffness="4000" springref="-0.001" damping="0.6" armature="0.001"/>
+        <geom name="spray_button" class="task" solref="0.004 1" solimp="0.95 0.99 0.001 0.5 2" type="box" size="0.005 0.011 0.013" quat="0.438355 0 0 0.898802" mass="0.003" rgba="0.85 0.15 0.15 1"/>
       </body>
     </body>
     <site name="grasp_free" pos="0.3 -0.35 0.25" size="0.003"/>

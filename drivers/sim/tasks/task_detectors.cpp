@@ -48,9 +48,11 @@ class SprayPress final : public SuccessDetector {
     (void)geom_;
     const double depth = d.qpos[actuator_qpos_];
     const double lift = d.xpos[3 * can_ + 2] - rest_z_m_;
-    int fingers = 0;
-    for (std::size_t f = 1; f < kFingerCount; ++f) fingers += hand.finger_in_contact[f] ? 1 : 0;
-    const bool grasped = hand.finger_in_contact[0] && fingers >= 2 && lift >= clear_m_ &&
+    // The thumb opposed by two supports: fingers, or the palm the power grasp
+    // pulls the can into (the fingertips then only just touch it).
+    int supports = hand.palm_in_contact ? 1 : 0;
+    for (std::size_t f = 1; f < kFingerCount; ++f) supports += hand.finger_in_contact[f] ? 1 : 0;
+    const bool grasped = hand.finger_in_contact[0] && supports >= 2 && lift >= clear_m_ &&
                          tilt_rad(d, can_) <= max_tilt_rad_;
     max_lift_m_ = std::max(max_lift_m_, lift);
     if (grasped) best_depth_m_ = std::max(best_depth_m_, depth);

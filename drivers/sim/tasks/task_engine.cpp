@@ -50,6 +50,41 @@ std::vector<int> body_and_children(const mjModel& m, int root) {
   return out;
 }
 
+// The spray operator's hand shapes. The thumb's are closure targets from the
+// grasp's contact posture: open by `thumb_open` closures on the way in (so it
+// clears the button's edge), `thumb_hold` closures while holding (resting on
+// the button) and `press` closures past that for the press, so the press draw
+// sets the thumb's force on the button instead of driving an already
+// saturated servo on. The fingers hold at `squeeze` throughout.
+struct SprayPostures {
+  JointVector open, wrapped, closed, pressed;
+};
+
+SprayPostures spray_postures(const TaskGrasp& grasp, double squeeze, double thumb_hold,
+                             double press, double thumb_open) {
+  SprayPostures q;
+  q.open = task_preshape(grasp);
+  q.closed = task_closed(grasp, squeeze);
+  q.pressed = q.closed;
+  for (std::size_t j = 0; j < kJointsPerFinger; ++j) {
+    const std::size_t i = HandLayout::index(Finger::Thumb, j);
+    q.open[i] = grasp.contact_rad[i] - thumb_open * grasp.closure_rad[i];
+    q.closed[i] = grasp.contact_rad[i] + thumb_hold * grasp.closure_rad[i];
+    q.pressed[i] = grasp.contact_rad[i] + (thumb_hold + press) * grasp.closure_rad[i];
+  }
+  q.wrapped = q.closed;
+  for (std::size_t j = 0; j < kJointsPerFinger; ++j) {
+    const std::size_t i = HandLayout::index(Finger::Thumb, j);
+    q.wrapped[i] = q.open[i];
+  }
+  const HandLayout& layout = HandLayout::wuji();
+  q.open = layout.clamp(q.open);
+  q.wrapped = layout.clamp(q.wrapped);
+  q.closed = layout.clamp(q.closed);
+  q.pressed = layout.clamp(q.pressed);
+  return q;
+}
+
 }  // namespace
 
 std::vector<TaskStartPose> draw_start_poses(const TaskSpec& spec, const mjModel& m,
@@ -222,40 +257,40 @@ void TaskEngine::script_spray(const WristPose& grasp, const WristPose& hover) {
   const double squeeze =
       draw_normal("squeeze", spec_.op("squeeze_mean"), spec_.op("squeeze_sd"), 0.2, 2.0);
   const double press = draw_normal("press", spec_.op("press_mean"), spec_.op("press_sd"), 0.0, 2.5);
-  const double lift = spec_.op("lift_m");
-  const JointVector closed = task_closed(grasp_, squeeze);
-  // The press: the thumb alone goes on past its grasp closure, the fingers hold.
-  JointVector pressed = closed;
-  for (std::size_t j = 0; j < kJointsPerFinger; ++j) {
-    const std::size_t i = HandLayout::index(Finger::Thumb, j);
-    pressed[i] += press * grasp_.closure_rad[i];
-  }
-  const JointVector open = task_preshape(grasp_);
-  const WristPose lifted = shifted(grasp, 0, 0, lift);
-  double t = script_approach(grasp, hover, open);
-  t += jittered(0.7);
-  finger_keys_.push_back({t, closed});
+  const SprayPostures q = spray_postures(grasp_, squeeze, squeeze * spec_.op("thumb_hold"), press,
+                                         spec_.op("thumb_open"));
+  const WristPose lifted = shifted(grasp, 0, 0, spec_.op("lift_m"));
+  double t = script_approach(grasp, hover, q.open);
+  // The fingers wrap the can first and the thumb comes onto the button after
+  // them: closing all together, the thumb reached the button while the can
+  // still stood free and shoved it in before the fingers held the can.
+  t += jittered(0.6);
+  finger_keys_.push_back({t, q.wrapped});
+  wrist_keys_.push_back({t, grasp});
+  actions_.push_back({t, MotionPhase::Close, "thumb on button"});
+  t += jittered(0.5);
+  finger_keys_.push_back({t, q.closed});
   wrist_keys_.push_back({t, grasp});
   actions_.push_back({t, MotionPhase::Hold, "lift"});
-  t += jittered(0.7);
+  t += jittered(0.5);
   wrist_keys_.push_back({t, lifted});
-  finger_keys_.push_back({t, closed});
+  finger_keys_.push_back({t, q.closed});
   actions_.push_back({t, MotionPhase::Hold, "press"});
   t += jittered(0.6);
-  finger_keys_.push_back({t, pressed});
+  finger_keys_.push_back({t, q.pressed});
   t += jittered(0.8);
-  finger_keys_.push_back({t, pressed});
+  finger_keys_.push_back({t, q.pressed});
   wrist_keys_.push_back({t, lifted});
   actions_.push_back({t, MotionPhase::Hold, "ease off"});
   t += jittered(0.4);
-  finger_keys_.push_back({t, closed});
+  finger_keys_.push_back({t, q.closed});
   actions_.push_back({t, MotionPhase::Hold, "set down"});
   t += jittered(0.6);
   wrist_keys_.push_back({t, grasp});
-  finger_keys_.push_back({t, closed});
+  finger_keys_.push_back({t, q.closed});
   actions_.push_back({t, MotionPhase::Release, "release"});
   t += jittered(0.5);
-  finger_keys_.push_back({t, open});
+  finger_keys_.push_back({t, q.open});
   wrist_keys_.push_back({t, grasp});
   actions_.push_back({t, MotionPhase::Rest, "retreat"});
   t += jittered(0.7);

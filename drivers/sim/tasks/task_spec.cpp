@@ -29,6 +29,7 @@ const std::vector<Param>& operator_table(TaskKind kind) {
   static const std::vector<Param> spray{
       {"squeeze_mean", 1.0, 0.0, 3.0},     {"squeeze_sd", 0.25, 0.0, 1.0},
       {"press_mean", 0.8, 0.0, 3.0},       {"press_sd", 0.35, 0.0, 2.0},
+      {"thumb_hold", 1.0, 0.0, 2.0},       {"thumb_open", 1.2, 0.0, 4.0},
       {"approach_sd_m", 0.004, 0.0, 0.05}, {"yaw_sd_rad", 0.05, 0.0, 1.0},
       {"timing_jitter", 0.15, 0.0, 0.5},   {"lift_m", 0.0, 0.0, 0.2}};
   static const std::vector<Param> ball{{"squeeze_mean", 1.0, 0.0, 3.0},

@@ -88,6 +88,14 @@ TEST(SimTasks, SprayDetectorNeedsThePressWhileGrasped) {
   EXPECT_EQ(pressed.detector, "spray_press");
   EXPECT_EQ(run(0.0015, thumb_and_two_fingers()).outcome, TaskOutcome::Failure);  // too shallow
   EXPECT_EQ(run(0.0045, ContactState{}).outcome, TaskOutcome::Failure);  // nobody holds the can
+  // The power grasp's palm counts as one of the thumb's two opposing supports.
+  ContactState palm_grip;
+  palm_grip.finger_in_contact = {true, false, false, false, true};
+  palm_grip.palm_in_contact = true;
+  palm_grip.contact_count = 3;
+  EXPECT_EQ(run(0.0045, palm_grip).outcome, TaskOutcome::Success);
+  palm_grip.palm_in_contact = false;  // thumb and one finger: not a hold
+  EXPECT_EQ(run(0.0045, palm_grip).outcome, TaskOutcome::Failure);
 }
 
 TEST(SimTasks, BallDetectorWantsTheBallAtRestInTheBasket) {
