@@ -2,7 +2,7 @@
 # headless.
 add_library(seedumi_cli_lib STATIC cli_context.cpp cmd_record.cpp cmd_catalog.cpp cmd_inspect.cpp
                                    json_views.cpp cmd_encoders.cpp cmd_rig.cpp cmd_mapping.cpp
-                                   stop_signals.cpp cancel_watch.cpp)
+                                   stop_signals.cpp cancel_watch.cpp key_estop.cpp)
 seedumi_layer(seedumi_cli_lib cli)
 target_link_libraries(seedumi_cli_lib PUBLIC seedumi_drivers_all seedumi_drivers_sim
                                              seedumi_drivers_serial seedumi_drivers seedumi_core

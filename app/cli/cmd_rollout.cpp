@@ -1,20 +1,28 @@
-// seedumi rollout: runs a policy on the sim robot hand, each run a `rollout`
-// episode (app/pipelines/rollout). Ctrl-C ends the rollout in progress safely:
-// the hand holds, the episode is closed and filed with why it ended.
+// seedumi rollout: runs a policy on the sim rig, each run a `rollout` episode
+// (app/pipelines/rollout); with --task spray|ball|wipe on that task's scene,
+// judged by its detector. Ctrl-C ends the rollout in progress safely: the hand
+// holds, the episode is closed and filed with why it ended. On a terminal, `e`
+// or Esc is the e-stop (the hand is disabled at once; exit status 4).
 //   seedumi rollout --policy ws://HOST:PORT | FILE.pt | replay:UID
-//                   [--dataset DIR] [--task T] [--condition T|P-|P+] [--episodes N]
+//                   [--dataset DIR] [--task spray|ball|wipe|CATALOG_TASK]
+//                   [--condition T|P-|P+] [--mapping UID|sim-ideal-debug] [--episodes N]
 //                   [--seed S] [--duration-s S] [--execution ensemble|receding]
 //                   [--execute-steps N] [--decay M] [--horizon H] [--prompt TEXT] [--json]
 #include "app/cli/cmd_rollout.hpp"
 
+#include <unistd.h>
 #include <cmath>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
 
 #include "app/cli/cancel_watch.hpp"
+#include "app/cli/key_estop.hpp"
 #include "app/pipelines/rollout/dataset_contract.hpp"
+#include "app/pipelines/rollout/replay_commands.hpp"
 #include "app/pipelines/rollout/sim_rollout.hpp"
+#include "app/pipelines/rollout/task_record.hpp"
+#include "app/pipelines/teleop/teleop_mapper.hpp"
 #include "core/errors.hpp"
 #include "core/learn/torchscript_policy.hpp"
 #include "core/policy/replay_policy.hpp"
@@ -28,10 +36,11 @@ struct RolloutCliOptions {
   std::string dataset;
   std::string task;
   std::string condition;
+  std::string mapping;  // replay of a human demo: the mapping that turns it into hand commands
   std::string prompt;
   int episodes = 1;
   std::uint64_t seed = 1;
-  double duration_s = 10.0;
+  std::optional<double> duration_s;
   std::string execution = "receding";
   std::size_t execute_steps = 8;
   double decay = 0.01;
@@ -54,12 +63,15 @@ std::unique_ptr<Policy> make_policy(const RolloutCliOptions& o, CliContext& ctx,
   if (p.rfind("replay:", 0) == 0) {
     const std::string uid = p.substr(7);
     const std::filesystem::path folder = ctx.resolve_episode(uid);
-    SamplerConfig c;
-    c.sample = sample;
     const auto row = ctx.catalog().get_episode(uid);
-    c.state_source =
-        row && row->kind == EpisodeKind::HumanDemo ? EncoderSide::Human : EncoderSide::Robot;
-    return std::make_unique<ReplayPolicy>(folder, c, o.horizon);
+    const EpisodeKind kind = row ? row->kind : EpisodeKind::Rollout;
+    std::unique_ptr<TeleopMapper> mapper;
+    if (kind == EpisodeKind::HumanDemo && o.mapping == "sim-ideal-debug")
+      mapper = sim_ideal_debug_mapper(kDefaultRobotExoSeed);
+    else if (kind == EpisodeKind::HumanDemo && !o.mapping.empty())
+      mapper = load_learned_teleop_mapper(ctx.root(), ctx.catalog(), o.mapping);
+    return std::make_unique<ReplayPolicy>(
+        folder, replay_sampler_config(folder, kind, sample, mapper.get()), o.horizon);
   }
   if (p.size() > 3 && p.substr(p.size() - 3) == ".pt") {
     if (o.dataset.empty())
@@ -70,6 +82,14 @@ std::unique_ptr<Policy> make_policy(const RolloutCliOptions& o, CliContext& ctx,
         p, read_lerobot_stats(std::filesystem::path(o.dataset) / "meta" / "stats.json"));
   }
   throw ConfigError("--policy '" + p + "': expected ws://HOST:PORT, FILE.pt or replay:UID");
+}
+
+nlohmann::json verdict_json(const std::optional<TaskVerdict>& v) {
+  if (!v) return nullptr;
+  return {{"success", v->outcome == TaskOutcome::Success},
+          {"detector", v->detector},
+          {"metric", {{v->metric_name, v->metric}, {"threshold", v->threshold}}},
+          {"reason", v->reason}};
 }
 
 nlohmann::json episode_json(const RolloutEpisode& e) {
@@ -85,7 +105,11 @@ nlohmann::json episode_json(const RolloutEpisode& e) {
           {"latency_p99_ms", e.latency_p99_ms},
           {"hold_s", e.hold_s},
           {"frames", e.frames},
-          {"dropped", e.dropped}};
+          {"dropped", e.dropped},
+          {"sim_task", e.sim_task},
+          {"task_seed", e.task_seed},
+          {"start", task_start_json(e.start)},
+          {"verdict", verdict_json(e.verdict)}};
 }
 
 int run_rollout(const GlobalOptions& global, const RolloutCliOptions& o) {
@@ -110,7 +134,12 @@ int run_rollout(const GlobalOptions& global, const RolloutCliOptions& o) {
   ro.prompt = o.prompt;
   ro.episodes = o.episodes;
   ro.seed = o.seed;
-  ro.duration_s = o.duration_s;
+  if (!o.mapping.empty() && ro.mapping.empty()) ro.mapping = o.mapping;
+  const std::optional<TaskSpec> task = rollout_task(ro);
+  if (task && o.duration_s)
+    throw ConfigError("--duration-s with --task " + o.task + ": the task sets the duration (" +
+                      std::to_string(task->duration_s) + " s); drop --duration-s");
+  ro.duration_s = o.duration_s.value_or(10.0);
   if (o.execution == "ensemble")
     ro.chunks.mode = ChunkExecution::TemporalEnsemble;
   else if (o.execution == "receding")
@@ -129,18 +158,28 @@ int run_rollout(const GlobalOptions& global, const RolloutCliOptions& o) {
             << (policy->metadata().checkpoint_hash.empty() ? "?"
                                                            : policy->metadata().checkpoint_hash)
             << ")" << std::endl;
+  std::cerr << "rollout: on " << (task ? "sim task " + task->name : "the default robot scene")
+            << std::endl;
   CancelWatch watch("rollout: interrupted, ending the rollout in progress (the hand holds)");
+  const KeyboardEStop keys(STDIN_FILENO, "rollout: E-STOP from the keyboard, hand disabled");
+  if (keys.state() == KeyWatch::Watching)
+    std::cerr << "rollout: press e or Esc to e-stop, Ctrl-C to end the rollout" << std::endl;
   const RolloutReport report = run_sim_rollouts(
-      ctx.store(), ctx.catalog(), *policy, ro, watch.token(), nullptr,
+      ctx.store(), ctx.catalog(), *policy, ro, watch.token(), &keys.flag(),
       [](const RolloutEpisode& e, int done, int total) {
         std::cerr << "[" << done << "/" << total << "] " << e.uid << "  " << rollout_end_name(e.end)
                   << (e.reason.empty() ? "" : " (" + e.reason + ")") << "  " << e.policy_steps
                   << " steps, " << e.inferences << " chunks, latency p50 " << e.latency_p50_ms
                   << " ms p99 " << e.latency_p99_ms << " ms, held " << e.hold_s << " s"
+                  << (e.verdict ? "; " + task_verdict_text(*e.verdict) : std::string())
                   << std::endl;
       });
   bool policy_failed = false;
-  for (const auto& e : report.episodes) policy_failed |= e.end == RolloutEnd::PolicyStopped;
+  bool estopped = false;
+  for (const auto& e : report.episodes) {
+    policy_failed |= e.end == RolloutEnd::PolicyStopped;
+    estopped |= e.end == RolloutEnd::EStopped;
+  }
   if (global.json) {
     nlohmann::json episodes = nlohmann::json::array();
     for (const auto& e : report.episodes) episodes.push_back(episode_json(e));
@@ -150,6 +189,13 @@ int run_rollout(const GlobalOptions& global, const RolloutCliOptions& o) {
                                 {"backbone", policy->metadata().backbone},
                                 {"checkpoint_hash", policy->metadata().checkpoint_hash},
                                 {"task", o.task},
+                                {"sim_task", task ? task->name : std::string()},
+                                {"successes", report.successes},
+                                {"success_rate",
+                                 report.episodes.empty()
+                                     ? 0.0
+                                     : static_cast<double>(report.successes) /
+                                           static_cast<double>(report.episodes.size())},
                                 {"condition", o.condition},
                                 {"seed", o.seed},
                                 {"session_uid", report.session_uid},
@@ -159,10 +205,13 @@ int run_rollout(const GlobalOptions& global, const RolloutCliOptions& o) {
                      .dump(2)
               << std::endl;
   } else {
-    std::printf("rollout: %zu episode(s) of %s%s\n", report.episodes.size(),
+    std::printf("rollout: %zu episode(s) of %s%s", report.episodes.size(),
                 policy->metadata().policy_id.c_str(), report.cancelled ? ", cancelled" : "");
+    if (task) std::printf(", %d succeeded (detector)", report.successes);
+    std::printf("\n");
   }
   if (report.cancelled) return 130;
+  if (estopped) return 4;
   return policy_failed ? 3 : 0;
 }
 
@@ -176,12 +225,21 @@ void add_rollout_command(CLI::App& app, Runner& run) {
   cmd->add_option("--dataset", opts->dataset,
                   "the exported dataset: its manifest.json sets the observation, its stats.json "
                   "normalises FILE.pt");
-  cmd->add_option("--task", opts->task, "catalog task the rollout is for (recorded)");
+  cmd->add_option("--task", opts->task,
+                  "spray, ball or wipe: run on that sim task's scene, judged by its detector; "
+                  "another catalog task is recorded only (default robot scene)");
   cmd->add_option("--condition", opts->condition, "T, P- or P+: the training data's condition");
+  cmd->add_option("--mapping", opts->mapping,
+                  "replay of a human demo: the catalog mapping UID that turns its encoders "
+                  "into hand commands, or sim-ideal-debug (the sim's ideal inverse)");
   cmd->add_option("--prompt", opts->prompt, "task text for language-conditioned policies");
   cmd->add_option("--episodes", opts->episodes, "how many rollouts");
-  cmd->add_option("--seed", opts->seed, "seed of the run (recorded)");
-  cmd->add_option("--duration-s", opts->duration_s, "length of each rollout, sim seconds");
+  cmd->add_option("--seed", opts->seed,
+                  "seed of the run: with --task, episode i starts where collect --seed S put its "
+                  "episode i");
+  cmd->add_option("--duration-s", opts->duration_s,
+                  "length of each rollout on the default scene, sim seconds (default 10; a task "
+                  "sets its own)");
   cmd->add_option("--execution", opts->execution,
                   "receding (n steps a chunk) or ensemble (ACT temporal ensembling)");
   cmd->add_option("--execute-steps", opts->execute_steps, "receding: steps of each chunk");

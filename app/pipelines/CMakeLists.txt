@@ -27,7 +27,10 @@ add_library(seedumi_pipelines STATIC
   collect/collect_task.cpp
   # Policy rollouts on the sim robot hand (issue 13).
   rollout/dataset_contract.cpp
-  rollout/sim_rollout.cpp)
+  rollout/replay_commands.cpp
+  rollout/rollout_scene.cpp
+  rollout/sim_rollout.cpp
+  rollout/task_record.cpp)
 seedumi_layer(seedumi_pipelines pipelines)
 target_link_libraries(seedumi_pipelines PUBLIC seedumi_calibration_types seedumi_drivers_sim
                                                seedumi_drivers_sim_camera

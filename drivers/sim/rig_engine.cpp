@@ -180,6 +180,25 @@ void RigEngine::restart_task() {
   start_task_demo();
 }
 
+void RigEngine::begin_task_episode(std::uint64_t index) {
+  if (!task_spec_) return;
+  task_status_.episode = index;
+  start_task_demo();
+  wrist_true_ = task_->wrist();
+  arm_.reset(wrist_true_);
+  external_arm_target_ = wrist_true_;
+  servo_pipeline_.clear();
+  HandSim& hand = robot_->hand();
+  hand.set_mount_pose(wrist_true_);
+  hand.place_hand_at_mount();
+  place_start(hand.model(), hand.mutable_data(), task_->start_poses());
+}
+
+std::optional<TaskVerdict> RigEngine::robot_task_verdict() const {
+  if (!robot_detector_) return std::nullopt;
+  return robot_detector_->verdict();
+}
+
 void RigEngine::begin_activity(std::size_t index) {
   activity_index_ = index;
   const RigActivity& a = schedule_[index];

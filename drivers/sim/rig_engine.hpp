@@ -109,9 +109,16 @@ class RigEngine {
   // now (the studio does this when an episode starts). No-ops without a task.
   const LiveTaskStatus& task_status() const { return task_status_; }
   void restart_task();
+  // Policy rollouts (RobotDrive::External): begins demo `index` (0-based: seed
+  // task_episode_seed(seed, index), as collect's episode `index`) now, with the robot's arm and
+  // hand at the operator's starting wrist, so a rollout starts where that demo did.
+  void begin_task_episode(std::uint64_t index);
+  // The robot side's detector on the demo in progress, now; nullopt without a task.
+  std::optional<TaskVerdict> robot_task_verdict() const;
   GuardStatus mirror_guard_status() const { return mirror_guard_.status(); }
   SimHuman& human() { return *human_; }
   SimRobot& robot() { return *robot_; }
+  const SimRobot& robot() const { return *robot_; }
 
  private:
   void begin_activity(std::size_t index);
