@@ -109,10 +109,12 @@ nlohmann::json episode_json(const RolloutEpisode& e) {
           {"sim_task", e.sim_task},
           {"task_seed", e.task_seed},
           {"start", task_start_json(e.start)},
-          {"verdict", verdict_json(e.verdict)}};
+          {"verdict", verdict_json(e.verdict)},
+          {"sim_instabilities", e.sim_instabilities}};
 }
 
-int run_rollout(const GlobalOptions& global, const RolloutCliOptions& o) {
+// The command line as the pipeline's options; ConfigError naming the flag that is wrong.
+RolloutOptions rollout_options(const RolloutCliOptions& o) {
   RolloutOptions ro;
   ro.task = o.task;
   ro.condition = o.condition;
@@ -135,10 +137,10 @@ int run_rollout(const GlobalOptions& global, const RolloutCliOptions& o) {
   ro.episodes = o.episodes;
   ro.seed = o.seed;
   if (!o.mapping.empty() && ro.mapping.empty()) ro.mapping = o.mapping;
-  const std::optional<TaskSpec> task = rollout_task(ro);
-  if (task && o.duration_s)
+  ro.sim_task = rollout_task(ro);
+  if (ro.sim_task && o.duration_s)
     throw ConfigError("--duration-s with --task " + o.task + ": the task sets the duration (" +
-                      std::to_string(task->duration_s) + " s); drop --duration-s");
+                      std::to_string(ro.sim_task->duration_s) + " s); drop --duration-s");
   ro.duration_s = o.duration_s.value_or(10.0);
   if (o.execution == "ensemble")
     ro.chunks.mode = ChunkExecution::TemporalEnsemble;
@@ -149,66 +151,71 @@ int run_rollout(const GlobalOptions& global, const RolloutCliOptions& o) {
   ro.chunks.execute_steps = o.execute_steps;
   ro.chunks.ensemble_decay = o.decay;
   ro.validate();
+  return ro;
+}
 
+void print_episode(const RolloutEpisode& e, int done, int total) {
+  std::cerr << "[" << done << "/" << total << "] " << e.uid << "  " << rollout_end_name(e.end)
+            << (e.reason.empty() ? "" : " (" + e.reason + ")") << "  " << e.policy_steps
+            << " steps, " << e.inferences << " chunks, latency p50 " << e.latency_p50_ms
+            << " ms p99 " << e.latency_p99_ms << " ms, held " << e.hold_s << " s"
+            << (e.verdict ? "; " + task_verdict_text(*e.verdict) : std::string()) << std::endl;
+}
+
+void print_report(const GlobalOptions& global, const CliContext& ctx, const Policy& policy,
+                  const RolloutOptions& ro, const RolloutReport& report) {
+  if (!global.json) {
+    std::printf("rollout: %zu episode(s) of %s%s", report.episodes.size(),
+                policy.metadata().policy_id.c_str(), report.cancelled ? ", cancelled" : "");
+    if (ro.sim_task) std::printf(", %d succeeded (detector)", report.successes);
+    std::printf("\n");
+    return;
+  }
+  nlohmann::json episodes = nlohmann::json::array();
+  for (const auto& e : report.episodes) episodes.push_back(episode_json(e));
+  const double n = static_cast<double>(report.episodes.size());
+  std::cout << nlohmann::json{{"data", ctx.root().path().string()},
+                              {"policy", policy.metadata().policy_id},
+                              {"kind", policy.metadata().kind},
+                              {"backbone", policy.metadata().backbone},
+                              {"checkpoint_hash", policy.metadata().checkpoint_hash},
+                              {"task", ro.task},
+                              {"sim_task", ro.sim_task ? ro.sim_task->name : std::string()},
+                              {"successes", report.successes},
+                              {"success_rate", n > 0 ? report.successes / n : 0.0},
+                              {"condition", ro.condition},
+                              {"seed", ro.seed},
+                              {"session_uid", report.session_uid},
+                              {"render", report.render_mode},
+                              {"cancelled", report.cancelled},
+                              {"results", episodes}}
+                   .dump(2)
+            << std::endl;
+}
+
+int run_rollout(const GlobalOptions& global, const RolloutCliOptions& o) {
+  const RolloutOptions ro = rollout_options(o);
   CliContext ctx(global);
   std::unique_ptr<Policy> policy = make_policy(o, ctx, ro.sample);
-  std::cerr << "rollout: " << policy->metadata().kind << " policy " << policy->metadata().policy_id
-            << " (" << (policy->metadata().backbone.empty() ? "?" : policy->metadata().backbone)
-            << ", checkpoint "
-            << (policy->metadata().checkpoint_hash.empty() ? "?"
-                                                           : policy->metadata().checkpoint_hash)
-            << ")" << std::endl;
-  std::cerr << "rollout: on " << (task ? "sim task " + task->name : "the default robot scene")
+  const PolicyMetadata& m = policy->metadata();
+  std::cerr << "rollout: " << m.kind << " policy " << m.policy_id << " ("
+            << (m.backbone.empty() ? "?" : m.backbone) << ", checkpoint "
+            << (m.checkpoint_hash.empty() ? "?" : m.checkpoint_hash) << ")" << std::endl;
+  std::cerr << "rollout: on "
+            << (ro.sim_task ? "sim task " + ro.sim_task->name : "the default robot scene")
             << std::endl;
   CancelWatch watch("rollout: interrupted, ending the rollout in progress (the hand holds)");
   const KeyboardEStop keys(STDIN_FILENO, "rollout: E-STOP from the keyboard, hand disabled");
   if (keys.state() == KeyWatch::Watching)
     std::cerr << "rollout: press e or Esc to e-stop, Ctrl-C to end the rollout" << std::endl;
-  const RolloutReport report = run_sim_rollouts(
-      ctx.store(), ctx.catalog(), *policy, ro, watch.token(), &keys.flag(),
-      [](const RolloutEpisode& e, int done, int total) {
-        std::cerr << "[" << done << "/" << total << "] " << e.uid << "  " << rollout_end_name(e.end)
-                  << (e.reason.empty() ? "" : " (" + e.reason + ")") << "  " << e.policy_steps
-                  << " steps, " << e.inferences << " chunks, latency p50 " << e.latency_p50_ms
-                  << " ms p99 " << e.latency_p99_ms << " ms, held " << e.hold_s << " s"
-                  << (e.verdict ? "; " + task_verdict_text(*e.verdict) : std::string())
-                  << std::endl;
-      });
+  const RolloutReport report = run_sim_rollouts(ctx.store(), ctx.catalog(), *policy, ro,
+                                                watch.token(), &keys.flag(), print_episode);
+  print_report(global, ctx, *policy, ro, report);
   bool policy_failed = false;
   bool estopped = false;
   for (const auto& e : report.episodes) {
     policy_failed |= e.end == RolloutEnd::PolicyStopped;
     estopped |= e.end == RolloutEnd::EStopped;
-  }
-  if (global.json) {
-    nlohmann::json episodes = nlohmann::json::array();
-    for (const auto& e : report.episodes) episodes.push_back(episode_json(e));
-    std::cout << nlohmann::json{{"data", ctx.root().path().string()},
-                                {"policy", policy->metadata().policy_id},
-                                {"kind", policy->metadata().kind},
-                                {"backbone", policy->metadata().backbone},
-                                {"checkpoint_hash", policy->metadata().checkpoint_hash},
-                                {"task", o.task},
-                                {"sim_task", task ? task->name : std::string()},
-                                {"successes", report.successes},
-                                {"success_rate",
-                                 report.episodes.empty()
-                                     ? 0.0
-                                     : static_cast<double>(report.successes) /
-                                           static_cast<double>(report.episodes.size())},
-                                {"condition", o.condition},
-                                {"seed", o.seed},
-                                {"session_uid", report.session_uid},
-                                {"render", report.render_mode},
-                                {"cancelled", report.cancelled},
-                                {"results", episodes}}
-                     .dump(2)
-              << std::endl;
-  } else {
-    std::printf("rollout: %zu episode(s) of %s%s", report.episodes.size(),
-                policy->metadata().policy_id.c_str(), report.cancelled ? ", cancelled" : "");
-    if (task) std::printf(", %d succeeded (detector)", report.successes);
-    std::printf("\n");
   }
   if (report.cancelled) return 130;
   if (estopped) return 4;

@@ -26,6 +26,7 @@ class DefaultScene final : public RolloutScene {
   std::optional<TaskVerdict> verdict() const override { return std::nullopt; }
   std::uint64_t task_seed() const override { return 0; }
   std::vector<TaskStartPose> start_poses() const override { return {}; }
+  int instability_count() const override { return robot_.hand().instability_count(); }
 
  private:
   SimRobot robot_;
@@ -55,6 +56,7 @@ class TaskScene final : public RolloutScene {
   std::optional<TaskVerdict> verdict() const override { return engine_.robot_task_verdict(); }
   std::uint64_t task_seed() const override { return engine_.task_status().seed; }
   std::vector<TaskStartPose> start_poses() const override { return engine_.task_status().start; }
+  int instability_count() const override { return engine_.robot().hand().instability_count(); }
 
  private:
   RigEngine engine_;

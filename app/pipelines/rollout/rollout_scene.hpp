@@ -41,6 +41,9 @@ class RolloutScene {
   // Task scenes: the demo's seed and randomised start (0 and empty on the default scene).
   virtual std::uint64_t task_seed() const = 0;
   virtual std::vector<TaskStartPose> start_poses() const = 0;
+  // Times the robot's simulation went unstable and was reset (MuJoCo warnings): a rollout with
+  // any is a simulation failure as much as the policy's.
+  virtual int instability_count() const = 0;
 };
 
 std::unique_ptr<RolloutScene> make_default_rollout_scene();

@@ -385,6 +385,7 @@ RolloutEpisode EpisodeRun::file() {
   out_.hold_s = static_cast<double>(hold_ticks_) * 1e-3;
   out_.latency_p50_ms = percentile(latencies_, 0.50);
   out_.latency_p99_ms = percentile(latencies_, 0.99);
+  out_.sim_instabilities = scene_->instability_count();
 
   Recorder& rec = *started_.recorder;
   std::string error;
@@ -415,6 +416,9 @@ RolloutEpisode EpisodeRun::file() {
   std::string notes = record_.notes + " (" + m.backbone + ", checkpoint " + m.checkpoint_hash +
                       "); ended: " + std::string(rollout_end_name(end_)) +
                       (out_.reason.empty() ? std::string() : " (" + out_.reason + ")");
+  if (out_.sim_instabilities > 0)
+    notes +=
+        "; the simulation went unstable " + std::to_string(out_.sim_instabilities) + " time(s)";
   if (out_.verdict) {
     run_.catalog.set_success(record_.uid, out_.verdict->outcome == TaskOutcome::Success);
     notes += "; success label by " + task_verdict_text(*out_.verdict);

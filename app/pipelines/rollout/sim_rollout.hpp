@@ -97,6 +97,7 @@ struct RolloutEpisode {
   std::uint64_t task_seed = 0;
   std::vector<TaskStartPose> start;
   std::optional<TaskVerdict> verdict;
+  int sim_instabilities = 0;  // times the robot's simulation went unstable (see the notes)
 };
 
 struct RolloutReport {
