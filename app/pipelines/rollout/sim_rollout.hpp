@@ -62,8 +62,6 @@ struct RolloutOptions {
   // A sim task's name (spray, ball, wipe: its scene, start and detector), or any other catalog
   // task: recorded only, on the default scene. May be empty.
   std::string task;
-  // The sim task, given directly (a test's shortened duration); overrides `task`.
-  std::optional<TaskSpec> sim_task;
   std::string condition;  // "T", "P-", "P+" (the training data's), recorded
   std::string mapping;    // the mapping behind the training data, recorded
   std::string prompt;     // sent to language-conditioned policies
@@ -74,6 +72,9 @@ struct RolloutOptions {
   ChunkExecutionConfig chunks;
   std::string operator_name = "policy";
   std::string rig = "sim";
+  // The sim task, given directly (a test's shortened duration); overrides `task`. Last, so
+  // positional initialisation of the fields above still compiles.
+  std::optional<TaskSpec> sim_task;
   // ConfigError naming the field.
   void validate() const;
 };
