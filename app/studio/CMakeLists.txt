@@ -21,7 +21,8 @@ add_library(seedumi_studio_app STATIC
   studio_export_backend.cpp
   studio_options.cpp
   recorder_session_task.cpp
-  studio_rig.cpp)
+  studio_rig.cpp
+  task_scene_props.cpp)
 set_target_properties(seedumi_studio_app PROPERTIES AUTOMOC ON)
 seedumi_layer(seedumi_studio_app studio)
 target_link_libraries(seedumi_studio_app PUBLIC seedumi_studio_controllers seedumi_pipelines

@@ -30,6 +30,7 @@ HandPoses HubHandPoseSource::poses() const {
   // angle along the linkage's nonlinearity, which is what the mapping learns;
   // for a live picture of the operator's hand that error is small.
   p.human_rad = latest_joints(hub_, StreamKind::HumanEncoders);
+  if (props_) p.props = props_();
   return p;
 }
 

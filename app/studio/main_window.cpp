@@ -139,7 +139,9 @@ MainWindow::MainWindow(StreamHub& hub, SessionBackend& session, LayoutPersistenc
   buildMenus();
 
   status_ = new QLabel(this);
+  status_->setObjectName(QStringLiteral("statusLine"));
   statusBar()->addWidget(status_, 1);
+  connect(session_panel_, &SessionPanel::setupApplied, this, &MainWindow::refreshStatusLine);
 
   if (layout_ == LayoutPersistence::Restore) {
     QSettings settings(kSettingsOrganisation, kSettingsApplication);
@@ -298,6 +300,19 @@ void MainWindow::chooseEpisodeForReview() {
 
 void MainWindow::setStatusLine(const QString& text) {
   status_->setText(text);
+}
+
+void MainWindow::setStatusLineSource(std::function<QString()> source) {
+  status_source_ = std::move(source);
+  refreshStatusLine();
+}
+
+void MainWindow::refreshStatusLine() {
+  if (status_source_) status_->setText(status_source_());
+}
+
+QString MainWindow::statusLineText() const {
+  return status_->text();
 }
 
 void MainWindow::resetLayout() {

@@ -65,6 +65,11 @@ class MainWindow : public QMainWindow {
   SessionPanel* sessionPanel() const { return session_panel_; }
   EpisodeBrowser* episodeBrowser() const { return browser_; }  // nullptr without a catalog
   void setStatusLine(const QString& text);
+  // The status line's text, asked again after each setup the Session panel applies (the rig
+  // it names may have been rebuilt) and on refreshStatusLine().
+  void setStatusLineSource(std::function<QString()> source);
+  void refreshStatusLine();
+  QString statusLineText() const;
   // The catalog the Review dock opens episodes from (not owned; nullptr: none).
   void setReviewCatalog(ReviewCatalog* catalog);
   ReviewPanel* reviewPanel() const { return review_; }
@@ -88,6 +93,11 @@ class MainWindow : public QMainWindow {
   // each display tick.
   void setTeleopHealthSource(std::function<std::optional<TeleopHealth>()> source) {
     teleop_health_ = std::move(source);
+  }
+  // The task scene's objects for the 3D hands (live only; the review shows none), polled on
+  // each display tick.
+  void setScenePropsSource(HubHandPoseSource::PropsSource source) {
+    hand_poses_.setProps(std::move(source));
   }
   // One display tick: poll health, pull new samples, show the latest frame.
   void refreshViews();
@@ -139,6 +149,7 @@ class MainWindow : public QMainWindow {
   QTimer* display_timer_ = nullptr;
   QByteArray default_state_;
   std::function<std::optional<TeleopHealth>()> teleop_health_;
+  std::function<QString()> status_source_;
 };
 
 }  // namespace seedumi::studio

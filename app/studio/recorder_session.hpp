@@ -32,6 +32,8 @@ class RecorderSession final : public SessionBackend {
   const std::vector<RecoveryOutcome>& recovered_at_start() const { return recovered_; }
   const std::vector<std::filesystem::path>& recorded_folders() const { return folders_; }
   bool recording() const { return controller_->recording(); }
+  // The rig the next episode's header names (follows apply_setup's rebuilds).
+  const std::string& rig_name() const { return controller_->rig(); }
   std::string recorder_failure() const { return controller_->recorder_failure(); }
 
   std::vector<SessionChoice> tasks() const override;

@@ -107,6 +107,8 @@ void RecorderSession::apply_setup(const SessionSetup& setup) {
   }
   rig_->rebuild(setup.sim_task.toStdString(),
                 teleop ? StudioRobotDrive::Teleoperation : StudioRobotDrive::RigDefault);
+  // A task scene is its own rig file: the next episodes' headers name the rig they ran on.
+  controller_->set_rig(rig_->name());
   setup_ = setup;
   if (teleop) rig_->start_teleop(std::move(mapper));
 }

@@ -21,6 +21,7 @@
 #include "app/studio/studio_export_backend.hpp"
 #include "app/studio/studio_options.hpp"
 #include "app/studio/studio_rig.hpp"
+#include "app/studio/task_scene_props.hpp"
 #include "core/errors.hpp"
 #include "core/review/review_catalog.hpp"
 #include "widgets/browser/episode_browser.hpp"
@@ -164,7 +165,9 @@ int run_studio(int argc, char** argv) {
   // export in progress).
   StudioExportBackend exporter(session->root(), session->catalog());
   session->attach_rig(&rig);
+  StudioSceneProps scene_props(rig);  // outlives the window, which polls it
   MainWindow window(rig.hub(), *session, layout, &episodes);
+  window.setScenePropsSource([&scene_props] { return scene_props.poll(); });
   window.setTeleopHealthSource([&rig] { return teleop_health(rig); });
   window.setExportBackend(&exporter);
   if (window.episodeBrowser() != nullptr)
@@ -174,14 +177,16 @@ int run_studio(int argc, char** argv) {
   window.sessionPanel()->setCountdownSeconds(options.countdown_s);
   window.sessionPanel()->setOperatorName(QString::fromStdString(options.operator_name));
   window.sessionPanel()->reloadSetupChoices();
-  const auto show_status_line = [&] {
-    window.setStatusLine(QObject::tr("Rig: %1   \u00B7   Data: %2   \u00B7   Session: %3")
-                             .arg(QString::fromStdString(rig.name()),
-                                  QString::fromStdString(session->root().path().string()),
-                                  QString::fromStdString(session->session_uid())));
-  };
-  show_status_line();
+  // Re-read whenever the Session panel rebuilds the rig (a sim task is its own rig file).
+  window.setStatusLineSource([&rig, &session] {
+    return QObject::tr("Rig: %1   \u00B7   Data: %2   \u00B7   Session: %3")
+        .arg(QString::fromStdString(rig.name()),
+             QString::fromStdString(session->root().path().string()),
+             QString::fromStdString(session->session_uid()));
+  });
   window.fisheyeView()->setLens(rig.fisheye_lens());
+  QObject::connect(window.sessionPanel(), &SessionPanel::setupApplied, &window,
+                   [&window, &rig] { window.fisheyeView()->setLens(rig.fisheye_lens()); });
   for (const std::string& dock : options.split_docks) {
     if (!window.splitDock(QString::fromStdString(dock))) {
       report_error(mode, "--split-dock: no dock called '" + dock + "'; the docks are: " +
@@ -204,7 +209,7 @@ int run_studio(int argc, char** argv) {
       session->apply_setup(*setup);
       window.sessionPanel()->reloadSetupChoices();
       window.fisheyeView()->setLens(rig.fisheye_lens());
-      show_status_line();  // the rig was rebuilt: a task scene has its own name
+      window.refreshStatusLine();  // the rig was rebuilt: a task scene has its own name
     }
   } catch (const std::exception& e) {
     report_error(mode, e.what());

@@ -7,6 +7,7 @@ add_library(seedumi_widgets_exo STATIC
   exo_panel.cpp
   exo_scene.cpp
   exo_sketch_view.cpp
+  scene_props.cpp
   orbit_camera.cpp)
 set_target_properties(seedumi_widgets_exo PROPERTIES AUTOMOC ON)
 seedumi_layer(seedumi_widgets_exo widgets)

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include <QMatrix4x4>
 #include <QOpenGLFramebufferObject>
 #include <QVector4D>
 
@@ -85,6 +86,7 @@ QString ExoGlRenderer::initialize() {
   if (!build(ids_, kIdShader)) return ids_.program.log();
   upload(scene_.model(HandLayer::Hand), gpu_[0]);
   upload(scene_.model(HandLayer::Exo), gpu_[1]);
+  uploadShapes();
   pick_fbo_ =
       std::make_unique<QOpenGLFramebufferObject>(QSize(1, 1), QOpenGLFramebufferObject::Depth);
   ready_ = true;
@@ -92,10 +94,10 @@ QString ExoGlRenderer::initialize() {
 }
 
 void ExoGlRenderer::release() {
-  for (GpuModel& g : gpu_) {
-    g.vao.destroy();
-    g.vertices.destroy();
-    g.indices.destroy();
+  for (GpuModel* g : {&gpu_[0], &gpu_[1], &shapes_}) {
+    g->vao.destroy();
+    g->vertices.destroy();
+    g->indices.destroy();
   }
   pick_fbo_.reset();
   colour_.program.removeAllShaders();
@@ -104,12 +106,27 @@ void ExoGlRenderer::release() {
 }
 
 void ExoGlRenderer::upload(const model::HandModel& model, GpuModel& gpu) {
+  std::vector<const model::TriangleMesh*> meshes;
+  for (const model::ModelLink& link : model.links()) meshes.push_back(&link.mesh);
+  uploadMeshes(meshes, gpu);
+}
+
+void ExoGlRenderer::uploadShapes() {
+  // Unit sizes: a frame scales each to its object (half extents of 1).
+  static const model::TriangleMesh box = model::make_box({2.0, 2.0, 2.0});
+  static const model::TriangleMesh sphere = model::make_sphere(1.0, 20, 12);
+  static const model::TriangleMesh cylinder = model::make_cylinder(1.0, 2.0, 24);
+  uploadMeshes({&box, &sphere, &cylinder}, shapes_);  // in ShapeKind order
+}
+
+void ExoGlRenderer::uploadMeshes(const std::vector<const model::TriangleMesh*>& meshes,
+                                 GpuModel& gpu) {
   std::vector<float> interleaved;
   std::vector<std::uint32_t> indices;
   gpu.links.clear();
-  for (const model::ModelLink& link : model.links()) {
+  for (const model::TriangleMesh* mesh : meshes) {
     const auto base = static_cast<std::uint32_t>(interleaved.size() / kFloatsPerVertex);
-    const model::TriangleMesh& m = link.mesh;
+    const model::TriangleMesh& m = *mesh;
     for (std::size_t v = 0; v < m.vertex_count(); ++v) {
       interleaved.insert(interleaved.end(),
                          {m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2],
@@ -193,6 +210,36 @@ void ExoGlRenderer::drawLayer(Program& p, Pass pass, HandSide side, HandLayer la
   unbindModel(gpu);
 }
 
+void ExoGlRenderer::drawProps(Program& p, Pass pass) {
+  const SceneProps& props = scene_.props();
+  if (props.empty()) return;
+  if (pass == Pass::Ids) p.program.setUniformValue(p.colour, QVector4D(0, 0, 0, 0));
+  bindModel(shapes_);
+  for (const SceneShape& shape : props.shapes) {
+    const LinkRange& r = shapes_.links[static_cast<std::size_t>(shape.kind)];
+    if (r.index_count == 0) continue;
+    const model::Vec3& h = shape.half_extent_m;
+    const QVector3D scale =
+        shape.kind == ShapeKind::Box      ? QVector3D(float(h[0]), float(h[1]), float(h[2]))
+        : shape.kind == ShapeKind::Sphere ? QVector3D(float(h[0]), float(h[0]), float(h[0]))
+                                          : QVector3D(float(h[0]), float(h[0]), float(h[2]));
+    QMatrix4x4 m(shape.pose.to_column_major_4x4().data());
+    m = m.transposed();  // QMatrix4x4(const float*) reads row-major
+    m.scale(scale);
+    if (pass == Pass::Colour)
+      p.program.setUniformValue(p.colour,
+                                QVector4D(shape.rgba[0], shape.rgba[1], shape.rgba[2], 1.0f));
+    // Scaling along the shape's own axes keeps the normals of these primitives pointing the
+    // same way, so the shader's mat3(u_model) still lights them.
+    p.program.setUniformValue(p.model, m);
+    glDrawElements(GL_TRIANGLES, r.index_count, GL_UNSIGNED_INT,
+                   reinterpret_cast<const void*>(static_cast<std::uintptr_t>(r.first_index) *
+                                                 sizeof(std::uint32_t)));
+    ++last_draw_calls_;
+  }
+  unbindModel(shapes_);
+}
+
 void ExoGlRenderer::setCommonState() {
   // The overlay's QPainter shares the context and leaves its own state behind.
   glDisable(GL_SCISSOR_TEST);
@@ -223,6 +270,7 @@ void ExoGlRenderer::draw(const OrbitCamera& camera, QSize viewport_px, QSize fra
   p.program.bind();
   p.program.setUniformValue(p.view_proj, camera.projection(viewport_px) * camera.view());
   p.program.setUniformValue(p.light, (camera.eye() - camera.target()).normalized());
+  drawProps(p, Pass::Colour);
   if (scene_.visible(HandSide::Robot)) {
     drawLayer(p, Pass::Colour, HandSide::Robot, HandLayer::Hand, 1.0f);
     drawLayer(p, Pass::Colour, HandSide::Robot, HandLayer::Exo, 1.0f);
@@ -272,6 +320,7 @@ std::optional<ScenePick> ExoGlRenderer::pick(const OrbitCamera& camera, QPointF 
   p.program.setUniformValue(p.view_proj, zoom * view_proj);
   // Every layer opaque, depth written: the nearest surface under the mouse wins,
   // the one drawn on top (the see-through human hand over the robot's).
+  drawProps(p, Pass::Ids);
   for (HandSide side : {HandSide::Robot, HandSide::Human}) {
     if (!scene_.visible(side)) continue;
     for (HandLayer layer : {HandLayer::Hand, HandLayer::Exo})

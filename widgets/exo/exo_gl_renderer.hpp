@@ -39,7 +39,7 @@ class ExoGlRenderer : protected QOpenGLFunctions {
   // Clears and draws both hands into the bound framebuffer, `framebuffer_px`
   // device pixels showing a view of `viewport_px` logical pixels.
   void draw(const OrbitCamera& camera, QSize viewport_px, QSize framebuffer_px);
-  // Draw calls of the last draw() (one per visible link and layer).
+  // Draw calls of the last draw() (one per visible link and layer, one per task object).
   int lastDrawCalls() const { return last_draw_calls_; }
 
   // The link drawn at `pixel` (logical, origin top left): renders link ids for
@@ -70,15 +70,21 @@ class ExoGlRenderer : protected QOpenGLFunctions {
 
   bool build(Program& p, const char* fragment_source);
   void upload(const model::HandModel& model, GpuModel& gpu);
+  // The unit box, sphere and cylinder the task objects are drawn from (a range each).
+  void uploadShapes();
+  void uploadMeshes(const std::vector<const model::TriangleMesh*>& meshes, GpuModel& gpu);
   void bindModel(GpuModel& gpu);
   void unbindModel(GpuModel& gpu);
   void drawLayer(Program& p, Pass pass, HandSide side, HandLayer layer, float alpha);
+  // The task objects, opaque; in the id pass as id 0, so they hide what is behind them.
+  void drawProps(Program& p, Pass pass);
   void setCommonState();
 
   const ExoScene& scene_;
   Program colour_;
   Program ids_;
   GpuModel gpu_[2];  // [HandLayer]
+  GpuModel shapes_;  // [ShapeKind]
   std::unique_ptr<QOpenGLFramebufferObject> pick_fbo_;
   bool ready_ = false;
   int last_draw_calls_ = 0;

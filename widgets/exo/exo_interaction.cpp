@@ -16,12 +16,12 @@ ExoInteraction::ExoInteraction(const ExoScene& scene) : scene_(scene) {
   picker_ = [this](QPointF pixel, QSize viewport_px) {
     return scene_.pick(camera_.ray(pixel, viewport_px));
   };
-  camera_.frame(scene_.restBounds());
+  camera_.frame(scene_.frameBounds());
 }
 
 void ExoInteraction::resetCamera(QSize viewport_px) {
   camera_ = OrbitCamera{};
-  camera_.frame(scene_.restBounds());
+  camera_.frame(scene_.frameBounds());
   drag_ = Drag::None;
   repick(viewport_px);
 }
@@ -109,6 +109,11 @@ void ExoInteraction::paintOverlay(QPainter& painter, QSize viewport_px) const {
   swatch(exo_palette::robot(HandLayer::Hand), QObject::tr("robot"));
   swatch(exo_palette::human(HandLayer::Exo), QObject::tr("exo (human)"));
   swatch(exo_palette::robot(HandLayer::Exo), QObject::tr("exo (robot)"));
+  if (!scene_.props().caption.empty()) {
+    painter.setPen(exo_palette::text());
+    painter.drawText(QPoint(8, y + line + fm.ascent()),
+                     QString::fromStdString(scene_.props().caption));
+  }
   if (!scene_.visible(HandSide::Human) && !scene_.visible(HandSide::Robot)) {
     painter.setPen(exo_palette::text());
     painter.drawText(QRect(QPoint(0, 0), viewport_px), Qt::AlignCenter,

@@ -80,7 +80,10 @@ ExoPanel::~ExoPanel() = default;
 
 void ExoPanel::refresh() {
   if (source_ == nullptr) return;
+  const std::size_t shapes_before = scene_.props().shapes.size();
   scene_.setPoses(source_->poses());
+  // Task objects came or went (another task scene): frame what is there now.
+  if (scene_.props().shapes.size() != shapes_before) resetCamera();
   if (gl_window_) gl_window_->sceneChanged();
   if (sketch_view_) sketch_view_->sceneChanged();
 }

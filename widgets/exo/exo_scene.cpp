@@ -1,5 +1,6 @@
 #include "widgets/exo/exo_scene.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace seedumi {
@@ -24,8 +25,11 @@ void ExoScene::setPoses(const HandPoses& poses) {
   const std::optional<JointVector>* sides[2] = {&poses_.human_rad, &poses_.robot_rad};
   for (int s = 0; s < 2; ++s) {
     const JointVector angles = sides[s]->value_or(JointVector{});
-    for (int l = 0; l < 2; ++l)
-      model(static_cast<HandLayer>(l)).forward_kinematics(angles, world_[s][l]);
+    for (int l = 0; l < 2; ++l) {
+      std::vector<model::RigidTransform>& world = world_[s][l];
+      model(static_cast<HandLayer>(l)).forward_kinematics(angles, world);
+      for (model::RigidTransform& t : world) t = poses_.props.hands_pose * t;
+    }
   }
 }
 
@@ -95,8 +99,19 @@ model::Aabb ExoScene::restBounds() const {
     const auto world = m.forward_kinematics(zero);
     for (std::size_t i = 0; i < world.size(); ++i) {
       if (m.links()[i].bounds.empty()) continue;
-      for (const model::Vec3& c : m.links()[i].bounds.corners()) box.add(world[i].apply(c));
+      const model::RigidTransform t = poses_.props.hands_pose * world[i];
+      for (const model::Vec3& c : m.links()[i].bounds.corners()) box.add(t.apply(c));
     }
+  }
+  return box;
+}
+
+model::Aabb ExoScene::frameBounds() const {
+  model::Aabb box = restBounds();
+  for (const SceneShape& shape : poses_.props.shapes) {
+    const model::Vec3& h = shape.half_extent_m;
+    if (std::max({h[0], h[1], h[2]}) > kFramedShapeHalfM) continue;
+    for (const model::Vec3& c : shape_corners(shape)) box.add(c);
   }
   return box;
 }

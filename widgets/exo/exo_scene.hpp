@@ -42,9 +42,11 @@ class ExoScene {
 
   const ExoModels& models() const { return *models_; }
   const model::HandModel& model(HandLayer layer) const;
-  // Recomputes the link transforms; a side without angles is hidden.
+  // Recomputes the link transforms (turned by poses.props.hands_pose); a side without angles
+  // is hidden.
   void setPoses(const HandPoses& poses);
   const HandPoses& poses() const { return poses_; }
+  const SceneProps& props() const { return poses_.props; }
   bool visible(HandSide side) const;
   const std::vector<model::RigidTransform>& linkWorld(HandSide side, HandLayer layer) const;
 
@@ -55,8 +57,12 @@ class ExoScene {
   ScenePick makePick(HandSide side, HandLayer layer, std::size_t link, double distance) const;
   // One line for the overlay: the joint and both sides' angles.
   std::string describe(const ScenePick& pick) const;
-  // Both hands at the zero pose, to frame the camera.
+  // Both hands at the zero pose (turned as the task scene has them), to frame the camera.
   model::Aabb restBounds() const;
+  // What the camera frames: the hands at rest and the task objects within reach (the table
+  // and other shapes larger than kFramedShapeHalfM are left out, or the hands would be specks).
+  static constexpr double kFramedShapeHalfM = 0.2;
+  model::Aabb frameBounds() const;
 
  private:
   std::shared_ptr<const ExoModels> models_;

@@ -98,10 +98,25 @@ void ExoSketchView::paintHand(QPainter& painter, HandSide side) const {
   painter.setBrush(Qt::NoBrush);
 }
 
+void ExoSketchView::paintProps(QPainter& painter) const {
+  const OrbitCamera& cam = interaction_.camera();
+  const QSize vp = size();
+  for (const SceneShape& shape : scene_.props().shapes) {
+    painter.setPen(QPen(QColor::fromRgbF(shape.rgba[0], shape.rgba[1], shape.rgba[2]), 1.5));
+    const auto corners = shape_corners(shape);
+    for (const auto& e : kBoxEdges) {
+      const auto a = cam.project(to_qt(corners[std::size_t(e[0])]), vp);
+      const auto z = cam.project(to_qt(corners[std::size_t(e[1])]), vp);
+      if (a && z) painter.drawLine(*a, *z);
+    }
+  }
+}
+
 void ExoSketchView::paintEvent(QPaintEvent*) {
   QPainter painter(this);
   painter.fillRect(rect(), exo_palette::background());
   painter.setRenderHint(QPainter::Antialiasing);
+  paintProps(painter);  // behind the hands: the wireframes do not hide them
   if (scene_.visible(HandSide::Robot)) paintHand(painter, HandSide::Robot);
   if (scene_.visible(HandSide::Human)) paintHand(painter, HandSide::Human);
   interaction_.paintOverlay(painter, size());

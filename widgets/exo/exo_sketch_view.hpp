@@ -32,6 +32,7 @@ class ExoSketchView : public QWidget {
 
  private:
   void paintHand(QPainter& painter, HandSide side) const;
+  void paintProps(QPainter& painter) const;  // task objects: wireframe boxes in their colour
 
   const ExoScene& scene_;
   ExoInteraction interaction_;

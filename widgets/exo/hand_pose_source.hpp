@@ -1,9 +1,11 @@
 #pragma once
 // What the 3D hands view needs from the world: "give me both hands' joint
-// angles now". The live hub, a replayed episode and tests implement it.
+// angles now", and on a task scene the objects around them. The live hub, a
+// replayed episode and tests implement it.
 #include <optional>
 
 #include "core/hand/hand_layout.hpp"
+#include "widgets/exo/scene_props.hpp"
 
 namespace seedumi {
 
@@ -12,6 +14,8 @@ struct HandPoses {
   // sent nothing, and that hand is then not drawn.
   std::optional<JointVector> human_rad;
   std::optional<JointVector> robot_rad;
+  // The task scene's objects in the hands' frame; empty off a task scene (and in review).
+  SceneProps props;
 };
 
 class HandPoseSource {

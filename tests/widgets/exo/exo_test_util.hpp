@@ -36,6 +36,26 @@ inline bool orangeish(QRgb p) {
   const QColor c(p);
   return c.hsvSaturation() > 90 && c.hsvHue() >= 15 && c.hsvHue() <= 40;
 }
+// Task-object green (hue ~120), a colour neither hand has.
+inline bool greenish(QRgb p) {
+  const QColor c(p);
+  return c.hsvSaturation() > 90 && c.hsvHue() >= 100 && c.hsvHue() <= 140;
+}
+// A green box of `half_m` beside the hands, as the studio's task scene adapter would send it.
+inline SceneShape green_box(model::Vec3 centre_m, double half_m = 0.03) {
+  SceneShape s;
+  s.kind = ShapeKind::Box;
+  s.half_extent_m = {half_m, half_m, half_m};
+  s.pose.translation = centre_m;
+  s.rgba = {0.1f, 0.75f, 0.15f, 1.0f};
+  s.name = "test_box";
+  return s;
+}
+// Where a point of the view's frame shows on the view.
+inline QPointF project_px(ExoPanel& panel, const model::Vec3& p) {
+  const QVector3D w(static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2]));
+  return *panel.interaction().camera().project(w, panel.view()->size());
+}
 template <typename Pred>
 int count_pixels(const QImage& image, Pred pred) {
   int n = 0;

@@ -54,6 +54,64 @@ class TstExoGlView : public QObject {
     QVERIFY2(blue > 2000, qPrintable(QStringLiteral("blue pixels: %1").arg(blue)));
   }
 
+  // The task scene's objects (SceneProps) are drawn in their colour where they are, move when
+  // the source moves them, hide the hand link behind them from the hover line, and the camera
+  // frames them with the hands when they appear.
+  void drawsTheTaskObjectsWhereTheyAre() {
+    FixedPoses poses;
+    poses.value.robot_rad = JointVector{};
+    ExoPanel panel(source_tree_models(), &poses);
+    panel.resize(640, 480);
+    panel.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&panel));
+    panel.refresh();
+    QCOMPARE(count_pixels(frame(panel), greenish), 0);
+
+    const model::Vec3 first{0.0, 0.12, 0.0};
+    poses.value.props.shapes = {green_box(first)};
+    poses.value.props.caption = "objects: test";
+    panel.refresh();
+    QCOMPARE(panel.scene().props().shapes.size(), std::size_t{1});
+    const QImage shot = frame(panel);
+    QVERIFY2(count_pixels(shot, greenish) > 500,
+             qPrintable(QStringLiteral("green pixels: %1").arg(count_pixels(shot, greenish))));
+    const QPointF at = project_px(panel, first);
+    QVERIFY(greenish(shot.pixel(at.toPoint())));
+
+    // Moved by the source: drawn at the new place, gone from the old one.
+    const model::Vec3 second{0.09, 0.12, 0.0};
+    poses.value.props.shapes = {green_box(second)};
+    panel.refresh();
+    const QImage moved = frame(panel);
+    QVERIFY(!greenish(moved.pixel(at.toPoint())));
+    QVERIFY(greenish(moved.pixel(project_px(panel, second).toPoint())));
+  }
+
+  void aTaskObjectInFrontHidesTheLinkBehindIt() {
+    FixedPoses poses;
+    poses.value.robot_rad = JointVector{};
+    poses.value.props.shapes = {green_box({0.0, 0.0, -0.1}, 0.01)};
+    ExoPanel panel(source_tree_models(), &poses);
+    panel.resize(640, 480);
+    panel.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&panel));
+    panel.refresh();
+    const QPointF palm_px = link_centre_px(panel, HandSide::Robot, HandLayer::Hand, "palm");
+    send_mouse(panel.inputTarget(), QEvent::MouseMove, palm_px, Qt::NoButton, Qt::NoButton);
+    QVERIFY(panel.hoverText().contains(QStringLiteral("palm")));
+    // The box moves between the camera and the palm: the pixel shows the box, no link is named.
+    const model::HandModel& hand = panel.scene().model(HandLayer::Hand);
+    const model::Vec3 palm = panel.scene().linkWorld(HandSide::Robot, HandLayer::Hand)[0].apply(
+        hand.links()[0].bounds.centre());
+    const QVector3D eye = panel.interaction().camera().eye();
+    const model::Vec3 between{(eye.x() + palm[0]) / 2, (eye.y() + palm[1]) / 2,
+                              (eye.z() + palm[2]) / 2};
+    poses.value.props.shapes = {green_box(between, 0.02)};
+    panel.refresh();
+    QVERIFY(greenish(frame(panel).pixel(palm_px.toPoint())));
+    QVERIFY2(panel.hoverText().isEmpty(), qPrintable(panel.hoverText()));
+  }
+
   void hoverNamesTheJointUnderTheMouse() {
     FixedPoses poses;
     poses.value.robot_rad = JointVector{};

@@ -54,6 +54,48 @@ class TstExoPanel : public QObject {
     QVERIFY2(count_pixels(shot, bluish) > 300, "human hand (blue) not drawn");
   }
 
+  void sketchDrawsTheTaskObjects() {
+    FixedPoses poses;
+    poses.value.robot_rad = JointVector{};
+    ExoPanel panel(source_tree_models(), &poses);
+    panel.resize(640, 480);
+    panel.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&panel));
+    panel.refresh();
+    QCOMPARE(count_pixels(panel.view()->grab().toImage(), greenish), 0);
+    poses.value.props.shapes = {green_box({0.0, 0.12, 0.0})};
+    panel.refresh();
+    QVERIFY2(count_pixels(panel.view()->grab().toImage(), greenish) > 50,
+             "task object (green wireframe) not drawn");
+  }
+
+  // On a task scene both hands are drawn turned as the palm is in the world (the objects are
+  // upright), and the camera frames the objects within reach with them.
+  void handsAreTurnedByTheSceneAndFramedWithTheObjects() {
+    FixedPoses poses;
+    poses.value.robot_rad = JointVector{};
+    ExoPanel panel(source_tree_models(), &poses);
+    panel.resize(640, 480);
+    panel.refresh();
+    const model::RigidTransform palm_before =
+        panel.scene().linkWorld(HandSide::Robot, HandLayer::Hand)[0];
+    const float distance_before = panel.interaction().camera().distanceM();
+    // 90 degrees about x: the palm's y becomes the view's z.
+    poses.value.props.hands_pose.rotation = {1, 0, 0, 0, 0, -1, 0, 1, 0};
+    poses.value.props.shapes = {green_box({0.0, 0.0, -0.25}, 0.05),
+                                green_box({0.0, 0.0, -0.5}, 0.6)};  // a table: not framed
+    panel.refresh();
+    const model::RigidTransform palm_after =
+        panel.scene().linkWorld(HandSide::Robot, HandLayer::Hand)[0];
+    const model::Vec3 y = palm_after.rotate({0, 1, 0});
+    QVERIFY(std::abs(y[2] - 1.0) < 1e-9);
+    QVERIFY(palm_before.rotate({0, 1, 0})[1] > 0.99);
+    const model::Aabb framed = panel.scene().frameBounds();
+    QVERIFY(framed.min[2] < -0.29);  // the near box
+    QVERIFY(framed.min[2] > -0.6);   // not the table
+    QVERIFY(panel.interaction().camera().distanceM() > distance_before);
+  }
+
   void hoverNamesTheJointOnTheSoftwarePath() {
     FixedPoses poses;
     poses.value.robot_rad = JointVector{};
