@@ -90,11 +90,17 @@ void SessionPanel::buildUi() {
   countdown_->setSuffix(tr(" s"));
   countdown_->setSpecialValueText(tr("off"));
   countdown_->setToolTip(tr("3-2-1 countdown before recording starts; 0 starts at once."));
-  form->addRow(tr("Task"), task_);
+  // One Task row on a sim rig: the sim task (its catalog task follows it, hidden); with no sim
+  // task the catalog task is picked below it as what the episodes record as. Off the sim only
+  // the catalog task.
+  form_ = form;
+  buildSetupUi(form);
+  task_label_ = new QLabel(tr("Task"), this);
+  form->addRow(task_label_, task_);
   form->addRow(tr("Object"), object_);
   form->addRow(tr("Operator"), operator_);
   form->addRow(tr("Countdown"), countdown_);
-  buildSetupUi(form);
+  buildMethodUi(form);
   layout->addLayout(form);
 
   status_ = new QLabel(this);

@@ -105,6 +105,9 @@ class SessionPanel : public QWidget {
   void episodeLabelled(const QString& uid, bool success);
   void episodeDiscarded(const QString& uid);
   void failed(const QString& message);
+  // The backend took a new setup (the rig was rebuilt): what names the rig elsewhere (the
+  // status line, the fisheye's lens) should be read again.
+  void setupApplied(const seedumi::SessionSetup& setup);
 
  private:
   struct Episode {
@@ -127,13 +130,17 @@ class SessionPanel : public QWidget {
   std::int64_t now_ns() const { return clock_(); }
   template <typename F>
   bool attempt(const QString& what, F&& action);
-  void buildSetupUi(QFormLayout* form);
+  void buildSetupUi(QFormLayout* form);   // the sim task row
+  void buildMethodUi(QFormLayout* form);  // method and mapping rows
   void buildTeleopUi(QVBoxLayout* layout);
   void applySetupFromCombos();
   void selectSetupInCombos(const SessionSetup& setup);
   void chargeMethodTime();  // adds the time since the last charge to the selected method
   void refreshTeleop();
-  void followSimTask();  // the Task and Object pickers show what the sim task records as
+  // The Task and Object pickers show what the sim task records as; on a sim task the catalog
+  // Task row is hidden (the sim task is the one Task control), and shown as "Records as"
+  // without one.
+  void followSimTask();
 
   SessionBackend& backend_;
   Clock clock_;
@@ -148,6 +155,8 @@ class SessionPanel : public QWidget {
   std::int64_t method_charged_ns_ = 0;
   TeleopLinkState teleop_state_ = TeleopLinkState::Off;
 
+  QFormLayout* form_ = nullptr;
+  QLabel* task_label_ = nullptr;
   QComboBox* task_ = nullptr;
   QComboBox* object_ = nullptr;
   QLineEdit* operator_ = nullptr;

@@ -37,8 +37,14 @@ void SessionPanel::buildSetupUi(QFormLayout* form) {
   sim_task_ = new QComboBox(this);
   sim_task_->setObjectName(QStringLiteral("simTaskCombo"));
   sim_task_->setToolTip(
-      tr("The sim task the rig runs (resources/sim/tasks/); none: the rig's "
-         "calibration schedule."));
+      tr("The sim task the rig runs (resources/sim/tasks/) and the catalog task its episodes "
+         "are recorded as; none: the rig's calibration schedule, recorded as the task picked "
+         "below."));
+  form->addRow(tr("Task"), sim_task_);
+  connect(sim_task_, &QComboBox::activated, this, [this] { applySetupFromCombos(); });
+}
+
+void SessionPanel::buildMethodUi(QFormLayout* form) {
   method_ = new QComboBox(this);
   method_->setObjectName(QStringLiteral("methodCombo"));
   method_->addItem(tr("Human demo"), int(CollectionMethod::HumanDemo));
@@ -53,11 +59,9 @@ void SessionPanel::buildSetupUi(QFormLayout* form) {
       tr("Only mappings that passed validation are offered; the sim's ideal "
          "mapping is a debugging aid, not condition T."));
   mapping_label_ = new QLabel(tr("Mapping"), this);
-  form->addRow(tr("Sim task"), sim_task_);
   form->addRow(tr("Method"), method_);
   form->addRow(mapping_label_, mapping_);
   const auto changed = [this] { applySetupFromCombos(); };
-  connect(sim_task_, &QComboBox::activated, this, changed);
   connect(method_, &QComboBox::activated, this, changed);
   connect(mapping_, &QComboBox::activated, this, changed);
 }
@@ -148,6 +152,9 @@ void SessionPanel::reloadSetupChoices() {
 }
 
 void SessionPanel::followSimTask() {
+  const bool sim_rig = !sim_task_choices_.empty();
+  form_->setRowVisible(sim_task_, sim_rig);
+  task_label_->setText(sim_rig ? tr("Records as") : tr("Task"));
   const QString tip = tr("Set by the sim task %1: its episodes are recorded as this.");
   for (const SessionChoice& c : sim_task_choices_) {
     if (c.name != applied_.sim_task) continue;
@@ -155,13 +162,17 @@ void SessionPanel::followSimTask() {
     if (t >= 0) task_->setCurrentIndex(t);
     const int o = object_->findData(c.catalog_object);
     if (!c.catalog_object.isEmpty() && o >= 0) object_->setCurrentIndex(o);
+    // The sim task is the one Task control; the catalog task it records as is in its title.
+    form_->setRowVisible(task_, false);
     task_->setEnabled(false);
     object_->setEnabled(c.catalog_object.isEmpty() && state_ == State::Idle);
     task_->setToolTip(tip.arg(c.name));
     object_->setToolTip(c.catalog_object.isEmpty() ? QString() : tip.arg(c.name));
     return;
   }
-  task_->setToolTip(QString());
+  form_->setRowVisible(task_, true);
+  task_->setToolTip(sim_rig ? tr("What the calibration schedule's episodes are recorded as.")
+                            : QString());
   object_->setToolTip(QString());
 }
 
@@ -214,6 +225,7 @@ void SessionPanel::applySetupFromCombos() {
   }
   pollBackend();
   refreshDisplay();
+  if (ok) emit setupApplied(applied_);
 }
 
 void SessionPanel::chargeMethodTime() {

@@ -85,6 +85,13 @@ std::string RecordingController::start_episode(const EpisodeRequest& request) {
   return record.uid;
 }
 
+void RecordingController::set_rig(std::string rig) {
+  if (recording())
+    throw ConfigError("episode " + record_.uid + " is still recording on rig '" + rig_ +
+                      "': stop it before changing the rig");
+  rig_ = std::move(rig);
+}
+
 void RecordingController::mark(const std::string& text) {
   emit_event(EventKind::Mark, text);
 }

@@ -47,6 +47,10 @@ class RecordingController {
   std::string start_episode(const EpisodeRequest& request);
   EpisodeSummary stop_episode();  // ConfigError when nothing is recording
   void mark(const std::string& text);
+  // The rig the next episodes are recorded on (their header names it): the studio rebuilds its
+  // rig for a sim task mid-session. ConfigError while an episode records.
+  void set_rig(std::string rig);
+  const std::string& rig() const { return rig_; }
   bool recording() const { return recorder_ != nullptr; }
   std::optional<std::string> current_uid() const;
   TimeNs current_started_monotonic_ns() const { return started_monotonic_ns_; }

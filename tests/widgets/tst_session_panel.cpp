@@ -2,6 +2,9 @@
 // discard, re-record, countdown, counters and throughput.
 #include <stdexcept>
 
+#include <QComboBox>
+#include <QFormLayout>
+#include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
 #include <QSignalSpy>
@@ -194,6 +197,21 @@ class TstSessionPanel : public QObject {
     QCOMPARE(failed.count(), 1);
     QVERIFY(f.panel.messageText().contains(QStringLiteral("read-only")));
     QCOMPARE(f.panel.throughputPer30Min(), 0.0);  // no session time without a start
+  }
+
+  // A rig without sim tasks: the catalog task is the Task control; no sim task row.
+  void offTheSimTheCatalogTaskIsTheTask() {
+    Fixture f;
+    f.panel.reloadChoices();
+    QVERIFY(f.showActive());
+    auto* task = f.panel.findChild<QComboBox*>(QStringLiteral("taskCombo"));
+    auto* sim_task = f.panel.findChild<QComboBox*>(QStringLiteral("simTaskCombo"));
+    auto* form = f.panel.findChild<QFormLayout*>();
+    QVERIFY(task->isVisible() && task->isEnabled());
+    QVERIFY(!sim_task->isVisible());
+    auto* label = qobject_cast<QLabel*>(form->labelForField(task));
+    QVERIFY(label != nullptr && label->isVisible());
+    QCOMPARE(label->text(), QStringLiteral("Task"));
   }
 
   void rendersSomething() {

@@ -6,6 +6,8 @@
 #include <stdexcept>
 
 #include <QComboBox>
+#include <QFormLayout>
+#include <QLabel>
 #include <QPushButton>
 #include <QtTest>
 
@@ -149,6 +151,18 @@ class TstSessionPanelTask : public QObject {
     QVERIFY(task->toolTip().contains(QStringLiteral("spray")));
     QCOMPARE(object->currentData().toString(), QStringLiteral("spray_can"));
     QVERIFY(!object->isEnabled());
+    // One Task control: the sim task's row, labelled Task; the catalog row is hidden.
+    panel.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&panel));
+    auto* form = panel.findChild<QFormLayout*>();
+    QVERIFY(form != nullptr);
+    const auto label_of = [&](QWidget* field) {
+      auto* label = qobject_cast<QLabel*>(form->labelForField(field));
+      return label != nullptr ? label->text() : QString();
+    };
+    QVERIFY(sim_task->isVisible());
+    QCOMPARE(label_of(sim_task), QStringLiteral("Task"));
+    QVERIFY(!task->isVisible());
     // Another sim task moves the catalog task with it; a task without an object frees Object.
     SessionSetup ball;
     ball.sim_task = QStringLiteral("ball");
@@ -156,10 +170,13 @@ class TstSessionPanelTask : public QObject {
     QCOMPARE(task->currentData().toString(), QStringLiteral("ball_throwing"));
     QVERIFY(!task->isEnabled());
     QVERIFY(object->isEnabled());
-    // None: the operator picks the catalog task again.
+    QVERIFY(!task->isVisible());
+    // None: the operator picks the catalog task again, shown as what the episodes record as.
     panel.chooseSetup(SessionSetup{});
     QVERIFY(task->isEnabled());
-    QCOMPARE(task->toolTip(), QString());
+    QVERIFY(task->isVisible());
+    QCOMPARE(label_of(task), QStringLiteral("Records as"));
+    QVERIFY(sim_task->isVisible());
     task->setCurrentIndex(task->findData(QStringLiteral("screw_driving")));
     panel.setCountdownSeconds(0);
     panel.requestStart();
