@@ -18,7 +18,10 @@
 #include "app/studio/main_window.hpp"
 #include "app/studio/recorder_session.hpp"
 #include "app/studio/studio_rig.hpp"
+#include "app/studio/task_scene_props.hpp"
+#include "core/episode/episode_reader.hpp"
 #include "core/errors.hpp"
+#include "core/storage/episode_store.hpp"
 #include "core/time/clock.hpp"
 #include "drivers/sim/tasks/task_spec.hpp"
 #include "widgets/health_panel.hpp"
@@ -147,6 +150,93 @@ class TstStudioTeleop : public QObject {
     session.apply_setup(spray);
     QCOMPARE(rig.name(), std::string("sim-task-spray"));
     QCOMPARE(rig.running_task(), std::string("spray"));
+  }
+
+  // The Session panel switches the sim task: the status line and the next episode's header name
+  // the task's rig file, not the one the studio started on; the 3D view gets the operator's
+  // task objects (a human demo records the operator's side).
+  void aPanelSwitchNamesTheNewRigInTheStatusLineAndTheEpisode() {
+    StudioRig rig("sim");
+    RecorderSession session(std::filesystem::path(data_.path().toStdString()), rig.hub(),
+                            rig.name());
+    session.attach_rig(&rig);
+    StudioSceneProps props(rig);
+    MainWindow window(rig.hub(), session, LayoutPersistence::Default);
+    window.setStatusLineSource(
+        [&rig] { return QStringLiteral("Rig: %1").arg(QString::fromStdString(rig.name())); });
+    window.sessionPanel()->reloadSetupChoices();
+    rig.start();
+    QCOMPARE(window.statusLineText(), QStringLiteral("Rig: sim"));
+    QVERIFY(props.poll().empty());  // the calibration schedule has no task objects
+
+    SessionSetup spray;
+    spray.sim_task = QStringLiteral("spray");
+    window.sessionPanel()->chooseSetup(spray);
+    QCOMPARE(window.sessionPanel()->setup().sim_task, QStringLiteral("spray"));
+    QCOMPARE(window.statusLineText(), QStringLiteral("Rig: sim-task-spray"));
+    QCOMPARE(session.rig_name(), std::string("sim-task-spray"));
+    QVERIFY(wait_for_rows(rig.hub(), 50));
+    const SceneProps shown = props.poll();
+    QVERIFY(shown.shapes.size() >= 3);  // table, can, cap, button
+    QVERIFY(QString::fromStdString(shown.caption).contains(QStringLiteral("operator")));
+
+    window.sessionPanel()->setCountdownSeconds(0);
+    window.sessionPanel()->requestStart();
+    QCOMPARE(window.sessionPanel()->state(), SessionPanel::State::Recording);
+    QVERIFY(wait_for_rows(rig.hub(), 300));
+    window.sessionPanel()->requestStop();
+    const std::optional<SessionEpisodeResult> result = window.sessionPanel()->lastResult();
+    QVERIFY(result);
+    const EpisodeReader reader =
+        EpisodeReader::open(std::filesystem::path(result->folder.toStdString()) / kEpisodeFile);
+    QCOMPARE(reader.header().header.rig, std::string("sim-task-spray"));
+    rig.stop();
+  }
+
+  // Teleoperation through a learned mapping on a task (the rig's RobotDrive::External and the
+  // teleop loop): the episode is a teleoperation episode with the mapping's uid, labelled by
+  // the detector judging the robot's simulation; the 3D view shows the robot's task objects.
+  void teleoperationOnATaskRecordsTheRobotSideWithTheMapping() {
+    StudioRig rig("sim");
+    RecorderSession session(std::filesystem::path(data_.path().toStdString()), rig.hub(),
+                            rig.name());
+    session.attach_rig(&rig);
+    StudioSceneProps props(rig);
+    rig.start();
+    const auto options =
+        parse_studio_options({"s", "--task", "spray", "--method", "teleop", "--mapping", uid_});
+    const std::optional<SessionSetup> setup = session_setup_from_options(options, session);
+    QVERIFY(setup);
+    QCOMPARE(setup->mapping_kind, MappingChoiceKind::Learned);
+    session.apply_setup(*setup);
+    QCOMPARE(drive_of(rig), RobotDrive::External);  // the rig judges the robot's side then
+    QVERIFY(rig.teleop() != nullptr);
+    QCOMPARE(session.rig_name(), std::string("sim-task-spray"));
+    QVERIFY(wait_for_rows(rig.hub(), 200));
+    const SceneProps shown = props.poll();
+    QVERIFY(!shown.empty());
+    QVERIFY(QString::fromStdString(shown.caption).contains(QStringLiteral("robot")));
+
+    const QString uid = session.start_episode({QString(), QString(), QStringLiteral("t")});
+    QVERIFY(wait_for_rows(rig.hub(), 800));
+    const SessionEpisodeResult result = session.stop_episode();
+    QCOMPARE(result.uid, uid);
+    QCOMPARE(result.method, CollectionMethod::Teleoperation);
+    QVERIFY(result.verdict);
+    QCOMPARE(result.verdict->detector, QStringLiteral("spray_press"));
+    const std::optional<EpisodeRecord> record = session.catalog().get_episode(uid.toStdString());
+    QVERIFY(record);
+    QCOMPARE(record->kind, EpisodeKind::Teleoperation);
+    QCOMPARE(record->mapping_uid, uid_);
+    QCOMPARE(record->task, std::string("air_freshener_spray"));
+    QVERIFY(record->success);
+    QCOMPARE(*record->success, result.verdict->outcome == VerdictOutcome::Success);
+    QVERIFY(QString::fromStdString(record->notes).contains(QStringLiteral("spray_press")));
+    const EpisodeReader reader =
+        EpisodeReader::open(std::filesystem::path(result.folder.toStdString()) / kEpisodeFile);
+    QCOMPARE(reader.header().header.rig, std::string("sim-task-spray"));
+    QCOMPARE(reader.header().header.mapping_uid, uid_);
+    rig.stop();
   }
 
   void liveTeleoperationFollowsTheMappingUntilF12() {
