@@ -153,3 +153,24 @@ TEST_F(Fixture, RecoveryLeavesLiveEpisodesAlone) {
   EXPECT_EQ(catalog.get_episode(uid)->status, EpisodeStatus::Recording);
   EXPECT_EQ(ctl.stop_episode().status, EpisodeStatus::Complete);
 }
+
+// The studio rebuilds its rig mid-session (a sim task runs its own rig file): the next episode's
+// header names the new rig; the one in progress keeps its own, and the change waits for it.
+TEST_F(Fixture, SetRigNamesTheRigOfTheNextEpisodes) {
+  EpisodeStore store{DataRoot(dir)};
+  Catalog catalog(store.root().catalog_path());
+  StreamHub hub;
+  RecordingController ctl(store, catalog, hub, options(), "test", "sim");
+  ctl.start_episode({});
+  feed(hub, 10);
+  EXPECT_THROW(ctl.set_rig("sim-task-spray"), ConfigError);
+  const auto first = ctl.stop_episode();
+  EXPECT_EQ(EpisodeReader::open(first.folder / kEpisodeFile).header().header.rig, "sim");
+  ctl.set_rig("sim-task-spray");
+  EXPECT_EQ(ctl.rig(), "sim-task-spray");
+  ctl.start_episode({});
+  feed(hub, 10);
+  const auto second = ctl.stop_episode();
+  EXPECT_EQ(EpisodeReader::open(second.folder / kEpisodeFile).header().header.rig,
+            "sim-task-spray");
+}
