@@ -80,10 +80,14 @@ ExoPanel::~ExoPanel() = default;
 
 void ExoPanel::refresh() {
   if (source_ == nullptr) return;
-  const std::size_t shapes_before = scene_.props().shapes.size();
   scene_.setPoses(source_->poses());
-  // Task objects came or went (another task scene): frame what is there now.
-  if (scene_.props().shapes.size() != shapes_before) resetCamera();
+  // Another task scene's objects: frame what is there now. Objects that only went away for a
+  // while (the review shows none) and came back keep the operator's camera.
+  const std::size_t shapes = scene_.props().shapes.size();
+  if (shapes != 0 && shapes != framed_shapes_) {
+    framed_shapes_ = shapes;
+    resetCamera();
+  }
   if (gl_window_) gl_window_->sceneChanged();
   if (sketch_view_) sketch_view_->sceneChanged();
 }

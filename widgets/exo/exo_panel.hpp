@@ -6,6 +6,7 @@
 // creating a GL window, which would crash Qt 6.4 on such platforms.
 // The OpenGL view is a native window in a container: QWidget::grab() of an
 // ancestor shows a blank there, so screenshots go through paintViewOnto().
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -76,6 +77,7 @@ class ExoPanel : public QWidget {
   QWidget* gl_container_ = nullptr;
   ExoSketchView* sketch_view_ = nullptr;
   QLabel* note_ = nullptr;
+  std::size_t framed_shapes_ = 0;  // task objects the camera was last framed for
 };
 
 // Where the model cannot be loaded: the reason, in the dock, instead of a view.

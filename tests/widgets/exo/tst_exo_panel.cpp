@@ -94,6 +94,15 @@ class TstExoPanel : public QObject {
     QVERIFY(framed.min[2] < -0.29);  // the near box
     QVERIFY(framed.min[2] > -0.6);   // not the table
     QVERIFY(panel.interaction().camera().distanceM() > distance_before);
+    // The objects go for a while (the review shows none) and come back: the camera stays.
+    panel.interaction().camera().zoom(2.0);
+    const float zoomed = panel.interaction().camera().distanceM();
+    const SceneProps props = poses.value.props;
+    poses.value.props = {};
+    panel.refresh();
+    poses.value.props = props;
+    panel.refresh();
+    QCOMPARE(panel.interaction().camera().distanceM(), zoomed);
   }
 
   void hoverNamesTheJointOnTheSoftwarePath() {
