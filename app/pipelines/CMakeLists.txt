@@ -25,6 +25,7 @@ add_library(seedumi_pipelines STATIC
   teleop/teleop_runner.cpp
   # Task demonstrations on the sim rig, in lockstep with the fisheye (issue 12).
   collect/collect_task.cpp
+  collect/collect_teleop.cpp
   # Policy rollouts on the sim robot hand (issue 13).
   rollout/dataset_contract.cpp
   rollout/sim_rollout.cpp)

@@ -75,6 +75,16 @@ void place_start(const mjModel& m, mjData& d, const std::vector<TaskStartPose>& 
   mj_forward(&m, &d);
 }
 
+// The task engine's scene props on mocap bodies (a ball's tee under its drawn start) go to the
+// robot's copy as they are, all but the hand's own mount.
+void copy_props(const mjModel& m, const mjData& from, mjData& to, int hand_mocap) {
+  for (int k = 0; k < m.nmocap; ++k) {
+    if (k == hand_mocap) continue;
+    for (int i = 0; i < 3; ++i) to.mocap_pos[3 * k + i] = from.mocap_pos[3 * k + i];
+    for (int i = 0; i < 4; ++i) to.mocap_quat[4 * k + i] = from.mocap_quat[4 * k + i];
+  }
+}
+
 void copy_scene_state(const mjModel& m, const mjData& d, SceneSnapshot& s) {
   s.qpos.assign(d.qpos, d.qpos + m.nq);
   s.mocap_pos.assign(d.mocap_pos, d.mocap_pos + 3 * m.nmocap);
@@ -107,6 +117,11 @@ double LiveDiscrepancy::contact_mean(SimObject o) const {
 namespace {
 // Teleoperation sends one command per 1 kHz tick; 8 rad/s is above any
 // human grasp closing speed, so the bound clips only what no hand should do.
+SimRigConfig with_task_file(SimRigConfig config, const std::optional<TaskSpec>& task) {
+  if (task) config.task_file = task->file;
+  return config;
+}
+
 CommandGuardConfig mirror_guard_config() {
   CommandGuardConfig c;
   c.command_period_ns = kNsPerMs;
@@ -115,8 +130,8 @@ CommandGuardConfig mirror_guard_config() {
 }
 }  // namespace
 
-RigEngine::RigEngine(SimRigConfig config)
-    : config_(std::move(config)),
+RigEngine::RigEngine(SimRigConfig config, std::optional<TaskSpec> task)
+    : config_(with_task_file(std::move(config), task)),
       // A task scene has no calibration objects: the schedule idles in free space.
       schedule_(config_.task_file ? std::vector<RigActivity>{gesture_activity(Gesture::OpenClose)}
                 : config_.schedule.empty() ? default_schedule()
@@ -142,7 +157,7 @@ RigEngine::RigEngine(SimRigConfig config)
   external_arm_target_ = wrist_true_;
   begin_activity(0);
   if (config_.task_file) {
-    task_spec_ = load_task_spec(*config_.task_file);
+    task_spec_ = task ? std::move(*task) : load_task_spec(*config_.task_file);
     start_task_demo();
   }
 }
@@ -155,6 +170,8 @@ void RigEngine::start_task_demo() {
   robot.switch_object(SimObject::FreeSpace);
   const int grasped = mj_name2id(&robot.model(), mjOBJ_BODY, task_spec_->grasp_body.c_str());
   robot.set_contact_bodies(body_and_children(robot.model(), grasped));
+  if (task_->model().nmocap == robot.model().nmocap)  // the same scene file
+    copy_props(robot.model(), task_->data(), robot.mutable_data(), robot.index().mocap);
   place_start(robot.model(), robot.mutable_data(), task_->start_poses());
   robot_detector_ = make_detector(*task_spec_, robot.model());
   task_status_.task = task_spec_->name;
@@ -178,6 +195,28 @@ void RigEngine::restart_task() {
   if (!task_spec_) return;
   if (!task_status_.done) finish_task_demo();
   start_task_demo();
+}
+
+void RigEngine::start_task_episode(std::uint64_t index) {
+  if (!task_spec_) return;
+  task_status_.episode = index;
+  start_task_demo();
+  const WristPose& start = task_->wrist();
+  arm_.reset(start);
+  external_arm_target_ = start;
+  wrist_true_ = start;
+  HandSim& robot = robot_->hand();
+  robot.set_mount_pose(start);
+  robot.place_hand_at_mount();
+  if (task_->model().nmocap == robot.model().nmocap)
+    copy_props(robot.model(), task_->data(), robot.mutable_data(), robot.index().mocap);
+  place_start(robot.model(), robot.mutable_data(), task_->start_poses());
+  servo_pipeline_.clear();
+}
+
+std::optional<TaskVerdict> RigEngine::robot_task_verdict() const {
+  if (!robot_detector_) return std::nullopt;
+  return robot_detector_->verdict();
 }
 
 void RigEngine::begin_activity(std::size_t index) {
@@ -374,6 +413,7 @@ const RigTickOutput& RigEngine::tick_task() {
     out_.pose = h.pose;
     out_.pose.t = {out_.device_ns, 0};
   }
+  out_.phase_label = h.phase_label;
   return out_;
 }
 

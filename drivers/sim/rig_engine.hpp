@@ -31,6 +31,8 @@ struct RigTickOutput {
   JointStateSample state;
   bool has_pose = false;
   PoseSample pose;
+  // Task scenes: the scripted operator's action that began on this tick.
+  std::optional<std::string> phase_label;
 };
 
 // What a renderer needs to draw one hand in its own copy of the scene.
@@ -82,7 +84,9 @@ struct LiveDiscrepancy {
 
 class RigEngine {
  public:
-  explicit RigEngine(SimRigConfig config);
+  // `task`: a task spec already loaded (and perhaps adjusted, e.g. a shorter demo) instead of
+  // config.task_file's; config.task_file becomes task->file.
+  explicit RigEngine(SimRigConfig config, std::optional<TaskSpec> task = std::nullopt);
 
   const RigTickOutput& tick();
   std::uint64_t ticks() const { return ticks_; }
@@ -109,9 +113,20 @@ class RigEngine {
   // now (the studio does this when an episode starts). No-ops without a task.
   const LiveTaskStatus& task_status() const { return task_status_; }
   void restart_task();
+  // Task scenes, lockstep collection: begins demo `index` (seed task_episode_seed(seed, index))
+  // now, with the arm and the robot hand placed at the operator's start wrist, so a recorded
+  // episode starts from rest rather than from the previous demo's end. No-op without a task.
+  void start_task_episode(std::uint64_t index);
+  // The scripted operator of the demo in progress (its draws, detector name); null without a task.
+  const TaskEngine* task_engine() const { return task_.get(); }
+  // The robot side's detector on the demo in progress, as far as it got (task_status() files the
+  // same detector's verdict at the end when the robot is driven externally); nullopt without a
+  // task.
+  std::optional<TaskVerdict> robot_task_verdict() const;
   GuardStatus mirror_guard_status() const { return mirror_guard_.status(); }
   SimHuman& human() { return *human_; }
   SimRobot& robot() { return *robot_; }
+  const SimRobot& robot() const { return *robot_; }
 
  private:
   void begin_activity(std::size_t index);

@@ -13,9 +13,19 @@
 // stream has the scripted actions (Mark) and the detector's verdict (Label);
 // the catalog gets the success label and a note naming the detector. The
 // operator's later S/F labels (studio, `seedumi label`) simply overwrite it.
+//
+// Two methods share that one loop (collect_task.cpp; the per-method part is a
+// LockstepDemo, lockstep_demo.hpp):
+//  - Human: the virtual operator's own demo (human_demo episodes, the
+//    operator's scene is recorded);
+//  - Teleop: the virtual operator teleoperates the robot hand through the
+//    TeleopLoop and a learned mapping, with the sim's transport and servo
+//    delays (collect_teleop.cpp); teleoperation episodes, the robot's scene
+//    is recorded and judged.
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,11 +33,25 @@
 #include "core/jobs/cancel_token.hpp"
 #include "core/recorder/recorder.hpp"
 #include "core/storage/episode_store.hpp"
+#include "core/teleop/teleop_stats.hpp"
+#include "drivers/sim/sim_rig_config.hpp"
 #include "drivers/sim/tasks/task_engine.hpp"
 
 namespace seedumi {
 
 enum class CollectVideo : std::uint8_t { Record = 0, Off };
+enum class CollectMethod : std::uint8_t { Human = 0, Teleop };
+
+class TeleopMapper;
+
+// Condition T on the sim: what drives the robot hand.
+struct CollectTeleopOptions {
+  // The learned mapping (load_learned_teleop_mapper); must outlive the run. Its uid is the
+  // episodes' mapping_uid.
+  TeleopMapper* mapper = nullptr;
+  // Delays of the external command path; nullopt: the task file's "latency" section.
+  std::optional<SimLatencyParams> latency;
+};
 
 struct CollectOptions {
   TaskSpec task;
@@ -38,6 +62,8 @@ struct CollectOptions {
   CollectVideo video = CollectVideo::Record;
   double fps = 30.0;
   std::string codec;  // empty: the recorder's default
+  CollectMethod method = CollectMethod::Human;
+  CollectTeleopOptions teleop;  // method Teleop only
 };
 
 // The seed of episode `index` (0-based) of a run with `seed`.
@@ -54,6 +80,10 @@ struct CollectedEpisode {
   std::uint64_t encoder_samples = 0;
   std::uint64_t dropped = 0;  // over every stream; lockstep keeps it 0
   EpisodeStatus status = EpisodeStatus::Complete;
+  // Teleop: the loop's figures on the sim clock (lockstep: the loop's own work takes no sim
+  // time), and the wall-clock cost of one loop step (what it would add live).
+  std::optional<TeleopStats> teleop;
+  LatencySummary step_wall;
 };
 
 struct CollectReport {
@@ -63,7 +93,10 @@ struct CollectReport {
   bool cancelled = false;
   double wall_s = 0.0;
   double sim_s = 0.0;
-  std::string render_mode;  // "opengl (<backend>)" or "degraded (<why>)", "off"
+  std::string render_mode;                  // "opengl (<backend>)" or "degraded (<why>)", "off"
+  std::string mapping_uid;                  // teleop: the mapping that drove every episode
+  std::optional<SimLatencyParams> latency;  // teleop: the delays applied
+  LatencySummary step_wall;                 // teleop: over every loop step of the run
   double success_rate() const {
     return episodes.empty() ? 0.0
                             : static_cast<double>(successes) / static_cast<double>(episodes.size());
@@ -73,8 +106,9 @@ struct CollectReport {
 // Called after each episode (on the caller's thread).
 using CollectProgress = std::function<void(const CollectedEpisode&, int done, int total)>;
 
-// Records options.episodes human demos into the store and the catalog.
-// ConfigError for a bad task or an unknown catalog task; a cancel stops
+// Records options.episodes demos (options.method) into the store and the catalog.
+// ConfigError for a bad task, an unknown catalog task or a teleop run without a mapper;
+// a cancel stops
 // after the episode in progress is filed (it is kept, labelled by the detector
 // as far as it got, and noted as cancelled).
 CollectReport collect_task_demos(EpisodeStore& store, Catalog& catalog,
