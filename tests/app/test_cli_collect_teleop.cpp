@@ -3,31 +3,22 @@
 // is a teleoperation episode that names the mapping and carries the task fields the human
 // method writes; its robot-side streams are complete; bad mapping choices are refused.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 
 #include "core/catalog/catalog.hpp"
 #include "core/episode/episode_reader.hpp"
 #include "core/storage/episode_store.hpp"
+#include "tests/app/support/cli_run.hpp"
 
 namespace fs = std::filesystem;
 using namespace seedumi;
+using cli_test::RunResult;
 
 namespace {
-
-struct RunResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
 
 fs::path data_dir() {
   static const fs::path dir =
@@ -35,22 +26,9 @@ fs::path data_dir() {
   return dir;
 }
 
+// `seedumi ARGS`, its stderr through a file beside the data folder.
 RunResult run_cli(const std::string& args) {
-  const fs::path err = data_dir().string() + ".stderr";
-  RunResult r;
-  const std::string command = std::string(SEEDUMI_CLI) + " " + args + " 2>'" + err.string() + "'";
-  FILE* p = ::popen(command.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err);
-  std::stringstream s;
-  s << in.rdbuf();
-  r.err = s.str();
-  return r;
+  return cli_test::run(std::string(SEEDUMI_CLI) + " " + args, data_dir().string() + ".stderr");
 }
 
 std::string catalog_arg() {
