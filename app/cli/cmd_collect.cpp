@@ -149,7 +149,8 @@ void print_progress(const CollectedEpisode& e, int done, int total) {
   std::cerr << std::endl;
 }
 
-int run_collect(GlobalOptions global, const CollectCliOptions& o) {
+// The pipeline's options from the flags; ConfigError naming a bad flag.
+CollectOptions collect_options(const CollectCliOptions& o) {
   if (o.method != "human" && o.method != "teleop")
     throw ConfigError("--method " + o.method +
                       ": 'human' (the virtual operator's own demo) or 'teleop' (it teleoperates "
@@ -157,7 +158,6 @@ int run_collect(GlobalOptions global, const CollectCliOptions& o) {
   if (o.method == "human" && !o.mapping_uid.empty())
     throw ConfigError("--mapping is for --method teleop");
   if (o.episodes < 1) throw ConfigError("--episodes must be >= 1");
-  if (!o.catalog_dir.empty()) global.data_dir = o.catalog_dir;
   const std::filesystem::path rig_file =
       o.rig.empty() ? default_resources_dir() / "rigs" / ("sim-task-" + o.task + ".json")
                     : std::filesystem::path(o.rig);
@@ -171,7 +171,72 @@ int run_collect(GlobalOptions global, const CollectCliOptions& o) {
   copts.rig = rig_file.stem().string();
   copts.video = o.no_video ? CollectVideo::Off : CollectVideo::Record;
   copts.codec = o.codec;
+  return copts;
+}
 
+struct RunTotals {
+  double mean_s = 0.0;
+  double real_time_factor = 0.0;
+};
+
+RunTotals totals_of(const CollectReport& report) {
+  RunTotals t;
+  for (const auto& e : report.episodes) t.mean_s += e.sim_duration_s;
+  if (!report.episodes.empty()) t.mean_s /= static_cast<double>(report.episodes.size());
+  t.real_time_factor = report.wall_s > 0 ? report.sim_s / report.wall_s : 0.0;
+  return t;
+}
+
+void print_json(const CliContext& ctx, const CollectCliOptions& o, const CollectOptions& copts,
+                const CollectReport& report) {
+  const RunTotals t = totals_of(report);
+  nlohmann::json episodes = nlohmann::json::array();
+  for (const auto& e : report.episodes) episodes.push_back(episode_json(e));
+  const bool teleop = copts.method == CollectMethod::Teleop;
+  std::cout << nlohmann::json{{"data", ctx.root().path().string()},
+                              {"task", copts.task.name},
+                              {"catalog_task", copts.task.catalog_task},
+                              {"method", o.method},
+                              {"seed", o.seed},
+                              {"session_uid", report.session_uid},
+                              {"episodes", report.episodes.size()},
+                              {"successes", report.successes},
+                              {"success_rate", report.success_rate()},
+                              {"mean_duration_s", t.mean_s},
+                              {"wall_s", report.wall_s},
+                              {"real_time_factor", t.real_time_factor},
+                              {"render", report.render_mode},
+                              {"cancelled", report.cancelled},
+                              {"mapping_uid", report.mapping_uid},
+                              {"latency", teleop ? run_latency_json(report) : nullptr},
+                              {"results", episodes}}
+                   .dump(2)
+            << std::endl;
+}
+
+void print_text(const CollectCliOptions& o, const CollectOptions& copts,
+                const CollectReport& report) {
+  const RunTotals t = totals_of(report);
+  std::printf(
+      "%s (%s): %d/%zu successful (%.0f %%), mean %.2f s, wall %.1f s (%.2fx real "
+      "time)%s\n",
+      copts.task.name.c_str(), o.method.c_str(), report.successes, report.episodes.size(),
+      report.success_rate() * 100.0, t.mean_s, report.wall_s, t.real_time_factor,
+      report.cancelled ? ", cancelled" : "");
+  if (copts.method != CollectMethod::Teleop) return;
+  const LatencySummary c = over_episodes(report, &TeleopStats::sample_to_command);
+  const LatencySummary r = over_episodes(report, &TeleopStats::sample_to_response);
+  std::printf(
+      "  mapping %s; sim clock: sample->command p50 %.3f p99 %.3f ms, "
+      "sample->response p50 %.3f p99 %.3f ms (n %llu); loop step wall p50 %.3f "
+      "p99 %.3f ms\n",
+      report.mapping_uid.c_str(), c.p50_ms, c.p99_ms, r.p50_ms, r.p99_ms,
+      static_cast<unsigned long long>(r.count), report.step_wall.p50_ms, report.step_wall.p99_ms);
+}
+
+int run_collect(GlobalOptions global, const CollectCliOptions& o) {
+  CollectOptions copts = collect_options(o);
+  if (!o.catalog_dir.empty()) global.data_dir = o.catalog_dir;
   CliContext ctx(global);
   std::unique_ptr<TeleopMapper> mapper;
   if (o.method == "teleop") {
@@ -182,51 +247,10 @@ int run_collect(GlobalOptions global, const CollectCliOptions& o) {
   CancelWatch watch("collect: interrupted, stopping after the episode in progress");
   const CollectReport report =
       collect_task_demos(ctx.store(), ctx.catalog(), copts, watch.token(), print_progress);
-  double mean_s = 0.0;
-  for (const auto& e : report.episodes) mean_s += e.sim_duration_s;
-  if (!report.episodes.empty()) mean_s /= static_cast<double>(report.episodes.size());
-  const double rtf = report.wall_s > 0 ? report.sim_s / report.wall_s : 0.0;
-  if (global.json) {
-    nlohmann::json episodes = nlohmann::json::array();
-    for (const auto& e : report.episodes) episodes.push_back(episode_json(e));
-    std::cout << nlohmann::json{{"data", ctx.root().path().string()},
-                                {"task", copts.task.name},
-                                {"catalog_task", copts.task.catalog_task},
-                                {"method", o.method},
-                                {"seed", o.seed},
-                                {"session_uid", report.session_uid},
-                                {"episodes", report.episodes.size()},
-                                {"successes", report.successes},
-                                {"success_rate", report.success_rate()},
-                                {"mean_duration_s", mean_s},
-                                {"wall_s", report.wall_s},
-                                {"real_time_factor", rtf},
-                                {"render", report.render_mode},
-                                {"cancelled", report.cancelled},
-                                {"mapping_uid", report.mapping_uid},
-                                {"latency", mapper ? run_latency_json(report) : nullptr},
-                                {"results", episodes}}
-                     .dump(2)
-              << std::endl;
-  } else {
-    std::printf(
-        "%s (%s): %d/%zu successful (%.0f %%), mean %.2f s, wall %.1f s (%.2fx real "
-        "time)%s\n",
-        copts.task.name.c_str(), o.method.c_str(), report.successes, report.episodes.size(),
-        report.success_rate() * 100.0, mean_s, report.wall_s, rtf,
-        report.cancelled ? ", cancelled" : "");
-    if (mapper) {
-      const LatencySummary c = over_episodes(report, &TeleopStats::sample_to_command);
-      const LatencySummary r = over_episodes(report, &TeleopStats::sample_to_response);
-      std::printf(
-          "  mapping %s; sim clock: sample->command p50 %.3f p99 %.3f ms, "
-          "sample->response p50 %.3f p99 %.3f ms (n %llu); loop step wall p50 %.3f "
-          "p99 %.3f ms\n",
-          report.mapping_uid.c_str(), c.p50_ms, c.p99_ms, r.p50_ms, r.p99_ms,
-          static_cast<unsigned long long>(r.count), report.step_wall.p50_ms,
-          report.step_wall.p99_ms);
-    }
-  }
+  if (global.json)
+    print_json(ctx, o, copts, report);
+  else
+    print_text(o, copts, report);
   return report.cancelled ? 130 : 0;
 }
 
