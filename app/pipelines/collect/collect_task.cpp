@@ -105,8 +105,11 @@ EpisodeRecord make_record(const CollectOptions& o, const std::string& session_ui
   record.notes = "sim task " + o.task.name + ", seed " + std::to_string(seed);
   if (o.method == CollectMethod::Teleop) {
     record.kind = EpisodeKind::Teleoperation;
-    record.mapping_uid = o.teleop.mapper->uid();
-    record.notes += ", teleoperated through " + record.mapping_uid;
+    // Only a catalog mapping is one to name (the debug inverse is not in the catalog).
+    if (o.teleop.mapper->kind() == TeleopMapping::Learned)
+      record.mapping_uid = o.teleop.mapper->uid();
+    record.notes += ", teleoperated through " + o.teleop.mapper->uid() + " (" +
+                    std::string(teleop_mapping_name(o.teleop.mapper->kind())) + ")";
   } else {
     record.kind = EpisodeKind::HumanDemo;
   }
