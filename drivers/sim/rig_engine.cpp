@@ -115,13 +115,13 @@ double LiveDiscrepancy::contact_mean(SimObject o) const {
 }
 
 namespace {
-// Teleoperation sends one command per 1 kHz tick; 8 rad/s is above any
-// human grasp closing speed, so the bound clips only what no hand should do.
 SimRigConfig with_task_file(SimRigConfig config, const std::optional<TaskSpec>& task) {
   if (task) config.task_file = task->file;
   return config;
 }
 
+// Teleoperation sends one command per 1 kHz tick; 8 rad/s is above any
+// human grasp closing speed, so the bound clips only what no hand should do.
 CommandGuardConfig mirror_guard_config() {
   CommandGuardConfig c;
   c.command_period_ns = kNsPerMs;
@@ -208,8 +208,6 @@ void RigEngine::start_task_episode(std::uint64_t index) {
   HandSim& robot = robot_->hand();
   robot.set_mount_pose(start);
   robot.place_hand_at_mount();
-  if (task_->model().nmocap == robot.model().nmocap)
-    copy_props(robot.model(), task_->data(), robot.mutable_data(), robot.index().mocap);
   place_start(robot.model(), robot.mutable_data(), task_->start_poses());
   servo_pipeline_.clear();
 }
