@@ -2,6 +2,7 @@
 # test registered by seedumi_add_tests (cmake/SeedumiTests.cmake).
 # core: GoogleTest, no Qt, no drivers.
 seedumi_add_tests(core KIND gtest LIBS seedumi_core)
+seedumi_add_tests(core/eval KIND gtest LIBS seedumi_core LABEL eval)
 seedumi_add_tests(learn KIND gtest LIBS seedumi_learn TIMEOUT 600)
 
 # drivers: GoogleTest against pseudo-terminals, local fake servers and files.

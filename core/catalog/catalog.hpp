@@ -19,9 +19,10 @@ namespace seedumi {
 
 // The schema version this build writes (PRAGMA user_version).
 // 1: the first schema. 2: episode_markers. 3: mapping_models. 4:
-// dataset_exports and dataset_export_episodes. Older catalogs are upgraded in
-// place when opened, one version per transaction.
-inline constexpr int kCatalogSchemaVersion = 4;
+// dataset_exports and dataset_export_episodes. 5: eval_campaigns, eval_cells
+// and eval_rollouts. Older catalogs are upgraded in place when opened, one
+// version per transaction.
+inline constexpr int kCatalogSchemaVersion = 5;
 
 struct CatalogOptions {
   // How long a write waits for another process's write before IoError.
@@ -154,6 +155,25 @@ class Catalog {
   std::vector<EpisodeExport> exports_of_episode(const std::string& episode_uid) const;
   // The export's episodes in dataset order. ConfigError for an unknown export.
   std::vector<ExportedEpisode> exported_episodes(const std::string& export_uid) const;
+
+  // Evaluation campaigns (docs/CATALOG.md, schema version 5). register_campaign
+  // stores a new campaign with its cells in one transaction; registering it
+  // again with the same definition is a no-op (a resumed run). ConfigError
+  // for an unsafe name, no cells, a duplicate cell, a cell with rollouts < 1,
+  // or a name already used by a different definition.
+  void register_campaign(const EvalCampaignRecord& campaign,
+                         const std::vector<EvalCellRecord>& cells);
+  std::optional<EvalCampaignRecord> get_campaign(const std::string& name) const;
+  // Oldest first.
+  std::vector<EvalCampaignRecord> campaigns() const;
+  // In the order they were registered. ConfigError for an unknown campaign.
+  std::vector<EvalCellRecord> campaign_cells(const std::string& name) const;
+  // Files a rollout episode under its cell. ConfigError for an unknown cell
+  // or episode, an episode that is not a rollout, or one already filed.
+  void add_campaign_rollout(const EvalRolloutRecord& rollout);
+  // The campaign's rollouts, oldest first (an episode emptied from the bin
+  // leaves its campaign too). ConfigError for an unknown campaign.
+  std::vector<EvalRolloutRecord> campaign_rollouts(const std::string& name) const;
 
   std::vector<TaskRecord> tasks() const;
   std::vector<ObjectRecord> objects() const;

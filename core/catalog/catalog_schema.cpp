@@ -158,6 +158,35 @@ CREATE UNIQUE INDEX dataset_export_episodes_by_index
 CREATE INDEX dataset_export_episodes_by_episode ON dataset_export_episodes(episode_uid);
 )sql";
 
+// Evaluation campaigns (core/eval): the definition as JSON, one row per task x
+// backbone x condition cell, and the rollout episodes filed for each cell, so
+// a killed run resumes with what is missing. A rollout leaves its campaign
+// when its episode is deleted (the cascade); cells go with their campaign.
+constexpr const char* kSchemaV5 = R"sql(
+CREATE TABLE eval_campaigns (
+  name TEXT PRIMARY KEY NOT NULL,
+  definition_json TEXT NOT NULL,
+  created_ns INTEGER NOT NULL
+);
+CREATE TABLE eval_cells (
+  id INTEGER PRIMARY KEY,
+  campaign TEXT NOT NULL REFERENCES eval_campaigns(name) ON DELETE CASCADE,
+  task TEXT NOT NULL,
+  backbone TEXT NOT NULL,
+  condition TEXT NOT NULL CHECK (condition IN ('T', 'P-', 'P+')),
+  policy TEXT NOT NULL,
+  rollouts INTEGER NOT NULL CHECK (rollouts >= 1),
+  UNIQUE (campaign, task, backbone, condition)
+);
+CREATE TABLE eval_rollouts (
+  cell_id INTEGER NOT NULL REFERENCES eval_cells(id) ON DELETE CASCADE,
+  episode_uid TEXT NOT NULL UNIQUE REFERENCES episodes(uid) ON DELETE CASCADE,
+  end_reason TEXT NOT NULL,
+  filed_ns INTEGER NOT NULL
+);
+CREATE INDEX eval_rollouts_by_cell ON eval_rollouts(cell_id, filed_ns);
+)sql";
+
 // The paper's evaluation tasks (section 5.1).
 const std::array<TaskRecord, 5> kSeedTasks{{
     {"screw_driving", "Screw Driving",
@@ -231,6 +260,10 @@ void migrate_to_v4(Database& db) {
   db.exec(kSchemaV4, "adding the dataset_exports and dataset_export_episodes tables");
 }
 
+void migrate_to_v5(Database& db) {
+  db.exec(kSchemaV5, "adding the eval_campaigns, eval_cells and eval_rollouts tables");
+}
+
 // Each migration brings the schema from version - 1 to version, in its own
 // transaction with the new user_version (see migrate()): a new catalog runs
 // them all, an older one the missing ones, and a failing step leaves the
@@ -241,10 +274,8 @@ struct Migration {
   void (*apply)(Database&);
 };
 constexpr std::array kMigrations{
-    Migration{1, &migrate_to_v1},
-    Migration{2, &migrate_to_v2},
-    Migration{3, &migrate_to_v3},
-    Migration{4, &migrate_to_v4},
+    Migration{1, &migrate_to_v1}, Migration{2, &migrate_to_v2}, Migration{3, &migrate_to_v3},
+    Migration{4, &migrate_to_v4}, Migration{5, &migrate_to_v5},
 };
 static_assert(kMigrations.back().version == kCatalogSchemaVersion);
 constexpr bool migrations_are_consecutive() {

@@ -181,6 +181,35 @@ struct EpisodeExport {
   ExportedEpisode entry;
 };
 
+// An evaluation campaign (core/eval, schema version 5): its definition as
+// normalised JSON, its cells, and which rollout episodes each cell filed.
+struct EvalCampaignRecord {
+  std::string name;
+  std::string definition_json;  // core/eval campaign_to_json
+  TimeNs created_ns = 0;        // set by the catalog
+};
+
+struct EvalCellRecord {
+  std::string campaign;
+  std::string task;
+  std::string backbone;
+  ExportCondition condition = ExportCondition::T;
+  std::string policy;  // as the campaign gives it
+  int rollouts = 0;    // planned
+};
+
+// A rollout episode filed for a cell, with how the run ended (the rollout
+// pipeline's rollout_end_name: "completed", "cancelled", ...).
+struct EvalRolloutRecord {
+  std::string campaign;
+  std::string task;
+  std::string backbone;
+  ExportCondition condition = ExportCondition::T;
+  std::string episode_uid;
+  std::string end;
+  TimeNs filed_ns = 0;  // set by the catalog
+};
+
 enum class SuccessFilter : std::uint8_t { Any = 0, Success, Failure, Unlabelled };
 enum class DiscardedEpisodes : std::uint8_t { Exclude = 0, Include };
 enum class EpisodeSortKey : std::uint8_t { StartedAt = 0, Duration, Task, Object, Operator };

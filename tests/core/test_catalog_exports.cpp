@@ -134,7 +134,8 @@ fs::path make_v3_catalog(const TempDir& dir, std::string& episode_uid) {
     c.set_episode_mapping(episode_uid, "map-kept");
   }
   raw_exec(file,
-           "BEGIN; DROP TABLE dataset_export_episodes; DROP TABLE dataset_exports; "
+           "BEGIN; DROP TABLE eval_rollouts; DROP TABLE eval_cells; DROP TABLE eval_campaigns; "
+           "DROP TABLE dataset_export_episodes; DROP TABLE dataset_exports; "
            "PRAGMA user_version = 3; COMMIT;");
   return file;
 }
@@ -170,7 +171,7 @@ TEST(CatalogExports, RoundTripSurvivesReopening) {
   std::string b;
   {
     Catalog c(file);
-    EXPECT_EQ(c.schema_version(), 4);
+    EXPECT_EQ(c.schema_version(), kCatalogSchemaVersion);
     a = add_episode(c, 1);
     b = add_episode(c, 2);
     add_mapping(c, "map-p");
@@ -469,7 +470,7 @@ TEST(CatalogExportsMigration, AVersion4CatalogOpenedAgainIsUnchanged) {
   ASSERT_NE(before.find("exp-a"), std::string::npos) << before;
   for (int open = 0; open < 2; ++open) {
     Catalog c(file);
-    EXPECT_EQ(c.schema_version(), 4);
+    EXPECT_EQ(c.schema_version(), kCatalogSchemaVersion);
     EXPECT_EQ(c.exports().size(), 2u);
   }
   EXPECT_EQ(snapshot_of(file), before);

@@ -75,7 +75,8 @@ fs::path make_v1_catalog(const TempDir& dir, std::string& uid) {
     c.set_trim(uid, 2 * kNsPerSecond, std::nullopt);
   }
   raw_exec(file,
-           "BEGIN; DROP INDEX episode_markers_by_episode; DROP TABLE episode_markers; "
+           "BEGIN; DROP TABLE eval_rollouts; DROP TABLE eval_cells; DROP TABLE eval_campaigns; "
+           "DROP INDEX episode_markers_by_episode; DROP TABLE episode_markers; "
            "DROP TABLE dataset_export_episodes; DROP TABLE dataset_exports; "
            "DROP TABLE mapping_models; PRAGMA user_version = 1; COMMIT;");
   return file;
