@@ -13,12 +13,10 @@
 #include <optional>
 
 #include "app/cli/cancel_watch.hpp"
+#include "app/cli/policy_factory.hpp"
 #include "app/pipelines/rollout/dataset_contract.hpp"
 #include "app/pipelines/rollout/sim_rollout.hpp"
 #include "core/errors.hpp"
-#include "core/learn/torchscript_policy.hpp"
-#include "core/policy/replay_policy.hpp"
-#include "drivers/policy/openpi_policy.hpp"
 
 namespace seedumi::cli {
 namespace {
@@ -39,38 +37,6 @@ struct RolloutCliOptions {
   std::optional<double> fps;
   std::optional<int> image_size;
 };
-
-std::unique_ptr<Policy> make_policy(const RolloutCliOptions& o, CliContext& ctx,
-                                    const SampleOptions& sample) {
-  const std::string& p = o.policy;
-  if (p.rfind("ws://", 0) == 0) {
-    OpenpiConfig c;
-    c.uri = p;
-    if (!openpi_healthy(p, std::chrono::milliseconds(2000)))
-      std::cerr << "rollout: " << p << "/healthz did not answer OK; trying the websocket anyway"
-                << std::endl;
-    return std::make_unique<OpenpiPolicy>(c);
-  }
-  if (p.rfind("replay:", 0) == 0) {
-    const std::string uid = p.substr(7);
-    const std::filesystem::path folder = ctx.resolve_episode(uid);
-    SamplerConfig c;
-    c.sample = sample;
-    const auto row = ctx.catalog().get_episode(uid);
-    c.state_source =
-        row && row->kind == EpisodeKind::HumanDemo ? EncoderSide::Human : EncoderSide::Robot;
-    return std::make_unique<ReplayPolicy>(folder, c, o.horizon);
-  }
-  if (p.size() > 3 && p.substr(p.size() - 3) == ".pt") {
-    if (o.dataset.empty())
-      throw ConfigError("--policy " + p +
-                        ": a TorchScript policy needs --dataset DIR (its meta/stats.json "
-                        "normalises the state and the actions)");
-    return std::make_unique<TorchScriptPolicy>(
-        p, read_lerobot_stats(std::filesystem::path(o.dataset) / "meta" / "stats.json"));
-  }
-  throw ConfigError("--policy '" + p + "': expected ws://HOST:PORT, FILE.pt or replay:UID");
-}
 
 nlohmann::json episode_json(const RolloutEpisode& e) {
   return {{"uid", e.uid},
@@ -122,7 +88,7 @@ int run_rollout(const GlobalOptions& global, const RolloutCliOptions& o) {
   ro.validate();
 
   CliContext ctx(global);
-  std::unique_ptr<Policy> policy = make_policy(o, ctx, ro.sample);
+  std::unique_ptr<Policy> policy = make_policy({o.policy, o.dataset, o.horizon}, ctx, ro.sample);
   std::cerr << "rollout: " << policy->metadata().kind << " policy " << policy->metadata().policy_id
             << " (" << (policy->metadata().backbone.empty() ? "?" : policy->metadata().backbone)
             << ", checkpoint "

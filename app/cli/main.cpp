@@ -4,6 +4,7 @@
 #include "app/cli/cli_context.hpp"
 #include "app/cli/cmd_calibrate.hpp"
 #include "app/cli/cmd_encoders.hpp"
+#include "app/cli/cmd_eval.hpp"
 #include "app/cli/cmd_export.hpp"
 #include "app/cli/cmd_mapping.hpp"
 #include "app/cli/cmd_rig.hpp"
@@ -27,6 +28,7 @@ int main(int argc, char** argv) {
   add_label_commands(app, run);
   add_collect_command(app, run);
   add_rollout_command(app, run);
+  add_eval_command(app, run);
   add_encoders_command(app, run);
   add_rig_command(app, run);
   add_mapping_command(app, run);

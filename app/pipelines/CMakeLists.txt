@@ -27,9 +27,13 @@ add_library(seedumi_pipelines STATIC
   collect/collect_task.cpp
   # Policy rollouts on the sim robot hand (issue 13).
   rollout/dataset_contract.cpp
-  rollout/sim_rollout.cpp)
+  rollout/sim_rollout.cpp
+  # Evaluation campaigns over the rollouts, and the report's pictures (issue 13).
+  eval/eval_charts.cpp
+  eval/eval_run.cpp)
 seedumi_layer(seedumi_pipelines pipelines)
 target_link_libraries(seedumi_pipelines PUBLIC seedumi_calibration_types seedumi_drivers_sim
                                                seedumi_drivers_sim_camera
-                                               seedumi_drivers seedumi_learn seedumi_core)
+                                               seedumi_drivers seedumi_learn seedumi_core
+                                        PRIVATE OpenCV::imgproc OpenCV::imgcodecs)
 seedumi_warnings(seedumi_pipelines)
