@@ -18,15 +18,13 @@
 
 #include "app/cli/cancel_watch.hpp"
 #include "app/cli/key_estop.hpp"
+#include "app/pipelines/rollout/policy_factory.hpp"
 #include "app/pipelines/rollout/dataset_contract.hpp"
 #include "app/pipelines/rollout/replay_commands.hpp"
 #include "app/pipelines/rollout/sim_rollout.hpp"
 #include "app/pipelines/rollout/task_record.hpp"
 #include "app/pipelines/teleop/teleop_mapper.hpp"
 #include "core/errors.hpp"
-#include "core/learn/torchscript_policy.hpp"
-#include "core/policy/replay_policy.hpp"
-#include "drivers/policy/openpi_policy.hpp"
 
 namespace seedumi::cli {
 namespace {
@@ -48,41 +46,6 @@ struct RolloutCliOptions {
   std::optional<double> fps;
   std::optional<int> image_size;
 };
-
-std::unique_ptr<Policy> make_policy(const RolloutCliOptions& o, CliContext& ctx,
-                                    const SampleOptions& sample) {
-  const std::string& p = o.policy;
-  if (p.rfind("ws://", 0) == 0) {
-    OpenpiConfig c;
-    c.uri = p;
-    if (!openpi_healthy(p, std::chrono::milliseconds(2000)))
-      std::cerr << "rollout: " << p << "/healthz did not answer OK; trying the websocket anyway"
-                << std::endl;
-    return std::make_unique<OpenpiPolicy>(c);
-  }
-  if (p.rfind("replay:", 0) == 0) {
-    const std::string uid = p.substr(7);
-    const std::filesystem::path folder = ctx.resolve_episode(uid);
-    const auto row = ctx.catalog().get_episode(uid);
-    const EpisodeKind kind = row ? row->kind : EpisodeKind::Rollout;
-    std::unique_ptr<TeleopMapper> mapper;
-    if (kind == EpisodeKind::HumanDemo && o.mapping == "sim-ideal-debug")
-      mapper = sim_ideal_debug_mapper(kDefaultRobotExoSeed);
-    else if (kind == EpisodeKind::HumanDemo && !o.mapping.empty())
-      mapper = load_learned_teleop_mapper(ctx.root(), ctx.catalog(), o.mapping);
-    return std::make_unique<ReplayPolicy>(
-        folder, replay_sampler_config(folder, kind, sample, mapper.get()), o.horizon);
-  }
-  if (p.size() > 3 && p.substr(p.size() - 3) == ".pt") {
-    if (o.dataset.empty())
-      throw ConfigError("--policy " + p +
-                        ": a TorchScript policy needs --dataset DIR (its meta/stats.json "
-                        "normalises the state and the actions)");
-    return std::make_unique<TorchScriptPolicy>(
-        p, read_lerobot_stats(std::filesystem::path(o.dataset) / "meta" / "stats.json"));
-  }
-  throw ConfigError("--policy '" + p + "': expected ws://HOST:PORT, FILE.pt or replay:UID");
-}
 
 nlohmann::json verdict_json(const std::optional<TaskVerdict>& v) {
   if (!v) return nullptr;
@@ -196,7 +159,8 @@ void print_report(const GlobalOptions& global, const CliContext& ctx, const Poli
 int run_rollout(const GlobalOptions& global, const RolloutCliOptions& o) {
   const RolloutOptions ro = rollout_options(o);
   CliContext ctx(global);
-  std::unique_ptr<Policy> policy = make_policy(o, ctx, ro.sample);
+  std::unique_ptr<Policy> policy = make_policy({o.policy, o.dataset, o.horizon, o.mapping}, ctx.root(), ctx.catalog(),
+                  ro.sample, [](const std::string& w) { std::cerr << "rollout: " << w << std::endl; });
   const PolicyMetadata& m = policy->metadata();
   std::cerr << "rollout: " << m.kind << " policy " << m.policy_id << " ("
             << (m.backbone.empty() ? "?" : m.backbone) << ", checkpoint "
