@@ -12,8 +12,9 @@ endif()
 
 # Feature panels, each its own library in its own folder so one panel's build
 # never depends on another's: exo (3D view), browser (episode browser),
-# review (timeline, trimming), mapping (mapping panel, calibration wizard).
-foreach(feature exo browser review mapping export)
+# review (timeline, trimming), mapping (mapping panel, calibration wizard), export (dialog),
+# eval (evaluation campaigns).
+foreach(feature exo browser review mapping export eval)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${feature}/CMakeLists.txt)
     add_subdirectory(${feature})
   endif()

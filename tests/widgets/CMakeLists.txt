@@ -20,6 +20,6 @@ seedumi_add_tests(widgets KIND qttest NAMES ${studio_tests} LIBS seedumi_studio_
                               SEEDUMI_CLI="$<TARGET_FILE:seedumi>"
                   DEPENDS seedumi-studio seedumi)
 
-foreach(feature exo browser review mapping export)
+foreach(feature exo browser review mapping export eval)
   add_subdirectory(${feature})
 endforeach()

@@ -1,0 +1,200 @@
+// The Evaluation panel over a fake backend that keeps campaigns the way the catalog does (core's
+// parser checks every definition) and files rollouts when the test says: the form's definition
+// is refused with the bad cell named, then stored; the matrix fills in as rollouts are filed and
+// labelled, with Wilson intervals and the lift; pause and resume go through the backend; a report
+// is asked for. SEEDUMI_SCREENSHOT_DIR: the docs' picture.
+#include <QCheckBox>
+#include <QComboBox>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QTableWidget>
+#include <QtTest>
+
+#include "core/errors.hpp"
+#include "widgets/eval/campaign_dialog.hpp"
+#include "widgets/eval/eval_matrix.hpp"
+#include "widgets/eval/eval_panel.hpp"
+
+using namespace seedumi;
+
+namespace {
+
+class FakeEvalBackend final : public EvalBackend {
+ public:
+  EvalChoices choices() const override {
+    return {{"spray", "ball", "wipe"},
+            {{"map-pminus-1", "P\u2212 map-pminus-1"}},
+            {{"map-pplus-1", "P+ map-pplus-1"}}};
+  }
+  std::vector<std::string> campaigns() const override {
+    std::vector<std::string> out;
+    for (const auto& s : states_) out.push_back(s.campaign.name);
+    return out;
+  }
+  CampaignState state(const std::string& name) const override { return find(name); }
+  std::string define(const std::string& json, const std::filesystem::path& base) override {
+    last_json = json;
+    Campaign c = parse_campaign(json, "the Evaluation panel", base);
+    CampaignState s;
+    s.campaign = c;
+    for (const CampaignCell& cell : c.cells) s.cells.push_back({cell, c.rollouts_per_cell, {}});
+    states_.push_back(s);
+    return c.name;
+  }
+  bool start(const std::string& name, ChangedFn changed, FinishedFn finished) override {
+    if (busy_) return false;
+    running = name;
+    changed_ = std::move(changed);
+    finished_ = std::move(finished);
+    busy_ = true;
+    return true;
+  }
+  void pause() override { pause_asked = true; }
+  bool busy() const override { return busy_; }
+  std::filesystem::path write_report(const std::string& name,
+                                     const std::filesystem::path& dir) override {
+    report_asked = name;
+    return dir / "report.png";
+  }
+
+  // The test's pace: one rollout filed in cell `index` of the running campaign.
+  void file(std::size_t index, std::optional<bool> success, const std::string& end = "completed") {
+    CellState& cell = find(running).cells.at(index);
+    RolloutOutcome o;
+    o.episode_uid = "ep-" + std::to_string(++filed_);
+    o.end = end;
+    o.status = EpisodeStatus::Complete;
+    o.success = success;
+    o.counts = rollout_counts(o.status, end);
+    cell.rollouts.push_back(o);
+    changed_();
+  }
+  void finish(const std::string& message) {
+    busy_ = false;
+    finished_(message);
+  }
+
+  std::string last_json;
+  std::string running;
+  bool pause_asked = false;
+  std::string report_asked;
+
+ private:
+  CampaignState& find(const std::string& name) {
+    for (auto& s : states_)
+      if (s.campaign.name == name) return s;
+    throw ConfigError("no campaign '" + name + "'");
+  }
+  const CampaignState& find(const std::string& name) const {
+    return const_cast<FakeEvalBackend*>(this)->find(name);
+  }
+  std::vector<CampaignState> states_;
+  ChangedFn changed_;
+  FinishedFn finished_;
+  bool busy_ = false;
+  int filed_ = 0;
+};
+
+void shot(QWidget& w, const char* name) {
+  if (!qEnvironmentVariableIsSet("SEEDUMI_SCREENSHOT_DIR")) return;
+  QVERIFY(w.grab().save(qEnvironmentVariable("SEEDUMI_SCREENSHOT_DIR") + "/" + name));
+}
+
+}  // namespace
+
+class TstEvalPanel : public QObject {
+  Q_OBJECT
+ private slots:
+  void defineRunPauseResumeAndReport();
+  void wilsonCellTextAndColours();
+};
+
+void TstEvalPanel::defineRunPauseResumeAndReport() {
+  FakeEvalBackend backend;
+  EvalPanel panel(backend);
+  panel.resize(1000, 700);
+  panel.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&panel));
+  QVERIFY(!panel.runButton()->isEnabled());
+
+  // The form: 2 tasks x 1 backbone x 2 conditions (P- and P+), 3 rollouts per cell.
+  CampaignDialog* form = panel.openDefinition();
+  form->nameEdit()->setText("table1-sim");
+  form->taskBox("wipe")->setChecked(false);
+  form->conditionBox(ExportCondition::T)->setChecked(false);
+  form->rolloutsSpin()->setValue(3);
+  QCOMPARE(form->cellsTable()->rowCount(), 4);
+  QVERIFY(form->setCellPolicy("spray", "act", ExportCondition::PMinus, "replay:ep-demo-1"));
+  QVERIFY(form->setCellPolicy("spray", "act", ExportCondition::PPlus, "replay:ep-demo-2"));
+  QVERIFY(form->setCellPolicy("ball", "act", ExportCondition::PMinus, "replay:ep-demo-3"));
+  // One cell without a policy: core's parser names it, the form stays open.
+  QVERIFY(!form->submit());
+  QVERIFY(form->messageLabel()->text().contains("ball")) << form->messageLabel()->text();
+  QVERIFY(form->setCellPolicy("ball", "act", ExportCondition::PPlus, "replay:ep-demo-4"));
+  QVERIFY(form->submit());
+  QVERIFY(backend.last_json.find("\"map-pplus-1\"") != std::string::npos);
+  QCOMPARE(panel.selectedCampaign(), std::string("table1-sim"));
+  QCOMPARE(panel.matrixTable()->rowCount(), 3);     // spray, ball, mean
+  QCOMPARE(panel.matrixTable()->columnCount(), 3);  // act·P-, act·P+, task mean
+  QVERIFY(panel.statusLabel()->text().contains("0 of 12 rollouts"));
+
+  QVERIFY(panel.run());
+  QCOMPARE(backend.running, std::string("table1-sim"));
+  QVERIFY(!panel.runButton()->isEnabled());
+  QVERIFY(panel.pauseButton()->isEnabled());
+  backend.file(0, false);  // spray / act / P-
+  backend.file(1, true);   // spray / act / P+
+  backend.file(1, true);
+  backend.file(1, std::nullopt);               // not labelled yet: shown apart, never a failure
+  backend.file(1, std::nullopt, "cancelled");  // does not count: redone on resume
+  QVERIFY(panel.statusLabel()->text().startsWith("Running"));
+  QVERIFY(panel.statusLabel()->text().contains("4 of 12 rollouts"));
+  const QString pplus = panel.matrixTable()->item(0, 1)->text();
+  QVERIFY(pplus.contains("1.00")) << pplus;
+  QVERIFY(pplus.contains("2/2 succeeded")) << pplus;
+  QVERIFY(pplus.contains("1 unlabelled")) << pplus;
+  QVERIFY(panel.matrixTable()->item(0, 0)->text().contains("0.00"));
+  QVERIFY(panel.liftLabel()->text().contains("spray/act +1.00")) << panel.liftLabel()->text();
+  QCOMPARE(panel.rolloutsTable()->rowCount(), 5);
+  QCOMPARE(panel.rolloutsTable()->item(0, 3)->text(), QString("no (redone)"));
+
+  panel.pause();
+  QVERIFY(backend.pause_asked);
+  backend.finish("paused: stopped after the rollout in progress");
+  QVERIFY(panel.messageLabel()->text().contains("paused"));
+  QVERIFY(panel.statusLabel()->text().startsWith("Paused"));
+  QVERIFY(panel.runButton()->isEnabled());
+  // Resume: the same campaign again, continuing where the catalog says it is.
+  QVERIFY(panel.run());
+  backend.file(2, true);
+  backend.file(3, false);
+  shot(panel, "studio-evaluation.png");
+  backend.finish("");
+  QVERIFY(panel.messageLabel()->text().contains("complete"));
+
+  QVERIFY(panel.writeReport("/tmp/eval-report"));
+  QCOMPARE(backend.report_asked, std::string("table1-sim"));
+  QVERIFY(panel.messageLabel()->text().contains("report.png"));
+}
+
+// Wilson 95 % for 17/20 is [0.640, 0.948] (hand-computed: centre (17 + 1.92) / 23.84).
+void TstEvalPanel::wilsonCellTextAndColours() {
+  CellResult c;
+  c.planned = 20;
+  c.done = 20;
+  c.successes = 17;
+  c.failures = 3;
+  c.rate = 0.85;
+  c.interval = wilson_interval(17, 20);
+  const QString text = eval_cell_text(c);
+  QVERIFY(text.contains("0.85  [0.64, 0.95]")) << text;
+  QVERIFY(text.contains("17/20 succeeded")) << text;
+  QVERIFY(eval_rate_color(1.0).green() > eval_rate_color(1.0).red());
+  QVERIFY(eval_rate_color(0.0).red() > eval_rate_color(0.0).green());
+  QCOMPARE(eval_rate_color(std::nullopt), QColor(225, 225, 225));
+}
+
+QTEST_MAIN(TstEvalPanel)
+#include "tst_eval_panel.moc"
