@@ -78,9 +78,9 @@ int run_eval(const GlobalOptions& global, const EvalCliOptions& o) {
   const Campaign campaign = parse_campaign(read_text(file), file.string(), file.parent_path());
   CliContext ctx(with_catalog(global, o));
   CancelWatch watch("eval: interrupted, ending the rollout in progress (run again to resume)");
-  const EvalPolicyFactory factory = catalog_policy_factory(
-      ctx.root(), ctx.catalog(), campaign,
-      [](const std::string& w) { std::cerr << "eval: " << w << std::endl; });
+  const EvalPolicyFactory factory =
+      catalog_policy_factory(ctx.root(), ctx.catalog(), campaign,
+                             [](const std::string& w) { std::cerr << "eval: " << w << std::endl; });
   const EvalRunResult r =
       run_campaign(ctx.store(), ctx.catalog(), campaign, factory, watch.token(), print_event);
   const char* end = r.end == EvalRunEnd::Complete    ? "complete"

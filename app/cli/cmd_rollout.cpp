@@ -18,8 +18,8 @@
 
 #include "app/cli/cancel_watch.hpp"
 #include "app/cli/key_estop.hpp"
-#include "app/pipelines/rollout/policy_factory.hpp"
 #include "app/pipelines/rollout/dataset_contract.hpp"
+#include "app/pipelines/rollout/policy_factory.hpp"
 #include "app/pipelines/rollout/replay_commands.hpp"
 #include "app/pipelines/rollout/sim_rollout.hpp"
 #include "app/pipelines/rollout/task_record.hpp"
@@ -159,8 +159,9 @@ void print_report(const GlobalOptions& global, const CliContext& ctx, const Poli
 int run_rollout(const GlobalOptions& global, const RolloutCliOptions& o) {
   const RolloutOptions ro = rollout_options(o);
   CliContext ctx(global);
-  std::unique_ptr<Policy> policy = make_policy({o.policy, o.dataset, o.horizon, o.mapping}, ctx.root(), ctx.catalog(),
-                  ro.sample, [](const std::string& w) { std::cerr << "rollout: " << w << std::endl; });
+  std::unique_ptr<Policy> policy =
+      make_policy({o.policy, o.dataset, o.horizon, o.mapping}, ctx.root(), ctx.catalog(), ro.sample,
+                  [](const std::string& w) { std::cerr << "rollout: " << w << std::endl; });
   const PolicyMetadata& m = policy->metadata();
   std::cerr << "rollout: " << m.kind << " policy " << m.policy_id << " ("
             << (m.backbone.empty() ? "?" : m.backbone) << ", checkpoint "

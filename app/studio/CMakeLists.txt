@@ -18,6 +18,7 @@ add_library(seedumi_studio_app STATIC
   replay_launcher.cpp
   studio_app.cpp
   studio_calibration_backend.cpp
+  studio_eval_backend.cpp
   studio_export_backend.cpp
   studio_options.cpp
   recorder_session_task.cpp
@@ -28,7 +29,7 @@ seedumi_layer(seedumi_studio_app studio)
 target_link_libraries(seedumi_studio_app PUBLIC seedumi_studio_controllers seedumi_pipelines
                                                 seedumi_widgets_exo seedumi_widgets_browser
                                                 seedumi_widgets_review seedumi_widgets_mapping
-                                                seedumi_widgets_export
+                                                seedumi_widgets_export seedumi_widgets_eval
                                                 seedumi_widgets seedumi_drivers_all
                                                 seedumi_drivers seedumi_core Qt6::Widgets)
 seedumi_warnings(seedumi_studio_app)

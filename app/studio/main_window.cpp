@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "widgets/eval/eval_panel.hpp"
 #include "widgets/export/export_dialog.hpp"
 
 #include <QAction>
@@ -240,6 +241,27 @@ void MainWindow::addMappingDock(MappingRegistry& registry, const std::string& ri
   tools->addAction(tr("&Calibrate\u2026"), mapping_, [this] { mapping_->openWizard(); });
   menuBar()->insertMenu(help, tools);
   // Before the separator and Reset layout, after the docks built with the window.
+  const QList<QAction*> view_actions = view_menu_->actions();
+  view_menu_->insertAction(view_actions.value(view_actions.size() - 2), dock->toggleViewAction());
+}
+
+void MainWindow::addEvalDock(EvalBackend& backend) {
+  if (eval_ != nullptr) return;
+  restoreState(default_state_, kLayoutVersion);
+  eval_ = new EvalPanel(backend, this);
+  QDockWidget* dock =
+      addDock(tr("Evaluation"), "dock_eval", eval_, Qt::LeftDockWidgetArea, DockFit::Scrolls);
+  // The matrix wants the traces' room; the live traces stay in front.
+  if (auto* traces = findChild<QDockWidget*>("dock_traces")) {
+    tabifyDockWidget(traces, dock);
+    QMainWindow::layout()->activate();
+    traces->raise();
+  }
+  default_state_ = saveState(kLayoutVersion);
+  if (layout_ == LayoutPersistence::Restore) {
+    QSettings settings(kSettingsOrganisation, kSettingsApplication);
+    restoreState(settings.value("main_window/state").toByteArray(), kLayoutVersion);
+  }
   const QList<QAction*> view_actions = view_menu_->actions();
   view_menu_->insertAction(view_actions.value(view_actions.size() - 2), dock->toggleViewAction());
 }

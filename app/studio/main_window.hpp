@@ -34,6 +34,8 @@ class ReviewCatalog;
 class MappingPanel;
 class CalibrationBackend;
 class ExportBackend;
+class EvalBackend;
+class EvalPanel;
 class MappingRegistry;
 class ReviewPanel;
 class SessionBackend;
@@ -82,6 +84,10 @@ class MainWindow : public QMainWindow {
   // File > Export…: a dataset from the browser's selected episodes (or every episode). The
   // backend must outlive the window; nullptr disables the action.
   void setExportBackend(ExportBackend* backend);
+  // The Evaluation dock (campaigns, paper Table 1), tabbed with the traces; the backend must
+  // outlive the window. Once.
+  void addEvalDock(EvalBackend& backend);
+  EvalPanel* evalPanel() const { return eval_; }  // nullptr before addEvalDock
   // Opens the Export dialog over the browser's selection; nullptr without a backend.
   QDialog* openExportDialog();
   // Raises the Review dock and opens the episode (the browser's openRequested lands here).
@@ -138,7 +144,8 @@ class MainWindow : public QMainWindow {
   QDockWidget* exo_dock_ = nullptr;
   QMenu* view_menu_ = nullptr;
   QAction* export_action_ = nullptr;
-  ExportBackend* export_backend_ = nullptr;  // View: one toggle per dock, then Reset layout
+  ExportBackend* export_backend_ = nullptr;
+  EvalPanel* eval_ = nullptr;  // View: one toggle per dock, then Reset layout
   HealthPanel* health_ = nullptr;
   SessionPanel* session_panel_ = nullptr;
   EpisodeBrowser* browser_ = nullptr;

@@ -18,6 +18,7 @@
 #include "app/studio/recorder_session.hpp"
 #include "app/studio/replay_launcher.hpp"
 #include "app/studio/studio_calibration_backend.hpp"
+#include "app/studio/studio_eval_backend.hpp"
 #include "app/studio/studio_export_backend.hpp"
 #include "app/studio/studio_options.hpp"
 #include "app/studio/studio_rig.hpp"
@@ -164,6 +165,9 @@ int run_studio(int argc, char** argv) {
   // File > Export…: datasets from this data root (outlives the window; its destructor stops an
   // export in progress).
   StudioExportBackend exporter(session->root(), session->catalog());
+  // The Evaluation dock's campaigns on the offline sim robot (outlives the window; its
+  // destructor ends the rollout in progress safely).
+  StudioEvalBackend evaluator(session->root(), session->catalog());
   session->attach_rig(&rig);
   StudioSceneProps scene_props(rig);  // outlives the window, which polls it
   MainWindow window(rig.hub(), *session, layout, &episodes);
@@ -174,6 +178,7 @@ int run_studio(int argc, char** argv) {
     window.episodeBrowser()->setReplayLauncher(&replay_launcher);
   window.setReviewCatalog(&review_catalog);
   window.addMappingDock(mappings, rig.name(), &calibration);
+  window.addEvalDock(evaluator);
   window.sessionPanel()->setCountdownSeconds(options.countdown_s);
   window.sessionPanel()->setOperatorName(QString::fromStdString(options.operator_name));
   window.sessionPanel()->reloadSetupChoices();

@@ -14,6 +14,7 @@
 #include "app/pipelines/calibration/paired_replay_catalog.hpp"
 #include "app/pipelines/export/dataset_append.hpp"
 #include "app/pipelines/export/export_sinks.hpp"
+#include "app/pipelines/export/mapped_commands.hpp"
 #include "core/build_info.hpp"
 #include "core/episode/episode_reader.hpp"
 #include "core/errors.hpp"
@@ -108,33 +109,6 @@ std::vector<EpisodeRecord> select_episodes(const Catalog& catalog, const Dataset
   return out;
 }
 
-// P-/P+: the mapping over the human encoders and their history, one command per reading, on the
-// episode's clock (host time since its start anchor), exactly as paired replay streams it.
-CommandStream mapped_commands(const std::filesystem::path& episode_file, ReplayMapping& mapping) {
-  TimeNs origin = 0;
-  {
-    const EpisodeReader r = EpisodeReader::open(episode_file);
-    origin = r.header().header.start_anchor.monotonic_ns;
-  }
-  const TimedJointStream human = read_encoder_stream(episode_file, "human_encoders", origin);
-  mapping.reset();
-  CommandStream out;
-  std::optional<JointVector> last;
-  for (std::size_t i = 0; i < human.t_rel_ns.size(); ++i) {
-    const auto q =
-        mapping.command({static_cast<double>(human.t_rel_ns[i]) * 1e-9, human.value_rad[i]});
-    if (q) last = q;
-    if (!last) continue;  // nothing valid yet: the first command starts the stream
-    out.t_ns.push_back(human.t_rel_ns[i]);
-    out.position_rad.push_back(*last);
-  }
-  if (out.t_ns.empty())
-    throw FormatError(episode_file.string() +
-                      ": the mapping gives no command for any "
-                      "human_encoders sample");
-  return out;
-}
-
 SamplerConfig sampler_config(const DatasetExportOptions& o, const Planned& p,
                              ReplayMapping* mapping) {
   SamplerConfig c;
@@ -146,7 +120,7 @@ SamplerConfig sampler_config(const DatasetExportOptions& o, const Planned& p,
   } else {
     c.state_source = EncoderSide::Human;
     c.command_source = CommandSource::External;
-    c.external_commands = mapped_commands(p.folder / kEpisodeFile, *mapping);
+    c.external_commands = mapped_commands(p.folder / kEpisodeFile, *mapping, o.mapping_uid);
   }
   return c;
 }
