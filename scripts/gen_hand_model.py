@@ -70,6 +70,7 @@ OBJECTS = [
     ("sponge_block", (0.62, -0.12), "box", (0.030, 0.045, 0.020), None, (0.060, 0.000, -0.035),
      (0.060, 1.0), (0.22, 0.26, 0.015), "0.55 0.85 0.35 1"),
 ]
+TABLE_HEIGHT_M = 0.75  # table top (z = 0) above the floor of the task scenes
 FREE_SITE = (0.30, -0.35, 0.25)  # free-space gestures: nothing within reach
 OBJECT_STAND_Z = {"marker_pen": 0.040}  # the pen sits on a post, above the table
 
@@ -192,11 +193,24 @@ TASKS = {
 # pressing hand drags it; the explicit pairs replace the pad's contacts with
 # the table and the palm. The palm pair is stiffer in its impedance than the
 # pad's own soft default (which lets a sliding palm creep over the pad).
+# The ball on the table and the floor: stiff contacts (the class's soft ball
+# contact, mixed with the table's, is a spring of a few hundred N/m on a 55 g
+# body: a palm pressed down onto the ball sank it 33 mm into the 20 mm table,
+# its centre level with the table top, short of falling through). Friction
+# and condim are what the two geoms' mix gave.
+BALL_SURFACE = ('condim="4" friction="1 1 0.02 0.001 0.001" solref="0.004 1" '
+                'solimp="0.95 0.99 0.001 0.5 2"')
 TASK_CONTACTS = {
+    "ball": ('  <contact>\n'
+             '    <exclude body1="world" body2="ball"/>\n'
+             f'    <pair geom1="ball" geom2="table" {BALL_SURFACE}/>\n'
+             f'    <pair geom1="ball" geom2="floor" {BALL_SURFACE}/>\n'
+             '  </contact>\n'),
     "wipe": ('  <contact>\n'
              '    <exclude body1="world" body2="wipe_pad"/>\n'
              '    <exclude body1="palm" body2="wipe_pad"/>\n'
              '    <pair geom1="wipe_pad" geom2="table" condim="3" friction="0.3 0.3 0.005 0.0001 0.0001"/>\n'
+             '    <pair geom1="wipe_pad" geom2="floor" condim="3" friction="0.3 0.3 0.005 0.0001 0.0001"/>\n'
              '    <pair geom1="wipe_pad" geom2="palm" condim="3" friction="0.9 0.9 0.005 0.0001 0.0001" '
              'solref="0.01 1" solimp="0.9 0.99 0.012 0.5 2"/>\n'
              '  </contact>\n'),
@@ -489,6 +503,10 @@ def scene_xml(task=None):
         # (contype 2, conaffinity 0) still passes through the table and the scenery.
         s.append('    <geom name="table" class="task_surface" type="box" pos="0.5 0 -0.01" '
                  'size="0.35 0.5 0.01" material="table"/>\n')
+        # The room's floor, a table height below: a body that leaves the table (a ball
+        # rolling off its edge) lands and stays there instead of falling without end.
+        s.append(f'    <geom name="floor" class="task_surface" type="plane" pos="0.5 0 {-TABLE_HEIGHT_M}" '
+                 'size="3 3 0.05" rgba="0.35 0.33 0.30 1"/>\n')
         s.append(TASKS[task][1])
         s.append(f'    <site name="grasp_free" pos="{fmt(*FREE_SITE)}" size="0.003"/>\n')
     else:

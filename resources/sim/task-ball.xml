@@ -40,6 +40,7 @@
   <worldbody>
     <light pos="0.4 0 1.2" dir="0 0 -1" diffuse="0.8 0.8 0.8"/>
     <geom name="table" class="task_surface" type="box" pos="0.5 0 -0.01" size="0.35 0.5 0.01" material="table"/>
+    <geom name="floor" class="task_surface" type="plane" pos="0.5 0 -0.75" size="3 3 0.05" rgba="0.35 0.33 0.30 1"/>
     <body name="ball_tee" mocap="true" pos="0.40 0.12 0">
       <geom name="ball_tee_0" type="box" size="0.002 0.0083 0.0040" pos="0.0200 0.0000 0.0040" euler="0 0 0.0000" contype="1" conaffinity="1" condim="4" friction="1.0 0.02 0.001" rgba="0.9 0.9 0.9 1"/>
       <geom name="ball_tee_1" type="box" size="0.002 0.0083 0.0040" pos="0.0141 0.0141 0.0040" euler="0 0 0.7854" contype="1" conaffinity="1" condim="4" friction="1.0 0.02 0.001" rgba="0.9 0.9 0.9 1"/>
@@ -174,6 +175,11 @@
   <equality>
     <weld name="hand_wrist" body1="hand_mount" body2="palm" solref="0.004 1" solimp="0.95 0.99 0.001"/>
   </equality>
+  <contact>
+    <exclude body1="world" body2="ball"/>
+    <pair geom1="ball" geom2="table" condim="4" friction="1 1 0.02 0.001 0.001" solref="0.004 1" solimp="0.95 0.99 0.001 0.5 2"/>
+    <pair geom1="ball" geom2="floor" condim="4" friction="1 1 0.02 0.001 0.001" solref="0.004 1" solimp="0.95 0.99 0.001 0.5 2"/>
+  </contact>
   <actuator>
     <position name="thumb_cmc_flex" joint="thumb_cmc_flex" kp="8.0" ctrlrange="-1.187 1.291" forcerange="-0.9 0.9"/>
     <position name="thumb_cmc_abd" joint="thumb_cmc_abd" kp="8.0" ctrlrange="-1.484 0.698" forcerange="-0.8 0.8"/>

@@ -41,6 +41,7 @@
   <worldbody>
     <light pos="0.4 0 1.2" dir="0 0 -1" diffuse="0.8 0.8 0.8"/>
     <geom name="table" class="task_surface" type="box" pos="0.5 0 -0.01" size="0.35 0.5 0.01" material="table"/>
+    <geom name="floor" class="task_surface" type="plane" pos="0.5 0 -0.75" size="3 3 0.05" rgba="0.35 0.33 0.30 1"/>
     <body name="spray_can" pos="0.45 0 0.0855">
       <freejoint name="spray_can"/>
       <geom name="spray_can" class="task" solref="0.004 1" solimp="0.95 0.99 0.001 0.5 2" type="cylinder" size="0.03 0.085" mass="0.40" friction="1.2 0.02 0.001" rgba="0.85 0.87 0.92 1"/>

@@ -40,6 +40,7 @@
   <worldbody>
     <light pos="0.4 0 1.2" dir="0 0 -1" diffuse="0.8 0.8 0.8"/>
     <geom name="table" class="task_surface" type="box" pos="0.5 0 -0.01" size="0.35 0.5 0.01" material="table"/>
+    <geom name="floor" class="task_surface" type="plane" pos="0.5 0 -0.75" size="3 3 0.05" rgba="0.35 0.33 0.30 1"/>
     <body name="wipe_region" mocap="true" pos="0.45 0 0">
       <geom name="wipe_region" class="scenery" type="box" size="0.09 0.07 0.0005" rgba="0.30 0.45 0.75 1"/>
     </body>
@@ -164,6 +165,7 @@
     <exclude body1="world" body2="wipe_pad"/>
     <exclude body1="palm" body2="wipe_pad"/>
     <pair geom1="wipe_pad" geom2="table" condim="3" friction="0.3 0.3 0.005 0.0001 0.0001"/>
+    <pair geom1="wipe_pad" geom2="floor" condim="3" friction="0.3 0.3 0.005 0.0001 0.0001"/>
     <pair geom1="wipe_pad" geom2="palm" condim="3" friction="0.9 0.9 0.005 0.0001 0.0001" solref="0.01 1" solimp="0.9 0.99 0.012 0.5 2"/>
   </contact>
   <actuator>
