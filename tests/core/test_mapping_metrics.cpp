@@ -80,3 +80,50 @@ TEST(MappingMetrics, FlatTraceHasNoLagAndBadInputsThrow) {
   const std::vector<std::uint8_t> flags(3, 0);
   EXPECT_THROW(tracking_metrics(flat, flat, flags), ConfigError);
 }
+
+TEST(MappingMetrics, HoldAndMovingSplitAndContactExcess) {
+  // Joint 0: free errors 0.03, 0.04 (rms sqrt(12.5e-4)); contact errors 0.05, 0.05 (rms 0.05).
+  std::vector<JointVector> human(4, JointVector{});
+  std::vector<JointVector> robot(4, JointVector{});
+  const double err[] = {0.03, 0.04, 0.05, 0.05};
+  for (std::size_t i = 0; i < 4; ++i) robot[i][0] = err[i];
+  const std::vector<std::uint8_t> contact = {0, 0, 1, 1};
+  const std::vector<std::uint8_t> hold = {0, 1, 1, 0};
+  const TrackingMetrics m = tracking_metrics(human, robot, contact, {}, hold);
+  EXPECT_NEAR(m.hold.rmse_rad[0], std::sqrt((16e-4 + 25e-4) / 2.0), 1e-12);
+  EXPECT_NEAR(m.moving.rmse_rad[0], std::sqrt((9e-4 + 25e-4) / 2.0), 1e-12);
+  EXPECT_EQ(m.hold.overall_samples + m.moving.overall_samples, m.all.overall_samples);
+  // sqrt(contact^2 - free^2) = sqrt(25e-4 - 12.5e-4).
+  EXPECT_NEAR(m.contact_excess.rad[0], std::sqrt(12.5e-4), 1e-12);
+  EXPECT_DOUBLE_EQ(m.contact_excess.rad[1], 0.0);  // no error anywhere on joint 1
+  EXPECT_NEAR(m.contact_excess.overall_rad,
+              contact_excess_rad(m.contact.overall_rmse_rad, m.free_space.overall_rmse_rad), 1e-15);
+  // Contact better than free space adds no excess (not a negative one).
+  EXPECT_DOUBLE_EQ(contact_excess_rad(0.01, 0.02), 0.0);
+  EXPECT_THROW(tracking_metrics(human, robot, contact, {}, std::vector<std::uint8_t>(3, 0)),
+               ConfigError);
+}
+
+TEST(MappingMetrics, HoldFlagsComeFromTheHumanEncodersAlone) {
+  // 1 kHz: joint 3 ramps at 1 rad/s for 0.5 s, then holds still (with a 2 mrad, 10 Hz tremor)
+  // for 0.5 s, then ramps back.
+  const std::size_t n = 1500;
+  std::vector<double> t(n);
+  std::vector<JointVector> human(n, JointVector{});
+  for (std::size_t i = 0; i < n; ++i) {
+    t[i] = 0.001 * static_cast<double>(i);
+    const double ramp = t[i] < 0.5 ? t[i] : (t[i] < 1.0 ? 0.5 : 0.5 - (t[i] - 1.0));
+    human[i][3] = ramp + 0.002 * std::sin(2.0 * M_PI * 10.0 * t[i]);
+  }
+  const std::vector<std::uint8_t> hold = hold_flags(t, human);
+  ASSERT_EQ(hold.size(), n);
+  EXPECT_EQ(hold[250], 0U);   // ramping
+  EXPECT_EQ(hold[750], 1U);   // holding, tremor and all
+  EXPECT_EQ(hold[1250], 0U);  // ramping back
+  // A window that straddles the ramp's end is partly moving: the rule needs the whole window
+  // below the speed limit (0.05 s of 1 rad/s over a 0.1 s window is 0.5 rad/s).
+  EXPECT_EQ(hold[500], 0U);
+  EXPECT_THROW(hold_flags(std::vector<double>{0.0, 0.0}, std::vector<JointVector>(2)), ConfigError);
+  EXPECT_THROW(hold_flags(std::vector<double>{0.0}, std::vector<JointVector>(2)), ConfigError);
+  EXPECT_THROW(hold_flags(t, human, {.window_s = 0.0, .max_speed_rad_s = 0.2}), ConfigError);
+}
