@@ -2,10 +2,12 @@
 """Plots of a `seedumi calibrate all --json` report (docs/RESULTS.md).
 
 Usage: scripts/plot_calibration.py REPORT.json OUT_DIR [--unseen REPORT2.json]
-Writes overall.png (P-, P+, polynomial: free vs contact RMSE), per_object.png,
-joints.png (per-joint contact RMSE heatmap), rounds.png (P+ per replay-and-refine round)
-and losses.png (f0, g and Eq. 1 loss curves). Human side blue, robot side orange elsewhere;
-here the three mappings get three fixed colours.
+Writes overall.png (every mapping in the report: free, contact, hold, moving and
+contact-excess RMSE; contact split by the human side's ground truth, hold from the human
+encoders), per_object.png (contact and contact-excess per object), joints.png (per-joint
+contact-excess heatmap), rounds.png (P+ per replay-and-refine round) and losses.png (f0, g and
+Eq. 1 loss curves). Each mapping gets a fixed colour. A report from before the baselines (three
+mappings, no hold/excess figures) plots what it has.
 """
 import json
 import sys
@@ -17,57 +19,78 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-COLOURS = {"p_minus": "#7f7f7f", "p_plus": "#ff7f0e", "polynomial": "#1f77b4"}
-LABELS = {"p_minus": "P− (babbling only)", "p_plus": "P+ (fine-tuned)", "polynomial": "per-joint polynomial"}
-NAMES = ["p_minus", "p_plus", "polynomial"]
+COLOURS = {"p_minus": "#7f7f7f", "p_plus": "#ff7f0e", "polynomial": "#1f77b4",
+           "robot_unit_inverse": "#2ca02c", "p_minus_offset": "#9467bd", "polynomial_paired": "#17becf"}
+LABELS = {"p_minus": "P− (babbling only)", "p_plus": "P+ (fine-tuned)",
+          "polynomial": "polynomial (babbling)", "robot_unit_inverse": "robot unit's inverse (sim oracle)",
+          "p_minus_offset": "P− + free-space offset", "polynomial_paired": "polynomial (paired refit)"}
+ORDER = list(LABELS)
+PHASES = [("free_rmse_rad", "free space"), ("contact_rmse_rad", "contact"), ("hold_rmse_rad", "hold"),
+          ("moving_rmse_rad", "moving"), ("contact_excess_rad", "contact excess")]
+
+
+def names_of(r):
+    return [n for n in ORDER if n in r["mappings"]]
 
 
 def overall(r, out):
-    fig, ax = plt.subplots(figsize=(6.4, 3.6))
-    x = np.arange(2)
-    for i, n in enumerate(NAMES):
+    names = names_of(r)
+    phases = [p for p in PHASES if p[0] in r["mappings"]["p_minus"]]
+    fig, ax = plt.subplots(figsize=(9.0, 3.8))
+    x = np.arange(len(phases))
+    w = 0.8 / len(names)
+    for i, n in enumerate(names):
         m = r["mappings"][n]
-        v = [m["free_rmse_rad"] * 1e3, m["contact_rmse_rad"] * 1e3]
-        bars = ax.bar(x + (i - 1) * 0.27, v, 0.27, color=COLOURS[n], label=LABELS[n])
-        ax.bar_label(bars, fmt="%.1f", fontsize=8)
-    ax.set_xticks(x, ["free space", "contact"])
+        v = [m[k] * 1e3 for k, _ in phases]
+        bars = ax.bar(x + (i - (len(names) - 1) / 2) * w, v, w, color=COLOURS[n], label=LABELS[n])
+        ax.bar_label(bars, fmt="%.0f", fontsize=6)
+    ax.set_xticks(x, [label for _, label in phases])
     ax.set_ylabel("encoder-tracking RMSE (mrad)")
-    ax.set_title("Held-out grasps: robot-side vs human-side encoders")
-    ax.legend(fontsize=8)
+    ax.set_title("Held-out grasps: contact by the human side's ground truth, hold from its encoders",
+                 fontsize=9)
+    ax.legend(fontsize=7, ncol=2)
     fig.tight_layout()
     fig.savefig(out / "overall.png", dpi=110)
 
 
 def per_object(r, out):
     objects = r["objects"]
-    fig, ax = plt.subplots(figsize=(7.5, 3.6))
+    names = names_of(r)
+    keys = [k for k in ("contact_rmse_rad", "contact_excess_rad") if k in r["mappings"]["p_minus"]]
+    fig, axes = plt.subplots(len(keys), 1, figsize=(8.5, 3.2 * len(keys)), squeeze=False)
     x = np.arange(len(objects))
-    for i, n in enumerate(NAMES):
-        per = r["mappings"][n]["per_object"]
-        v = [per[o]["contact_rmse_rad"] * 1e3 if o in per else 0 for o in objects]
-        ax.bar(x + (i - 1) * 0.27, v, 0.27, color=COLOURS[n], label=LABELS[n])
+    w = 0.8 / len(names)
     unseen = set(r.get("unseen_objects", []))
-    ax.set_xticks(x, [o + (" (unseen)" if o in unseen else "") for o in objects], fontsize=8)
-    ax.set_ylabel("contact RMSE (mrad)")
-    ax.set_title("Contact-phase tracking per object")
-    ax.legend(fontsize=8)
+    for ax, key in zip(axes[:, 0], keys):
+        for i, n in enumerate(names):
+            per = r["mappings"][n]["per_object"]
+            v = [per[o][key] * 1e3 if o in per else 0 for o in objects]
+            ax.bar(x + (i - (len(names) - 1) / 2) * w, v, w, color=COLOURS[n], label=LABELS[n])
+        ax.set_xticks(x, [o + (" (unseen)" if o in unseen else "") for o in objects], fontsize=8)
+        ax.set_ylabel(("contact RMSE" if key == "contact_rmse_rad" else "contact excess") + " (mrad)")
+    axes[0, 0].set_title("Per object (contact by the human side's ground truth)")
+    axes[0, 0].legend(fontsize=7, ncol=2)
     fig.tight_layout()
     fig.savefig(out / "per_object.png", dpi=110)
 
 
 def joints(r, out):
-    names = r["joint_names"]
-    data = np.array([r["mappings"][n]["joint_contact_rmse_rad"] for n in NAMES]) * 1e3
-    fig, ax = plt.subplots(figsize=(9.0, 2.6))
+    names = names_of(r)
+    jn = r["joint_names"]
+    key = "joint_contact_excess_rad" if "joint_contact_excess_rad" in r["mappings"]["p_minus"] \
+        else "joint_contact_rmse_rad"
+    data = np.array([r["mappings"][n][key] for n in names]) * 1e3
+    fig, ax = plt.subplots(figsize=(9.0, 0.5 * len(names) + 1.2))
     im = ax.imshow(data, aspect="auto", cmap="viridis")
-    ax.set_yticks(range(3), [LABELS[n] for n in NAMES], fontsize=8)
-    ax.set_xticks(range(len(names)), names, rotation=60, ha="right", fontsize=7)
+    ax.set_yticks(range(len(names)), [LABELS[n] for n in names], fontsize=8)
+    ax.set_xticks(range(len(jn)), jn, rotation=60, ha="right", fontsize=7)
     for i in range(data.shape[0]):
         for j in range(data.shape[1]):
             ax.text(j, i, f"{data[i, j]:.0f}", ha="center", va="center", fontsize=6,
                     color="white" if data[i, j] < data.max() * 0.6 else "black")
-    fig.colorbar(im, ax=ax, label="contact RMSE (mrad)")
-    ax.set_title("Per-joint contact-phase RMSE")
+    what = "contact excess" if key == "joint_contact_excess_rad" else "contact RMSE"
+    fig.colorbar(im, ax=ax, label=what + " (mrad)")
+    ax.set_title("Per-joint " + what)
     fig.tight_layout()
     fig.savefig(out / "joints.png", dpi=110)
 

@@ -1,8 +1,10 @@
 // seedumi calibrate all --rig sim --scale tiny|quick|paper [--seed N] [--save] [--json]
 // The stage commands in one go over the catalog (app/pipelines/calibration/catalog_calibration):
 // babbling -> f_θ0 and the polynomial baseline -> the sim operator's demos -> paired replay ->
-// g_φ -> Eq. 1, then P−, P+ and the polynomial judged on held-out demos (encoder-tracking RMSE,
-// free vs contact). Every babbling, demo and replay episode is recorded in --data's catalog.
+// g_φ -> Eq. 1, then P−, P+, the polynomial and the baselines judged on held-out demos
+// (encoder-tracking RMSE: free vs contact by the human side's ground truth, hold vs moving,
+// contact excess, per object) and the verdict on P+ (per object). Every babbling, demo and
+// replay episode is recorded in --data's catalog.
 #include "app/cli/cmd_calibrate.hpp"
 
 #include <cmath>
@@ -16,6 +18,7 @@
 #include "app/cli/cmd_calibrate_stages.hpp"
 #include "app/pipelines/calibration/catalog_calibration.hpp"
 #include "app/pipelines/calibration/mapping_store.hpp"
+#include "core/calibration/mapping_verdict.hpp"
 #include "core/errors.hpp"
 #include "core/learn/mapping_model.hpp"
 
@@ -35,6 +38,8 @@ struct CalibrateOptions {
   double lambda = -1.0;
   double finetune_lr = -1.0;
   long finetune_epochs = -1;
+  std::size_t f_epochs = 0;  // 0: the scale's default
+  std::size_t g_epochs = 0;
   std::size_t refine_rounds = 0;  // 0: the scale's default
   std::size_t train_grasps = 0;
   std::size_t heldout_grasps = 0;
@@ -56,18 +61,30 @@ learn::MlpLayout parse_layout(const std::string& flag, const std::string& value)
   throw ConfigError(flag + " '" + value + "': expected joint-local or dense");
 }
 
+void print_row(const std::string& name, const nlohmann::json& m) {
+  std::printf("%-20s %9.5f %9.5f %9.5f %9.5f %9.5f %9.5f\n", name.c_str(),
+              m["free_rmse_rad"].get<double>(), m["contact_rmse_rad"].get<double>(),
+              m["hold_rmse_rad"].get<double>(), m["moving_rmse_rad"].get<double>(),
+              m["contact_excess_rad"].get<double>(), m["contact_max_abs_rad"].get<double>());
+}
+
 void print_text(const nlohmann::json& j) {
   std::printf("calibration on the sim rig: %llu paired episodes, %llu held-out, %.1f s\n",
               static_cast<unsigned long long>(j["paired_episodes"].get<std::uint64_t>()),
               static_cast<unsigned long long>(j["heldout_episodes"].get<std::uint64_t>()),
               j["wall_s"].get<double>());
-  std::printf("%-12s %14s %14s %14s %14s\n", "mapping", "free_rmse_rad", "contact_rmse", "free_max",
-              "contact_max");
+  std::printf("contact: %s\n", j["scoring"]["contact_source"].get<std::string>().c_str());
+  std::printf("%-20s %9s %9s %9s %9s %9s %9s  (RMSE, rad)\n", "mapping", "free", "contact", "hold",
+              "moving", "excess", "cont_max");
   for (const auto& [name, m] : j["mappings"].items()) {
-    std::printf("%-12s %14.5f %14.5f %14.5f %14.5f\n", name.c_str(),
-                m["free_rmse_rad"].get<double>(), m["contact_rmse_rad"].get<double>(),
-                m["free_max_abs_rad"].get<double>(), m["contact_max_abs_rad"].get<double>());
+    print_row(name, m);
+    for (const auto& [object, o] : m["per_object"].items()) print_row("  " + object, o);
   }
+  if (j.contains("verdict"))
+    std::printf("verdict on P+: %s\n",
+                j["verdict"]["passed"].get<bool>()
+                    ? "passed"
+                    : ("FAILED: " + j["verdict"]["why"].get<std::string>()).c_str());
 }
 
 PoseContext parse_context(const std::string& flag, const std::string& value) {
@@ -87,6 +104,8 @@ int run_calibrate(const GlobalOptions& global, const CalibrateOptions& o) {
   if (o.beta >= 0.0) options.finetune_beta = o.beta;
   if (o.lambda >= 0.0) options.finetune_lambda = o.lambda;
   if (o.finetune_lr > 0.0) options.finetune_learning_rate = o.finetune_lr;
+  if (o.f_epochs > 0) options.f_epochs = o.f_epochs;
+  if (o.g_epochs > 0) options.g_epochs = o.g_epochs;
   if (o.finetune_epochs > 0) options.finetune_epochs = static_cast<std::size_t>(o.finetune_epochs);
   if (o.refine_rounds > 0) options.refine_rounds = o.refine_rounds;
   if (o.train_grasps > 0) options.train_grasps_per_object = o.train_grasps;
@@ -108,6 +127,10 @@ int run_calibrate(const GlobalOptions& global, const CalibrateOptions& o) {
         watch.token());
   }
   nlohmann::json j = to_json(report);
+  if (!report.cancelled) {
+    const MappingVerdict v = judge_report(report);
+    j["verdict"] = {{"passed", v.passed()}, {"why", v.why}, {"failed_objects", v.failed_objects}};
+  }
   int exit_code = report.cancelled ? 130 : 0;
   if (!report.cancelled && (o.save || o.activate)) {
     const MappingRecord m = store_calibration(ctx.root(), ctx.catalog(), o.rig, report,
@@ -163,6 +186,8 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
   all->add_option("--lambda", opts->lambda, "Eq. 1 lambda (command smoothness)");
   all->add_option("--finetune-lr", opts->finetune_lr, "fine-tuning learning rate");
   all->add_option("--finetune-epochs", opts->finetune_epochs, "fine-tuning epochs");
+  all->add_option("--f-epochs", opts->f_epochs, "epochs of f_θ0 on babbling");
+  all->add_option("--g-epochs", opts->g_epochs, "epochs of g_φ per round");
   all->add_option("--refine-rounds", opts->refine_rounds,
                   "replay-and-refine rounds of M.2 (2 = one more round)");
   all->add_option("--train-grasps", opts->train_grasps, "paired training grasps per object");

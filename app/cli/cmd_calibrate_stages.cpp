@@ -179,17 +179,28 @@ struct EvaluateCli {
   bool json = false;
 };
 
+// Rows counted as (sample, joint) pairs / 20, so an object's line counts its own rows.
+void print_score_row(const std::string& name, const TrackingMetrics& m) {
+  const auto rows = [](const TrackingErrorStats& e) { return e.overall_samples / kJointCount; };
+  std::printf("%-44s %7zu %7zu %7zu %9.5f %9.5f %9.5f %9.5f %9.5f %9.5f\n", name.c_str(),
+              rows(m.all), rows(m.contact), rows(m.hold), m.all.overall_rmse_rad,
+              m.free_space.overall_rmse_rad, m.contact.overall_rmse_rad, m.hold.overall_rmse_rad,
+              m.moving.overall_rmse_rad, m.contact_excess.overall_rad);
+}
+
 void print_scores(const EvaluateStageResult& r) {
   std::printf("contact: %s\n", r.contact_source.c_str());
-  std::printf("%-44s %7s %7s %11s %11s %11s %11s %11s\n", "mapping", "rows", "contact", "rmse_rad",
-              "max_rad", "free_rmse", "contact_rmse", "contact_max");
+  std::printf("hold: every human encoder moved < %.3f rad/s over a %.3f s window\n",
+              r.hold_rule.max_speed_rad_s, r.hold_rule.window_s);
+  std::printf("%-44s %7s %7s %7s %9s %9s %9s %9s %9s %9s\n", "mapping (RMSE, rad)", "rows",
+              "contact", "hold", "all", "free", "contact", "hold", "moving", "excess");
   for (const MappingScore& s : r.scores) {
-    const TrackingMetrics& m = s.metrics;
-    std::printf("%-44s %7zu %7zu %11.5f %11.5f %11.5f %11.5f %11.5f\n", s.name.c_str(), s.rows,
-                s.contact_rows, m.all.overall_rmse_rad, m.all.overall_max_abs_rad,
-                m.free_space.overall_rmse_rad, m.contact.overall_rmse_rad,
-                m.contact.overall_max_abs_rad);
+    print_score_row(s.name, s.metrics);
+    for (const auto& [object, m] : s.per_object) print_score_row("  " + object, m);
   }
+  for (const auto& v : r.verdicts)
+    std::printf("verdict on %s against %s: %s\n", v.p_plus.c_str(), v.p_minus.c_str(),
+                v.verdict.passed() ? "passed" : ("FAILED: " + v.verdict.why).c_str());
 }
 
 int run_evaluate(const GlobalOptions& global, const EvaluateCli& o) {
@@ -275,7 +286,9 @@ void add_calibrate_stage_commands(CLI::App& calibrate, Runner& run) {
     c->add_option("--episodes", o->stage.human_uids, "held-out human_demo episode uids")
         ->required();
     c->add_option("--contact-effort-fraction", o->stage.contact_effort_fraction,
-                  "contact when some joint's |effort| exceeds this fraction of its limit");
+                  "for demos without the human side's ground-truth contact: contact when some "
+                  "joint's |effort| exceeds this fraction of its limit in the first mapping's "
+                  "replay");
     c->add_flag("--json", o->json, "machine-readable output");
     c->callback([o, &run] { run = [o](const GlobalOptions& g) { return run_evaluate(g, *o); }; });
   }

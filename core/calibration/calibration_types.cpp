@@ -117,7 +117,23 @@ nlohmann::json summary(const TrackingMetrics& m) {
           {"contact_max_abs_rad", m.contact.overall_max_abs_rad},
           {"contact_samples", m.contact.overall_samples},
           {"all_rmse_rad", m.all.overall_rmse_rad},
-          {"all_max_abs_rad", m.all.overall_max_abs_rad}};
+          {"all_max_abs_rad", m.all.overall_max_abs_rad},
+          {"hold_rmse_rad", m.hold.overall_rmse_rad},
+          {"hold_samples", m.hold.overall_samples},
+          {"moving_rmse_rad", m.moving.overall_rmse_rad},
+          {"moving_samples", m.moving.overall_samples},
+          {"contact_excess_rad", m.contact_excess.overall_rad}};
+}
+
+// The summary plus the per-joint figures (HandLayout order), overall and per object.
+nlohmann::json summary_with_joints(const TrackingMetrics& m) {
+  nlohmann::json e = summary(m);
+  e["joint_free_rmse_rad"] = m.free_space.rmse_rad;
+  e["joint_contact_rmse_rad"] = m.contact.rmse_rad;
+  e["joint_hold_rmse_rad"] = m.hold.rmse_rad;
+  e["joint_moving_rmse_rad"] = m.moving.rmse_rad;
+  e["joint_contact_excess_rad"] = m.contact_excess.rad;
+  return e;
 }
 }  // namespace
 
@@ -172,17 +188,18 @@ nlohmann::json to_json(const CalibrationReport& r) {
                      {"replays", r.replay_uids}}}};
   nlohmann::json maps = nlohmann::json::object();
   for (const auto& m : r.mappings) {
-    nlohmann::json e = summary(m.overall);
     // Per joint, HandLayout order: what the report's heatmap shows.
-    e["joint_free_rmse_rad"] = m.overall.free_space.rmse_rad;
-    e["joint_contact_rmse_rad"] = m.overall.contact.rmse_rad;
+    nlohmann::json e = summary_with_joints(m.overall);
     e["joint_lag_s"] = m.overall.lag.lag_s;
     nlohmann::json per = nlohmann::json::object();
-    for (const auto& [name, metrics] : m.per_object) per[name] = summary(metrics);
+    for (const auto& [name, metrics] : m.per_object) per[name] = summary_with_joints(metrics);
     e["per_object"] = std::move(per);
     maps[m.name] = std::move(e);
   }
   j["mappings"] = std::move(maps);
+  j["scoring"] = {{"contact_source", r.contact_source},
+                  {"hold_rule", to_json(r.hold_rule)},
+                  {"p_minus_offset_rad", r.free_space_offset_rad}};
   nlohmann::json rounds = nlohmann::json::array();
   for (const auto& rr : r.rounds) {
     nlohmann::json e{

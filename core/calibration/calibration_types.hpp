@@ -67,7 +67,9 @@ struct CalibrationOptions {
 CalibrationOptions calibration_options(CalibrationScale scale);
 
 struct MappingEvaluation {
-  std::string name;  // "p_minus", "p_plus", "polynomial"
+  // "p_minus", "p_plus", "polynomial" and the baselines "robot_unit_inverse" (sim oracle),
+  // "p_minus_offset", "polynomial_paired" (docs/MAPPING.md "Baselines")
+  std::string name;
   TrackingMetrics overall;
   std::map<std::string, TrackingMetrics> per_object;  // catalog object name -> metrics
 };
@@ -95,7 +97,10 @@ struct CalibrationReport {
   double f0_val_loss = 0.0;                       // normalised units
   std::vector<double> f0_loss;                    // f_θ0 validation loss per epoch
   double g_val_loss = 0.0;
-  std::vector<MappingEvaluation> mappings;  // p_minus, p_plus, polynomial
+  std::vector<MappingEvaluation> mappings;  // p_minus, p_plus, polynomial, the baselines
+  std::string contact_source;               // how the evaluation told contact from free space
+  HoldRule hold_rule;                       // and hold from moving
+  JointVector free_space_offset_rad{};      // the p_minus_offset baseline's offset
   std::vector<RoundReport> rounds;
   // The fitted mappings (absent when cancelled before they existed).
   std::optional<learn::MlpRegressor> f0_model;

@@ -142,6 +142,8 @@ struct CatalogCalibration::State {
       throw Error("calibration: a mapping drove no complete held-out replay");
     std::vector<MappingEvaluation> out;
     for (const MappingScore& s : r.scores) out.push_back({s.name, s.metrics, s.per_object});
+    report.contact_source = r.contact_source;
+    report.hold_rule = r.hold_rule;
     return out;
   }
 
@@ -396,16 +398,32 @@ StageResult CatalogCalibration::evaluate(const CalibrationProgressFn& progress,
                                          const CancelToken& cancel) {
   State& s = *s_;
   s.require(s.rounds > 0, "the evaluation", "at least one replay-and-refine round");
+  // The paired baselines see the training replays only (every round's: all are train split).
+  const PairedBaselines b =
+      fit_paired_baselines(s.root, s.catalog, s.replays, *s.report.f0_model,
+                           s.options.history_length, s.options.polynomial_degree);
+  const std::filesystem::path paired_polynomial = s.work() / "polynomial_paired.json";
+  b.polynomial->save(paired_polynomial);
+  ReplayMappingSource offset{ReplayMappingKind::Learned, s.f0->folder};
+  offset.command_offset_rad = b.free_space_offset_rad;
   const auto ev = s.evaluate_held_out(
       {{"p_minus", s.f0->uid, {ReplayMappingKind::Learned, s.f0->folder}},
        {"p_plus", s.current->uid, {ReplayMappingKind::Learned, s.current->folder}},
        {"polynomial",
         s.f0->uid + ".polynomial",
-        {ReplayMappingKind::Polynomial, s.f0->folder / kPolynomialFileName}}},
+        {ReplayMappingKind::Polynomial, s.f0->folder / kPolynomialFileName}},
+       {"robot_unit_inverse",
+        s.run_id + ".robot_unit_inverse",
+        {ReplayMappingKind::RobotUnitInverse, {}}},
+       {"p_minus_offset", s.run_id + ".p_minus_offset", offset},
+       {"polynomial_paired",
+        s.run_id + ".polynomial_paired",
+        {ReplayMappingKind::Polynomial, paired_polynomial}}},
       s.control(progress, cancel));
   if (!ev) return StageResult::Cancelled;
   s.report.rounds.back().p_plus = (*ev)[1];
   s.report.mappings = *ev;
+  s.report.free_space_offset_rad = b.free_space_offset_rad;
   return StageResult::Done;
 }
 

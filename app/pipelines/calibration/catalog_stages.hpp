@@ -18,6 +18,7 @@
 
 #include "app/pipelines/calibration/paired_replay_catalog.hpp"
 #include "core/calibration/calibration_types.hpp"
+#include "core/calibration/mapping_verdict.hpp"
 #include "core/catalog/catalog.hpp"
 #include "core/jobs/cancel_token.hpp"
 #include "core/learn/mapping_finetune.hpp"
@@ -213,14 +214,23 @@ FinetuneStageResult finetune_from_replays(const DataRoot& root, Catalog& catalog
 
 // ---- evaluate ----------------------------------------------------------------------------
 
-// Contact from the recorded robot_joint_state: a sample is in contact when some joint's
-// |effort| exceeds this fraction of its effort limit (why: docs/LEARNING.md "Stages one by one").
-inline constexpr double kContactEffortFraction = 0.5;
-// A human_demo header extra: the operator's contact as "start-end,start-end" ms intervals on
-// the episode's clock (0 at its first human_encoders sample, end exclusive). The sim operator's
-// demos carry it (record_sim_demos); where present, evaluate counts those rows as contact too
-// (either hand touching, as the sim scores it).
+// Evaluate splits every mapping's rows into free space and contact by a rule that does not
+// depend on the mapping being scored (docs/MAPPING.md "Scoring"): the human side's ground truth
+// where the demo carries it, below; else the robot effort rule on the first mapping's replay.
+//
+// A human_demo header extra: the operator's (human hand's) contact as "start-end,start-end" ms
+// intervals on the episode's clock (0 at its first human_encoders sample, end exclusive). The sim
+// operator's demos carry it (record_sim_demos, from the sim human's ContactState).
 inline constexpr std::string_view kOperatorContactExtra = "sim_operator_contact_ms";
+// The demo's intervals in seconds, or nullopt when it carries none; FormatError for a bad one.
+std::optional<std::vector<std::pair<double, double>>> human_contact_intervals_s(
+    const std::filesystem::path& human_episode_file);
+// One flag per time: inside some [start, end) interval (half a 1 kHz sample of slack).
+std::vector<std::uint8_t> contact_in_intervals(
+    const std::vector<double>& t_s, const std::vector<std::pair<double, double>>& intervals_s);
+// The fallback: a robot sample is in contact when some joint's |effort| exceeds this fraction
+// of its effort limit (why: docs/LEARNING.md "Stages one by one").
+inline constexpr double kContactEffortFraction = 0.5;
 // The rule on one joint-state sample of the sim robot (its effort limits: sim_params.hpp).
 bool effort_says_contact(const JointVector& effort_nm, double fraction = kContactEffortFraction);
 
@@ -229,7 +239,8 @@ struct EvaluateStageOptions {
   std::vector<std::string> mapping_uids;
   std::string polynomial_of;  // a mapping uid whose polynomial.json is evaluated too (optional)
   std::vector<std::string> human_uids;
-  double contact_effort_fraction = kContactEffortFraction;
+  double contact_effort_fraction = kContactEffortFraction;  // the fallback rule only
+  HoldRule hold;  // the hold phase, from the human encoders
 };
 
 struct MappingScore {
@@ -238,6 +249,7 @@ struct MappingScore {
   std::vector<std::string> replay_uids;
   std::size_t rows = 0;
   std::size_t contact_rows = 0;
+  std::size_t hold_rows = 0;
   TrackingMetrics metrics;
   std::map<std::string, TrackingMetrics> per_object;  // by the human episodes' catalog object
 };
@@ -245,6 +257,13 @@ struct MappingScore {
 struct EvaluateStageResult {
   std::vector<MappingScore> scores;
   std::string contact_source;  // how free space and contact were told apart
+  HoldRule hold_rule;          // how hold and moving were told apart
+  // evaluate_mappings: one per scored P+ whose parent (P−) was scored too (mapping_verdict.hpp).
+  struct Verdict {
+    std::string p_plus, p_minus;  // the scores' names
+    MappingVerdict verdict;
+  };
+  std::vector<Verdict> verdicts;
   bool cancelled = false;
   std::string error;  // non-empty: a replay batch stopped here (scores so far are kept)
 };
@@ -271,6 +290,28 @@ EvaluateStageResult score_mappings(const DataRoot& root, Catalog& catalog,
                                    const StageControl& control = {});
 
 nlohmann::json to_json(const EvaluateStageResult& result);
+nlohmann::json per_object_json(const std::map<std::string, TrackingMetrics>& per_object);
+
+// ---- paired baselines ----------------------------------------------------------------------
+
+// Baselines beside P- and the polynomial, from the training split's paired replays only:
+//   p_minus_offset     P- plus, per joint, the mean of q_r - f0(e_r ⊕ h_r) over the paired
+//                      FREE-SPACE rows (the human side's ground truth): the inverse-model error
+//                      of f0 that is left on this robot in free space;
+//   polynomial_paired  the per-joint polynomial refitted on every paired row, e_r -> q_r (the
+//                      robot's inverse as the replays measured it, contact rows included).
+struct PairedBaselines {
+  JointVector free_space_offset_rad{};
+  std::optional<PolynomialBaseline> polynomial;
+  std::size_t rows = 0, free_rows = 0;
+  std::vector<std::string> replay_uids;  // those that gave rows
+};
+// ConfigError naming what is wrong: no replays, a uid that is not a complete replay with a human
+// source, a demo without the human ground truth, a joint with no free-space row.
+PairedBaselines fit_paired_baselines(const DataRoot& root, const Catalog& catalog,
+                                     const std::vector<std::string>& train_replay_uids,
+                                     const learn::MlpRegressor& f0, std::size_t k,
+                                     int polynomial_degree);
 
 // ---- demonstrations ------------------------------------------------------------------------
 

@@ -45,12 +45,25 @@ struct ReplayMapping::Impl {
   std::size_t k = 0;
   std::optional<learn::MappingModel> model;
   std::optional<PolynomialBaseline> polynomial;
+  std::optional<ExoskeletonUnit> robot_unit;  // RobotUnitInverse
   HistoryBuilder history;
   std::vector<float> x;
   std::vector<float> y;
   JointVector last_valid_rad{};  // polynomial: hold a missing joint's last reading
   bool has_valid = false;
 };
+
+std::string replay_mapping_kind_name(ReplayMappingKind kind) {
+  switch (kind) {
+    case ReplayMappingKind::Learned:
+      return "learned";
+    case ReplayMappingKind::Polynomial:
+      return "polynomial";
+    case ReplayMappingKind::RobotUnitInverse:
+      return "robot_unit_inverse";
+  }
+  return "unknown";
+}
 
 ReplayMapping::ReplayMapping(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 ReplayMapping::ReplayMapping(ReplayMapping&&) noexcept = default;
@@ -91,11 +104,18 @@ ReplayMapping ReplayMapping::load(const ReplayMappingSource& source, std::size_t
     impl->x.assign(model.input_size(), 0.0f);
     impl->y.assign(model.output_size(), 0.0f);
     impl->model.emplace(std::move(model));
-  } else {
+  } else if (source.kind == ReplayMappingKind::Polynomial) {
     impl->uid = !uid.empty() ? uid : source.path.stem().string();
     check_mapping_uid(impl->uid, source.path);
     impl->polynomial = PolynomialBaseline::load(source.path);
+  } else {
+    impl->uid = !uid.empty() ? uid : replay_mapping_kind_name(source.kind);
+    check_mapping_uid(impl->uid, source.path);
+    impl->robot_unit.emplace(SimRobotConfig{}.exo_seed);
   }
+  for (const double v : source.command_offset_rad)
+    if (!std::isfinite(v))
+      throw ConfigError("mapping '" + impl->uid + "': a command offset is not finite");
   return ReplayMapping(std::move(impl));
 }
 
@@ -115,8 +135,15 @@ void ReplayMapping::reset() {
 }
 
 std::optional<JointVector> ReplayMapping::command(const TimedEncoderReading& reading) {
+  std::optional<JointVector> q = raw_command(reading);
+  if (q)
+    for (std::size_t j = 0; j < kJointCount; ++j) (*q)[j] += impl_->source.command_offset_rad[j];
+  return q;
+}
+
+std::optional<JointVector> ReplayMapping::raw_command(const TimedEncoderReading& reading) {
   Impl& s = *impl_;
-  if (s.polynomial) {
+  if (s.polynomial || s.robot_unit) {
     JointVector e = reading.encoder_rad;
     bool complete = true;
     for (std::size_t j = 0; j < kJointCount; ++j) {
@@ -130,7 +157,7 @@ std::optional<JointVector> ReplayMapping::command(const TimedEncoderReading& rea
     }
     if (!complete) return std::nullopt;
     s.has_valid = true;
-    return s.polynomial->predict(e);
+    return s.polynomial ? s.polynomial->predict(e) : s.robot_unit->static_inverse(e);
   }
   const HistoryFeatures& f = s.history.push(reading);
   for (std::size_t i = 0; i < s.x.size(); ++i) s.x[i] = static_cast<float>(f.values[i]);
@@ -280,9 +307,10 @@ std::pair<EpisodeRecord, EpisodeHeader> replay_record(const EpisodeContext& ctx,
       {"source_episode_uid", src.uid},
       {"source_time_origin_host_ns", std::to_string(human.origin_host_ns)},
       {"replay_origin_host_ns", std::to_string(header.start_anchor.monotonic_ns)},
-      {"mapping_kind",
-       mapping.source().kind == ReplayMappingKind::Learned ? "learned" : "polynomial"},
-      {"mapping_path", std::filesystem::absolute(mapping.source().path).string()},
+      {"mapping_kind", replay_mapping_kind_name(mapping.source().kind)},
+      {"mapping_path", mapping.source().path.empty()
+                           ? std::string()
+                           : std::filesystem::absolute(mapping.source().path).string()},
       {"history_length_k", std::to_string(mapping.history_length_k())},
       {"robot_tick_hz", std::to_string(kNsPerSecond / kTickNs)},
       {"sim_object", std::string(object_name(object))},

@@ -27,11 +27,21 @@
 
 namespace seedumi {
 
-enum class ReplayMappingKind : std::uint8_t { Learned = 0, Polynomial };
+enum class ReplayMappingKind : std::uint8_t {
+  Learned = 0,
+  Polynomial,
+  // A sim oracle, as a floor for the baselines: q = the sim robot unit's exact static inverse of
+  // the human reading (the unit SimRobot wears by default, SimRobotConfig::exo_seed). No file.
+  RobotUnitInverse,
+};
+// "learned", "polynomial", "robot_unit_inverse" (the replays' mapping_kind header extra).
+std::string replay_mapping_kind_name(ReplayMappingKind kind);
 
 struct ReplayMappingSource {
   ReplayMappingKind kind = ReplayMappingKind::Learned;
   std::filesystem::path path;  // Learned: an artifact folder; Polynomial: its JSON file
+  // Added to every command (a per-joint offset baseline: P- plus the mean free-space residual).
+  JointVector command_offset_rad{};
 };
 
 inline constexpr std::size_t kDefaultReplayHistoryK = 4;  // the rig's K (CalibrationOptions)
@@ -63,6 +73,7 @@ class ReplayMapping {
   std::optional<JointVector> command(const TimedEncoderReading& reading);
 
  private:
+  std::optional<JointVector> raw_command(const TimedEncoderReading& reading);
   struct Impl;
   explicit ReplayMapping(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;

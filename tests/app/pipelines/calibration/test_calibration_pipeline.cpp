@@ -39,10 +39,11 @@ TEST(CalibrationPipeline, TinyRunEndToEndGivesFiniteMetricsForAllThreeMappings) 
       [&](const CalibrationProgress& p) { stages.insert(stage_name(p.stage)); });
   ASSERT_FALSE(report.cancelled);
   // Every episode the run stands on is in the catalog: one babbling run, the demos, the
-  // training replays and the held-out replays of the three mappings.
+  // training replays and the held-out replays of the six mappings (P-, P+, the polynomial and
+  // the three baselines).
   EXPECT_EQ(count(catalog, EpisodeKind::Babbling), 1U);
   EXPECT_EQ(count(catalog, EpisodeKind::HumanDemo), 10U);
-  EXPECT_EQ(count(catalog, EpisodeKind::RobotReplay), 5U + 3U * 5U);
+  EXPECT_EQ(count(catalog, EpisodeKind::RobotReplay), 5U + 6U * 5U);
   expect_no_recording_rows(catalog);
   EXPECT_EQ(report.babbling_uids.size(), 1U);
   EXPECT_EQ(report.train_episode_uids.size(), 5U);
@@ -68,11 +69,22 @@ TEST(CalibrationPipeline, TinyRunEndToEndGivesFiniteMetricsForAllThreeMappings) 
     EXPECT_EQ(std::count(report.train_seeds.begin(), report.train_seeds.end(), seed), 0);
 
   ASSERT_EQ(report.objects.size(), 5U);
-  ASSERT_EQ(report.mappings.size(), 3U);
+  // P-, P+, the polynomial, then the baselines, every one scored on the same rows (the split
+  // comes from the human side, not from the mapping being scored).
+  ASSERT_EQ(report.mappings.size(), 6U);
   EXPECT_EQ(report.mappings[0].name, "p_minus");
   EXPECT_EQ(report.mappings[1].name, "p_plus");
   EXPECT_EQ(report.mappings[2].name, "polynomial");
+  EXPECT_EQ(report.mappings[3].name, "robot_unit_inverse");
+  EXPECT_EQ(report.mappings[4].name, "p_minus_offset");
+  EXPECT_EQ(report.mappings[5].name, "polynomial_paired");
   for (const auto& m : report.mappings) {
+    EXPECT_EQ(m.overall.contact.overall_samples, report.mappings[0].overall.contact.overall_samples)
+        << m.name;
+    EXPECT_EQ(m.overall.hold.overall_samples, report.mappings[0].overall.hold.overall_samples)
+        << m.name;
+    EXPECT_GT(m.overall.hold.overall_samples, 0U) << m.name;
+    EXPECT_GT(m.overall.moving.overall_samples, 0U) << m.name;
     EXPECT_GT(m.overall.free_space.overall_samples, 0U) << m.name;
     EXPECT_GT(m.overall.contact.overall_samples, 0U) << m.name;
     EXPECT_TRUE(std::isfinite(m.overall.free_space.overall_rmse_rad)) << m.name;
@@ -188,7 +200,7 @@ TEST(CatalogCalibration, TwoRoundsReportEachRoundAndACancelledRoundChangesNothin
   ASSERT_TRUE(r.rounds[1].p_plus.has_value());
   EXPECT_FALSE(r.rounds[0].finetune_loss.empty());
   EXPECT_FALSE(r.rounds[1].g_loss.empty());
-  ASSERT_EQ(r.mappings.size(), 3U);
+  ASSERT_EQ(r.mappings.size(), 6U);
   EXPECT_TRUE(r.mappings[1].per_object.count("sponge_block"));
   const nlohmann::json j = to_json(r);
   EXPECT_EQ(j["rounds"].size(), 2U);
