@@ -153,7 +153,21 @@ void EvaluateScoresEveryMappingFreeAndContact(const Pipeline& p) {
     EXPECT_EQ(m["contact"]["joints"].size(), 20U);
     EXPECT_GT(m["all"]["overall"]["rmse_rad"].get<double>(), 0.0);
     EXPECT_LT(m["free_space"]["overall"]["rmse_rad"].get<double>(), 0.1);
+    // These demos (seedumi record) carry no human-side ground truth: the effort rule runs on the
+    // first mapping's replay only, so every mapping is scored on the same contact rows.
+    EXPECT_EQ(s["contact_rows"], scores[0]["contact_rows"]) << s["name"];
+    EXPECT_EQ(s["hold_rows"], scores[0]["hold_rows"]) << s["name"];
+    EXPECT_TRUE(m.contains("hold") && m.contains("moving") && m.contains("contact_excess"));
+    EXPECT_EQ(s["per_object"].size(), 2U) << s["name"];
   }
+  const std::string source = p.evaluate["contact_source"].get<std::string>();
+  EXPECT_NE(source.find("on 0 of 2 episodes"), std::string::npos) << source;
+  EXPECT_NE(source.find("FIRST mapping's replay"), std::string::npos) << source;
+  // P+ was fine-tuned from P- and both were scored: one verdict, P+ against its parent.
+  ASSERT_EQ(p.evaluate["verdicts"].size(), 1U) << p.evaluate["verdicts"].dump(2);
+  EXPECT_EQ(p.evaluate["verdicts"][0]["p_plus"], p.p_plus);
+  EXPECT_EQ(p.evaluate["verdicts"][0]["p_minus"], p.p_minus);
+  EXPECT_TRUE(p.evaluate["verdicts"][0].contains("failed_objects"));
 }
 
 // `calibrate all` runs the same stages over the catalog: it records its babbling run, the sim
