@@ -141,8 +141,9 @@ void TstWizardAccept::endToEndAccept() {
   QCOMPARE(complete(EpisodeKind::Babbling), std::size_t(1));
   QCOMPARE(complete(EpisodeKind::HumanDemo), std::size_t(10));  // 5 objects x (1 + 1)
   // Round 1: 5 training replays; round 2: 5 held-out ones of round 1's P+ and 5 training
-  // ones; the report: 5 held-out ones each of P-, P+ and the polynomial.
-  QCOMPARE(complete(EpisodeKind::RobotReplay), std::size_t(30));
+  // ones; the report: 5 held-out ones each of P-, P+, the polynomial and the three baselines
+  // (robot unit's inverse, P- + free-space offset, paired polynomial).
+  QCOMPARE(complete(EpisodeKind::RobotReplay), std::size_t(45));
   for (const std::string& replay : wizard.backend().report().replay_uids)
     QVERIFY(reread.source_of(replay).has_value());
   QCOMPARE(reread.mappings("sim").size(), std::size_t(1));
