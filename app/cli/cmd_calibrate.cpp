@@ -170,7 +170,8 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
   add_calibrate_stage_commands(*cmd, run);
   auto* all = cmd->add_subcommand(
       "all",
-      "babbling, f0, paired replay, forward model, Eq. 1; P-/P+/polynomial on held-out grasps");
+      "babbling, f0, paired replay, forward model, Eq. 1; P-/P+/polynomial and baselines on "
+      "held-out grasps, per-object verdict");
   all->add_option("--rig", opts->rig, "which rig (sim)");
   all->add_option("--scale", opts->scale, "tiny (test), quick (minutes) or paper (250 episodes)");
   all->add_option("--seed", opts->seed, "seed of babbling, grasps and training");
