@@ -171,7 +171,8 @@ void ReportPage::showReport(const CalibrationReport& r) {
   }
   if (minus == nullptr || plus == nullptr) return;
   // The verdict before the choice, so Accept never surprises: a failed P+ is only stored.
-  const MappingVerdict verdict = judge_fine_tuned(minus->overall, plus->overall);
+  // Per calibration object as well as overall, as Accept judges it (judge_report).
+  const MappingVerdict verdict = judge_fine_tuned(*minus, *plus);
   if (verdict.passed()) {
     summary_->setText(summary_->text() + tr("\nValidation: passed."));
     accept_->setText(tr("Accept: write P+ and make it the rig's active mapping"));
