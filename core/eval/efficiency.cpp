@@ -78,7 +78,8 @@ EfficiencyReport compute_efficiency(const std::vector<EpisodeRecord>& episodes,
   std::map<std::string, std::vector<std::string>> operators;
   for (const auto& e : episodes) {
     const char* method = method_of(e.kind);
-    if (!method || !finished(e) || (!task.empty() && e.task != task)) continue;
+    // Task demos only: a calibration demo (no task) is not what the throughput counts.
+    if (!method || !finished(e) || (task.empty() ? e.task.empty() : e.task != task)) continue;
     const std::string span = e.session_uid.empty() ? "episode:" + e.uid : e.session_uid;
     Spans& spans = by_method[method];
     add_to(spans[{"", span}], e);

@@ -50,7 +50,8 @@ struct EfficiencyReport {
   std::optional<double> normalised_seed_umi_per_window;
 };
 
-// `episodes`: any list (other kinds are ignored); `task` empty: every task.
+// `episodes`: any list (other kinds, and demos without a task, such as calibration demos, are
+// ignored); `task` empty: every task.
 EfficiencyReport compute_efficiency(const std::vector<EpisodeRecord>& episodes,
                                     const std::string& task,
                                     const std::optional<PolicySuccess>& policy);

@@ -33,7 +33,7 @@ class TstStudioEval : public QObject {
               {QStringLiteral("--data"), data.path(), QStringLiteral("--json"),
                QStringLiteral("collect"), QStringLiteral("--task"), QStringLiteral("ball"),
                QStringLiteral("--method"), QStringLiteral("human"), QStringLiteral("--episodes"),
-               QStringLiteral("1"), QStringLiteral("--no-video")});
+               QStringLiteral("1")});  // with its fisheye: the replay's sample grid
     QVERIFY(cli.waitForFinished(300000));
     QVERIFY2(cli.exitCode() == 0, cli.readAllStandardError().constData());
     const QJsonObject collected = QJsonDocument::fromJson(cli.readAllStandardOutput()).object();

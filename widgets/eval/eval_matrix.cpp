@@ -101,7 +101,10 @@ void fill_eval_matrix(QTableWidget& table, const EvalReport& report) {
   }
   table.setItem(last, columns, item(QString(), QColor(240, 240, 240)));
   table.horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
-  table.verticalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  // Two lines a cell (rate and interval, then the counts): a fixed height, since sizing rows to
+  // their contents measures them before the columns stretch and makes every row far too tall.
+  table.verticalHeader()->setSectionResizeMode(QHeaderView::Fixed);
+  table.verticalHeader()->setDefaultSectionSize(table.fontMetrics().height() * 2 + 14);
   table.setWordWrap(true);
 }
 

@@ -37,7 +37,7 @@ EvalPanel::EvalPanel(EvalBackend& backend, QWidget* parent) : QWidget(parent), b
   open_file_ = new QPushButton(tr("From file\u2026"), this);
   run_ = new QPushButton(tr("\u25B6 Run"), this);
   run_->setObjectName("eval_run");
-  pause_ = new QPushButton(tr("\u23F8 Pause"), this);
+  pause_ = new QPushButton(tr("Pause"), this);
   pause_->setObjectName("eval_pause");
   report_ = new QPushButton(tr("Report\u2026"), this);
   for (QPushButton* b : {define_, open_file_, run_, pause_, report_}) top->addWidget(b);

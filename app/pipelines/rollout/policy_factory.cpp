@@ -50,8 +50,9 @@ std::unique_ptr<Policy> make_policy(const PolicySpec& spec, const DataRoot& root
   if (p.size() > 3 && p.substr(p.size() - 3) == ".pt") {
     if (spec.dataset.empty())
       throw ConfigError("policy " + p +
-                        ": a TorchScript policy needs a dataset (its meta/stats.json normalises "
-                        "the state and the actions)");
+                        ": a TorchScript policy needs its dataset (--dataset DIR, or a campaign "
+                        "cell's \"dataset\"): its meta/stats.json normalises the state and the "
+                        "actions");
     return std::make_unique<TorchScriptPolicy>(
         p, read_lerobot_stats(std::filesystem::path(spec.dataset) / "meta" / "stats.json"));
   }

@@ -5,7 +5,8 @@
 //                                                               1 failure, 1 unlabelled
 // SEED-UMI: 5 successes in 570 s = 5 / (570/1800) = 15.789 per 30 min (alice 20, bob 12);
 // T: 1 in 900 s = 2.0 per 30 min; raw ratio 7.895; with P+ 0.8 and T 0.4 rollout success,
-// normalised 15.789. Ignored: a discarded demo, one still recording, a rollout.
+// normalised 15.789. Ignored: a discarded demo, one still recording, a rollout, a calibration
+// demo (no task).
 #include <gtest/gtest.h>
 
 #include "core/catalog/catalog.hpp"
@@ -31,13 +32,14 @@ struct Collection {
   // An episode from from_s to to_s after the session's start.
   std::string episode(const std::string& session_uid, EpisodeKind kind, const std::string& op,
                       TimeNs base_ns, double from_s, double to_s, std::optional<bool> label,
-                      EpisodeStatus status = EpisodeStatus::Complete) {
+                      EpisodeStatus status = EpisodeStatus::Complete,
+                      const std::string& task = "ball_throwing") {
     EpisodeRecord e;
     e.uid = make_episode_uid(base_ns + static_cast<TimeNs>(from_s * 1e9),
                              static_cast<std::uint32_t>(++next));
     e.session_uid = session_uid;
     e.kind = kind;
-    e.task = "ball_throwing";
+    e.task = task;
     e.operator_name = op;
     e.started_ns = base_ns + static_cast<TimeNs>(from_s * 1e9);
     catalog.begin_episode(e);
@@ -61,6 +63,9 @@ void fill(Collection& c) {
   c.episode(b, demo, "bob", b0, 0, 100, true);
   c.episode(b, demo, "bob", b0, 150, 300, true);
   c.episode(b, EpisodeKind::Rollout, "", b0, 400, 1400, true);
+  // A calibration demo (no task) after bob's last: not a task demo, so it neither counts nor
+  // stretches the session's span.
+  c.episode(b, demo, "bob", b0, 1500, 1600, true, EpisodeStatus::Complete, "");
   const auto teleop = EpisodeKind::Teleoperation;
   c.episode(t, teleop, "alice", c0, 0, 200, true);
   c.episode(t, teleop, "alice", c0, 250, 500, false);

@@ -131,7 +131,7 @@ void TstEvalPanel::defineRunPauseResumeAndReport() {
   QVERIFY(form->setCellPolicy("ball", "act", ExportCondition::PMinus, "replay:ep-demo-3"));
   // One cell without a policy: core's parser names it, the form stays open.
   QVERIFY(!form->submit());
-  QVERIFY(form->messageLabel()->text().contains("ball")) << form->messageLabel()->text();
+  QVERIFY2(form->messageLabel()->text().contains("ball"), qPrintable(form->messageLabel()->text()));
   QVERIFY(form->setCellPolicy("ball", "act", ExportCondition::PPlus, "replay:ep-demo-4"));
   QVERIFY(form->submit());
   QVERIFY(backend.last_json.find("\"map-pplus-1\"") != std::string::npos);
@@ -152,11 +152,12 @@ void TstEvalPanel::defineRunPauseResumeAndReport() {
   QVERIFY(panel.statusLabel()->text().startsWith("Running"));
   QVERIFY(panel.statusLabel()->text().contains("4 of 12 rollouts"));
   const QString pplus = panel.matrixTable()->item(0, 1)->text();
-  QVERIFY(pplus.contains("1.00")) << pplus;
-  QVERIFY(pplus.contains("2/2 succeeded")) << pplus;
-  QVERIFY(pplus.contains("1 unlabelled")) << pplus;
+  QVERIFY2(pplus.contains("1.00"), qPrintable(pplus));
+  QVERIFY2(pplus.contains("2/2 succeeded"), qPrintable(pplus));
+  QVERIFY2(pplus.contains("1 unlabelled"), qPrintable(pplus));
   QVERIFY(panel.matrixTable()->item(0, 0)->text().contains("0.00"));
-  QVERIFY(panel.liftLabel()->text().contains("spray/act +1.00")) << panel.liftLabel()->text();
+  QVERIFY2(panel.liftLabel()->text().contains("spray/act +1.00"),
+           qPrintable(panel.liftLabel()->text()));
   QCOMPARE(panel.rolloutsTable()->rowCount(), 5);
   QCOMPARE(panel.rolloutsTable()->item(0, 3)->text(), QString("no (redone)"));
 
@@ -189,8 +190,8 @@ void TstEvalPanel::wilsonCellTextAndColours() {
   c.rate = 0.85;
   c.interval = wilson_interval(17, 20);
   const QString text = eval_cell_text(c);
-  QVERIFY(text.contains("0.85  [0.64, 0.95]")) << text;
-  QVERIFY(text.contains("17/20 succeeded")) << text;
+  QVERIFY2(text.contains("0.85  [0.64, 0.95]"), qPrintable(text));
+  QVERIFY2(text.contains("17/20 succeeded"), qPrintable(text));
   QVERIFY(eval_rate_color(1.0).green() > eval_rate_color(1.0).red());
   QVERIFY(eval_rate_color(0.0).red() > eval_rate_color(0.0).green());
   QCOMPARE(eval_rate_color(std::nullopt), QColor(225, 225, 225));
