@@ -1,6 +1,7 @@
 #include "app/studio/studio_eval_backend.hpp"
 
 #include <QMetaObject>
+#include <algorithm>
 #include <fstream>
 #include <memory>
 

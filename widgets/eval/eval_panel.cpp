@@ -182,14 +182,20 @@ bool EvalPanel::run() {
     message_->setText(tr("Define a campaign first (New\u2026)."));
     return false;
   }
-  const bool started = backend_.start(
-      name, [this] { showState(); },
-      [this](const std::string& message) {
-        running_.clear();
-        message_->setText(message.empty() ? tr("Campaign complete: every cell has its rollouts.")
-                                          : QString::fromStdString(message));
-        showState();
-      });
+  bool started = false;
+  try {
+    started = backend_.start(
+        name, [this] { showState(); },
+        [this](const std::string& message) {
+          running_.clear();
+          message_->setText(message.empty() ? tr("Campaign complete: every cell has its rollouts.")
+                                            : QString::fromStdString(message));
+          showState();
+        });
+  } catch (const Error& e) {  // e.g. the campaign left the catalog
+    message_->setText(QString::fromStdString(e.what()));
+    return false;
+  }
   if (!started) {
     message_->setText(tr("A campaign is running already."));
     return false;
