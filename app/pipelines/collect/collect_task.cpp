@@ -8,6 +8,7 @@
 #include "app/pipelines/teleop/teleop_mapper.hpp"
 #include "core/errors.hpp"
 #include "core/recorder/episode_lifecycle.hpp"
+#include "drivers/sim/rig_engine.hpp"
 #include "drivers/sim_camera/fisheye_renderer.hpp"
 
 namespace seedumi {
@@ -288,11 +289,8 @@ void check_options(const CollectOptions& o) {
 }  // namespace
 
 std::uint64_t episode_seed(std::uint64_t seed, int index) {
-  // splitmix64 of (seed, index): neighbouring run seeds share no episode.
-  std::uint64_t z = seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(index) + 1;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return (z ^ (z >> 31)) & 0x7FFFFFFFFFFFull;
+  // The live rig's and the rollouts' rule, so a collected episode i and rollout i share a start.
+  return task_episode_seed(seed, static_cast<std::uint64_t>(index));
 }
 
 CollectReport collect_task_demos(EpisodeStore& store, Catalog& catalog, const CollectOptions& o,
