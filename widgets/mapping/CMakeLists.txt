@@ -6,6 +6,7 @@ add_library(seedumi_widgets_mapping STATIC
   calibration_pages.cpp
   calibration_plots.cpp
   calibration_report_page.cpp
+  calibration_report_view.cpp
   calibration_wizard.cpp
   mapping_panel.cpp
   mapping_registry.cpp)

@@ -49,6 +49,7 @@ QString format_value(double v) {
   if (!std::isfinite(v)) return QStringLiteral("\u2013");
   if (std::abs(v) >= 100) return QString::number(v, 'f', 0);
   if (std::abs(v) >= 0.01 || v == 0.0) return QString::number(v, 'f', 3);
+  if (std::abs(v) >= 0.001) return QString::number(v, 'f', 4);  // RMSEs of a few mrad
   return QString::number(v, 'e', 1);
 }
 
@@ -65,6 +66,9 @@ QString mapping_label(const QString& name) {
   if (name == QLatin1String("p_plus")) return QStringLiteral("P+");
   if (name == QLatin1String("p_minus")) return QStringLiteral("P\u2212");
   if (name == QLatin1String("polynomial")) return QStringLiteral("polynomial");
+  if (name == QLatin1String("robot_unit_inverse")) return QStringLiteral("oracle inverse");
+  if (name == QLatin1String("p_minus_offset")) return QStringLiteral("P\u2212 + offset");
+  if (name == QLatin1String("polynomial_paired")) return QStringLiteral("paired polynomial");
   return name;
 }
 

@@ -9,6 +9,7 @@ class QRadioButton;
 
 namespace seedumi {
 
+class CalibrationReportView;
 class ErrorHeatmap;
 class MetricBarChart;
 
@@ -19,11 +20,12 @@ class ReportPage : public StagePage {
   bool isComplete() const override;  // evaluated, and accept or reject chosen
   bool validatePage() override;      // Finish: applies the decision
   QRadioButton* acceptButton() const { return accept_; }
-  QLabel* summaryLabel() const { return summary_; }
+  QLabel* summaryLabel() const;
   QRadioButton* rejectButton() const { return reject_; }
-  MetricBarChart* bars() const { return bars_; }
-  ErrorHeatmap* heatmap() const { return heatmap_; }
-  QTableWidget* objectTable() const { return objects_; }
+  MetricBarChart* bars() const;
+  ErrorHeatmap* heatmap() const;
+  QTableWidget* objectTable() const;
+  CalibrationReportView* view() const { return view_; }
   // Fills the views from a report (public so a screenshot can be made from a saved report).
   void showReport(const CalibrationReport& report);
 
@@ -34,10 +36,7 @@ class ReportPage : public StagePage {
   void onDone() override;
 
  private:
-  MetricBarChart* bars_ = nullptr;
-  ErrorHeatmap* heatmap_ = nullptr;
-  QTableWidget* objects_ = nullptr;
-  QLabel* summary_ = nullptr;
+  CalibrationReportView* view_ = nullptr;
   QRadioButton* accept_ = nullptr;
   QRadioButton* reject_ = nullptr;
 };

@@ -4,6 +4,7 @@
 
 #include <QComboBox>
 #include <QDateTime>
+#include <QDialog>
 #include <QGroupBox>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -16,11 +17,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/calibration/calibration_report_io.hpp"
 #include "core/errors.hpp"
 #include "core/review/discrepancy.hpp"
 #include "core/review/review_catalog.hpp"
 #include "core/review/review_episode.hpp"
 #include "widgets/mapping/calibration_plots.hpp"
+#include "widgets/mapping/calibration_report_view.hpp"
 #include "widgets/mapping/calibration_wizard.hpp"
 
 namespace seedumi {
@@ -118,6 +121,10 @@ MappingPanel::MappingPanel(MappingRegistry& registry, std::string rig,
   make_active_->setToolTip(
       tr("Switch the rig back to the selected model; the current one is retired"));
   buttons->addWidget(make_active_);
+  report_ = new QPushButton(tr("Report\u2026"), history_box);
+  report_->setObjectName("show_report");
+  report_->setToolTip(tr("The selected model's calibration report, as the wizard showed it"));
+  buttons->addWidget(report_);
   message_ = new QLabel(history_box);
   message_->setObjectName("mapping_message");
   message_->setWordWrap(true);
@@ -138,6 +145,7 @@ MappingPanel::MappingPanel(MappingRegistry& registry, std::string rig,
 
   connect(calibrate, &QPushButton::clicked, this, [this] { openWizard(); });
   connect(make_active_, &QPushButton::clicked, this, &MappingPanel::makeSelectedActive);
+  connect(report_, &QPushButton::clicked, this, [this] { openReport(); });
   connect(history_, &QTableWidget::itemSelectionChanged, this, &MappingPanel::selectionChanged);
   connect(episodes_, &QComboBox::activated, this, [this](int index) {
     if (index >= 0) showDiscrepancy(episodes_->itemData(index).toString());
@@ -225,10 +233,12 @@ void MappingPanel::selectionChanged() {
   const int row = history_->currentRow();
   if (row < 0 || row >= int(models_.size())) {
     make_active_->setEnabled(false);
+    report_->setEnabled(false);
     return;
   }
   const MappingEntry& m = models_[std::size_t(row)];
   make_active_->setEnabled(m.state == MappingState::Candidate || m.state == MappingState::Retired);
+  report_->setEnabled(true);
   showDetails(m);
 }
 
@@ -264,6 +274,37 @@ void MappingPanel::showDetails(const MappingEntry& entry) {
                                                               : QStringLiteral("\u2013"))
           .arg(join_json_list(j, "train_seeds"), join_json_list(j, "heldout_seeds"),
                join_json_list(j, "unseen_objects")));
+}
+
+QDialog* MappingPanel::openReport() {
+  const int row = history_->currentRow();
+  if (row < 0 || row >= int(models_.size())) return nullptr;
+  const MappingEntry& m = models_[std::size_t(row)];
+  CalibrationReport report;
+  try {
+    report = report_from_json(nlohmann::json::parse(m.metrics_json), m.uid + " (catalog metrics)");
+  } catch (const std::exception& e) {
+    showMessage(tr("Cannot show the report of %1: %2")
+                    .arg(QString::fromStdString(m.uid), QString::fromStdString(e.what())),
+                true);
+    return nullptr;
+  }
+  if (report_dialog_ == nullptr) {
+    report_dialog_ = new QDialog(this);
+    report_dialog_->resize(1100, 720);
+    auto* layout = new QVBoxLayout(report_dialog_);
+    report_view_ = new CalibrationReportView(report_dialog_);
+    layout->addWidget(report_view_);
+  }
+  const nlohmann::json j = parse(m.metrics_json);
+  report_dialog_->setWindowTitle(
+      tr("Calibration report: %1 (%2, scale %3)")
+          .arg(QString::fromStdString(m.uid), QString::fromUtf8(mapping_state_name(m.state).data()),
+               QString::fromStdString(j.value("scale", std::string("\u2013")))));
+  report_view_->showReport(report);
+  report_dialog_->show();
+  report_dialog_->raise();
+  return report_dialog_;
 }
 
 bool MappingPanel::makeSelectedActive() {

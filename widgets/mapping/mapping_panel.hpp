@@ -15,12 +15,14 @@
 #include "widgets/mapping/mapping_registry.hpp"
 
 class QComboBox;
+class QDialog;
 class QLabel;
 class QPushButton;
 class QTableWidget;
 
 namespace seedumi {
 
+class CalibrationReportView;
 class CalibrationWizard;
 class ReplayDiscrepancyPlot;
 class ReviewCatalog;
@@ -42,6 +44,10 @@ class MappingPanel : public QWidget {
   // Makes the history's selected model the rig's active one; false (with the reason shown)
   // when the registry refuses.
   bool makeSelectedActive();
+  // Shows the selected model's calibration report (read back from its catalog metrics) in a
+  // dialog with the wizard's report view; nullptr (with the reason shown) when there is no
+  // selection or the metrics cannot be read as a report.
+  QDialog* openReport();
   bool selectModel(const QString& uid);
   // Plots the human episode against each of its replays; false with the reason shown.
   bool showDiscrepancy(const QString& human_uid);
@@ -51,6 +57,8 @@ class MappingPanel : public QWidget {
   QLabel* activeLabel() const { return active_; }
   QLabel* messageLabel() const { return message_; }
   QPushButton* makeActiveButton() const { return make_active_; }
+  QPushButton* reportButton() const { return report_; }
+  CalibrationReportView* reportView() const { return report_view_; }
   ReplayDiscrepancyPlot* discrepancyPlot() const { return plot_; }
   QComboBox* episodeBox() const { return episodes_; }
 
@@ -72,6 +80,9 @@ class MappingPanel : public QWidget {
   QLabel* provenance_ = nullptr;
   QTableWidget* history_ = nullptr;
   QPushButton* make_active_ = nullptr;
+  QPushButton* report_ = nullptr;
+  QDialog* report_dialog_ = nullptr;  // made on first use, reused
+  CalibrationReportView* report_view_ = nullptr;
   QLabel* message_ = nullptr;
   QComboBox* episodes_ = nullptr;
   ReplayDiscrepancyPlot* plot_ = nullptr;

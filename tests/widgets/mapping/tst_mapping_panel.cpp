@@ -17,6 +17,7 @@
 #include "core/errors.hpp"
 #include "tests/widgets/mapping/wizard_test_util.hpp"
 #include "widgets/mapping/calibration_plots.hpp"
+#include "widgets/mapping/calibration_report_view.hpp"
 #include "widgets/mapping/mapping_panel.hpp"
 
 using namespace seedumi;
@@ -54,6 +55,7 @@ class TstMappingPanel : public QObject {
   void registryActivatesRetiresAndPersists();
   void registryRefusesBadRequests();
   void panelListsModelsAndSwitchesActive();
+  void reportShowsAStoredModelsReport();
 };
 
 void TstMappingPanel::uidsAreValidAndDistinct() {
@@ -171,6 +173,61 @@ void TstMappingPanel::panelListsModelsAndSwitchesActive() {
   QCOMPARE(history->item(1, 1)->text(), QStringLiteral("active"));
   QVERIFY(panel.activeLabel()->text().contains(QString::fromStdString(old_one.uid)));
   QVERIFY(panel.messageLabel()->text().contains(QString::fromStdString(old_one.uid)));
+}
+
+// Report… reads the selected model's catalog metrics back as a calibration report and shows it
+// with the wizard's view: here the committed quick-scale run (docs/results/quick-human-split,
+// docs/RESULTS.md seed 1). Metrics that are no report give an error naming the model.
+void TstMappingPanel::reportShowsAStoredModelsReport() {
+  const fs::path root = test::fresh_root("panel_report");
+  Catalog catalog(root / "catalog.sqlite");
+  CatalogMappingRegistry r(catalog, root);
+  std::ifstream in(std::string(SEEDUMI_SOURCE_DIR) + "/docs/results/quick-human-split/report.json");
+  QVERIFY(in.good());
+  nlohmann::json report = nlohmann::json::parse(in);
+  report["scale"] = "quick";
+  MappingEntry quick = entry(root, "map-20261220-023838-0003", 3000);
+  quick.metrics_json = report.dump();
+  r.add(quick);
+  r.activate("sim", quick.uid, quick.folder, quick.metrics_json);
+  MappingEntry broken = entry(root, "map-20261201-100000-0004", 1000);
+  broken.metrics_json = metrics(0.05);  // the panel's figures only: no sample counts
+  r.add(broken);
+
+  MappingPanel panel(r, "sim", nullptr, nullptr);
+  panel.resize(620, 760);
+  panel.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&panel));
+  QCOMPARE(panel.historyTable()->item(0, 0)->text(), QString::fromStdString(quick.uid));
+  panel.historyTable()->selectRow(0);
+  QVERIFY(panel.reportButton()->isEnabled());
+  QTest::mouseClick(panel.reportButton(), Qt::LeftButton);
+  CalibrationReportView* view = panel.reportView();
+  QVERIFY(view != nullptr);
+  QVERIFY(QTest::qWaitForWindowExposed(view->window()));
+  QVERIFY(view->window()->windowTitle().contains("scale quick"));
+  QTableWidget* objects = view->objectTable();
+  QCOMPARE(objects->rowCount(), 5);
+  // Each object's P+/P− under contact, from the report's own per-object figures.
+  for (int row = 0; row < objects->rowCount(); ++row) {
+    const std::string object = objects->item(row, 0)->text().toStdString();
+    const double minus = report["mappings"]["p_minus"]["per_object"][object]["contact_rmse_rad"];
+    const double plus = report["mappings"]["p_plus"]["per_object"][object]["contact_rmse_rad"];
+    QCOMPARE(objects->item(row, 3)->text(), QString::number(plus / minus, 'f', 2));
+  }
+  QVERIFY2(view->summaryLabel()->text().contains("Validation: passed"),
+           qPrintable(view->summaryLabel()->text()));
+  QVERIFY(view->heatmap()->maxValue() > 0.0);
+  if (qEnvironmentVariableIsSet("SEEDUMI_SCREENSHOT_DIR")) {
+    const QString dir = qEnvironmentVariable("SEEDUMI_SCREENSHOT_DIR");
+    QVERIFY(view->window()->grab().save(dir + "/studio-mapping-report.png"));
+  }
+
+  panel.historyTable()->selectRow(1);
+  QCOMPARE(panel.openReport(), nullptr);
+  QVERIFY(panel.messageLabel()->text().contains(QString::fromStdString(broken.uid)));
+  QVERIFY2(panel.messageLabel()->text().contains("free_samples"),
+           qPrintable(panel.messageLabel()->text()));
 }
 
 QTEST_MAIN(TstMappingPanel)
