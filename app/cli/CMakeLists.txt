@@ -15,7 +15,7 @@ seedumi_warnings(seedumi_cli_lib)
 add_library(seedumi_cli_calibrate STATIC cmd_calibrate.cpp cmd_calibrate_replay.cpp
                                          cmd_calibrate_stages.cpp cmd_export.cpp cmd_teleop.cpp
                                          cmd_collect.cpp cmd_rollout.cpp
-                                         cmd_eval.cpp)
+                                         cmd_eval.cpp operator_keys.cpp)
 seedumi_layer(seedumi_cli_calibrate cli)
 target_link_libraries(seedumi_cli_calibrate PUBLIC seedumi_cli_lib seedumi_pipelines
                                                     seedumi_drivers_policy)

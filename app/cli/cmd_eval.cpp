@@ -1,5 +1,7 @@
 // seedumi eval: evaluation campaigns (docs/EVALUATION.md).
 //   seedumi eval run CAMPAIGN.json [--catalog DIR]     runs what is missing (resumes)
+//   seedumi eval run CAMPAIGN.json --rig RIG           the same on a live rig, paced by the
+//                                                       operator's keys (operator_keys.hpp)
 //   seedumi eval status [NAME] [--catalog DIR] [--json] done/total and successes per cell
 //   seedumi eval report NAME --out DIR                  report.md, report.csv, report.png
 //   seedumi eval efficiency [--campaign NAME] [--task T] --out DIR
@@ -12,12 +14,21 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "app/cli/cancel_watch.hpp"
+#include "app/cli/key_estop.hpp"
+#include "app/cli/operator_keys.hpp"
 #include "app/pipelines/eval/eval_charts.hpp"
 #include "app/pipelines/eval/eval_run.hpp"
+#include "app/pipelines/eval/operator_run.hpp"
 #include "core/errors.hpp"
 #include "core/eval/efficiency.hpp"
 #include "core/eval/eval_report.hpp"
+#include "drivers/registry/all_drivers.hpp"
+#include "drivers/registry/external_drive.hpp"
+#include "drivers/registry/live_rig.hpp"
+#include "drivers/rig/rig_factory.hpp"
 
 namespace seedumi::cli {
 namespace {
@@ -30,6 +41,7 @@ struct EvalCliOptions {
   std::string catalog_dir;
   std::string out_dir;
   std::string task;
+  std::string rig;  // set: operator-paced on this live rig
   bool json = false;
 };
 
@@ -71,6 +83,65 @@ void print_event(const EvalRunEvent& e) {
   std::cerr << "[" << e.done << "/" << e.planned << "] " << cell << " " << e.cell_done << "/"
             << e.cell_planned << "  " << e.episode->uid << "  " << rollout_end_name(e.episode->end)
             << (e.episode->reason.empty() ? "" : " (" + e.episode->reason + ")") << std::endl;
+  const RolloutEpisode& r = *e.episode;
+  if (r.commands_sent == 0 || r.sim_duration_s <= 0) return;  // the lockstep sim's have none
+  std::fprintf(stderr,
+               "  live: %.2f s, %llu hand commands (%.0f Hz), %llu late ticks, held %.3f s, "
+               "%zu inferences p50 %.2f ms p99 %.2f ms, %llu frames\n",
+               r.sim_duration_s, static_cast<unsigned long long>(r.commands_sent),
+               static_cast<double>(r.commands_sent) / r.sim_duration_s,
+               static_cast<unsigned long long>(r.late_ticks), r.hold_s, r.inferences,
+               r.latency_p50_ms, r.latency_p99_ms, static_cast<unsigned long long>(r.frames));
+}
+
+// Operator mode: the campaign on a live rig (the sim's robot driven externally, as `seedumi
+// teleop` does), rollout by rollout through the terminal's prompts.
+EvalRunResult run_on_rig(CliContext& ctx, const Campaign& campaign, const std::string& rig_arg,
+                         const EvalPolicyFactory& factory, const CancelWatch& watch) {
+  if (::isatty(STDIN_FILENO) != 1)
+    throw ConfigError(
+        "eval run --rig: the operator answers on the terminal (Enter, s, f, q, e): "
+        "stdin is not one");
+  RigConfig config = rig_config_for(rig_arg);
+  drive_robot_externally(config);
+  StreamHub hub;
+  RolloutTap tap(&hub);
+  LiveRig live(std::move(config), tap, CameraUse::On);
+  Rig* rig = live.rig();
+  if (!rig || !rig->hand() || !rig->arm() || !live.has_camera())
+    throw ConfigError("eval run --rig: rig '" + live.name() +
+                      "' needs a robot hand, a robot arm and a camera for policy rollouts");
+  RecorderOptions ropts;
+  ropts.video = VideoMode::Record;
+  RecordingController recording(ctx.store(), ctx.catalog(), hub, ropts, "eval " + campaign.name,
+                                live.name());
+  TerminalGate gate(watch.token());
+  KeyboardEStop keys(STDIN_FILENO, "E-STOP from the keyboard: hand disabled",
+                     [&gate](char c) { gate.on_key(c); });
+  gate.set_estop(&keys.flag());
+  live.start();
+  LiveRolloutRig lr{*rig->hand(), rig->arm().get(), tap, recording, ctx.catalog(), live.name()};
+  const LiveRolloutControl control{watch.token(), &gate.pause_flag(), &gate.stop_flag(),
+                                   &keys.flag()};
+  const EvalRunResult r =
+      run_operator_campaign(ctx.catalog(), campaign, factory, lr, gate, control, print_event);
+  live.stop();
+  return r;
+}
+
+int exit_code(EvalRunEnd end) {
+  switch (end) {
+    case EvalRunEnd::Complete:
+    case EvalRunEnd::Paused:
+      return 0;
+    case EvalRunEnd::Cancelled:
+      return 130;
+    case EvalRunEnd::CellStopped:
+      return 3;
+    case EvalRunEnd::EStopped:
+      return 4;
+  }
+  return 1;
 }
 
 int run_eval(const GlobalOptions& global, const EvalCliOptions& o) {
@@ -81,24 +152,26 @@ int run_eval(const GlobalOptions& global, const EvalCliOptions& o) {
   const EvalPolicyFactory factory =
       catalog_policy_factory(ctx.root(), ctx.catalog(), campaign,
                              [](const std::string& w) { std::cerr << "eval: " << w << std::endl; });
-  const EvalRunResult r =
-      run_campaign(ctx.store(), ctx.catalog(), campaign, factory, watch.token(), print_event);
-  const char* end = r.end == EvalRunEnd::Complete    ? "complete"
-                    : r.end == EvalRunEnd::Cancelled ? "cancelled"
-                                                     : "stopped";
+  const EvalRunResult r = o.rig.empty() ? run_campaign(ctx.store(), ctx.catalog(), campaign,
+                                                       factory, watch.token(), print_event)
+                                        : run_on_rig(ctx, campaign, o.rig, factory, watch);
+  const std::string end(eval_run_end_name(r.end));
   if (global.json) {
-    std::cout
-        << nlohmann::json{{"campaign", campaign.name}, {"end", end},     {"reason", r.reason},
-                          {"filed", r.filed},          {"done", r.done}, {"planned", r.planned}}
-               .dump(2)
-        << std::endl;
+    std::cout << nlohmann::json{{"campaign", campaign.name},
+                                {"rig", o.rig.empty() ? "sim (lockstep)" : o.rig},
+                                {"end", end},
+                                {"reason", r.reason},
+                                {"filed", r.filed},
+                                {"done", r.done},
+                                {"planned", r.planned}}
+                     .dump(2)
+              << std::endl;
   } else {
     std::printf("eval %s: %s, %d of %d rollouts done (%d filed by this run)%s%s\n",
-                campaign.name.c_str(), end, r.done, r.planned, r.filed,
+                campaign.name.c_str(), end.c_str(), r.done, r.planned, r.filed,
                 r.reason.empty() ? "" : ": ", r.reason.c_str());
   }
-  if (r.end == EvalRunEnd::Cancelled) return 130;
-  return r.end == EvalRunEnd::CellStopped ? 3 : 0;
+  return exit_code(r.end);
 }
 
 nlohmann::json opt_json(const std::optional<double>& v) {
@@ -209,6 +282,8 @@ void add_eval_command(CLI::App& app, Runner& run) {
   };
   auto* r = eval->add_subcommand("run", "run a campaign's missing rollouts (resumes)");
   r->add_option("campaign", opts->campaign_file, "CAMPAIGN.json")->required();
+  r->add_option("--rig", opts->rig,
+                "run on this live rig (sim, a rig file), paced by the operator on the terminal");
   catalog(r);
   r->callback(
       [opts, &run] { run = [opts](const GlobalOptions& g) { return run_eval(g, *opts); }; });

@@ -11,9 +11,9 @@
 #include "core/errors.hpp"
 #include "core/recorder/recording_controller.hpp"
 #include "drivers/registry/all_drivers.hpp"
+#include "drivers/registry/external_drive.hpp"
 #include "drivers/registry/live_rig.hpp"
 #include "drivers/rig/rig_factory.hpp"
-#include "drivers/sim/sim_rig_config.hpp"
 
 namespace seedumi::cli {
 namespace {
@@ -53,30 +53,6 @@ nlohmann::json to_json(const GuardStatus& g) {
           {"faults", c.faults},
           {"estops", c.estops},
           {"text", format_guard_status(g)}};
-}
-
-// The sim plays the robot for the studio: its hand takes external commands, with the delays
-// asked for on the command line. Returns the delays the sim will apply (nullopt: no sim hand).
-std::optional<SimLatencyParams> prepare_rig(RigConfig& config, const TeleopCliOptions& o) {
-  std::optional<SimLatencyParams> latency;
-  for (auto& [role, spec] : config.roles) {
-    if (spec.driver != "sim") continue;
-    nlohmann::json p = spec.params.json();
-    p["robot_drive"] = "external";
-    if (o.transport_delay_ms >= 0) p["hand_transport_delay_ms"] = o.transport_delay_ms;
-    if (o.servo_delay_ms >= 0) p["servo_delay_ms"] = o.servo_delay_ms;
-    const std::string context = spec.params.context();
-    spec.params = DriverParams(p, context);
-    if (role != RigRole::RobotHand) continue;
-    SimLatencyParams l;
-    if (p.contains("config"))
-      l = load_sim_rig_config(config.base_dir() / p["config"].get<std::string>()).latency;
-    if (p.contains("hand_transport_delay_ms"))
-      l.hand_transport_delay_ms = p["hand_transport_delay_ms"].get<double>();
-    if (p.contains("servo_delay_ms")) l.servo_delay_ms = p["servo_delay_ms"].get<double>();
-    latency = l;
-  }
-  return latency;
 }
 
 void print_text(const TeleopStats& s, double seconds) {
@@ -183,7 +159,8 @@ int run_teleop(GlobalOptions global, const TeleopCliOptions& o) {
   CliContext ctx(global);
 
   RigConfig config = rig_config_for(o.rig);
-  const std::optional<SimLatencyParams> latency = prepare_rig(config, o);
+  const std::optional<SimLatencyParams> latency =
+      drive_robot_externally(config, {o.transport_delay_ms, o.servo_delay_ms});
   // The mapping loads before any device starts, so a bad uid moves nothing.
   std::unique_ptr<TeleopMapper> mapper =
       o.sim_ideal_debug ? sim_ideal_debug_mapper(kDefaultRobotExoSeed)

@@ -11,7 +11,8 @@ bool is_estop_key(char c) {
   return c == 'e' || c == 'E' || c == '\x1b';
 }
 
-KeyboardEStop::KeyboardEStop(int fd, std::string message) : fd_(fd), message_(std::move(message)) {
+KeyboardEStop::KeyboardEStop(int fd, std::string message, std::function<void(char)> other_key)
+    : fd_(fd), message_(std::move(message)), other_key_(std::move(other_key)) {
   if (::isatty(fd_) != 1 || ::tcgetattr(fd_, &saved_) != 0) return;
   termios raw = saved_;
   raw.c_lflag &= ~static_cast<tcflag_t>(ICANON | ECHO);  // ISIG kept: Ctrl-C stays a signal
@@ -39,7 +40,11 @@ void KeyboardEStop::watch() {
     if (n < 0) continue;
     if (n == 0) return;  // the terminal went away
     for (ssize_t i = 0; i < n; ++i) {
-      if (is_estop_key(buf[i]) && !pressed_.exchange(true)) std::cerr << message_ << std::endl;
+      if (!is_estop_key(buf[i])) {
+        if (other_key_) other_key_(buf[i]);
+      } else if (!pressed_.exchange(true)) {
+        std::cerr << message_ << std::endl;
+      }
     }
   }
 }

@@ -8,6 +8,7 @@
 // file, /dev/null): no watch; flag() stays false.
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <thread>
 
@@ -19,8 +20,10 @@ enum class KeyWatch : std::uint8_t { Off = 0, Watching };
 
 class KeyboardEStop {
  public:
-  // `fd`: the terminal (STDIN_FILENO). `message`: printed on stderr at the e-stop.
-  KeyboardEStop(int fd, std::string message);
+  // `fd`: the terminal (STDIN_FILENO). `message`: printed on stderr at the e-stop. `other_key`
+  // (may be empty) gets every other key, on the watcher's thread: the operator's keys of
+  // `seedumi eval run --rig` share the one reader of the terminal.
+  KeyboardEStop(int fd, std::string message, std::function<void(char)> other_key = {});
   ~KeyboardEStop();
   KeyboardEStop(const KeyboardEStop&) = delete;
   KeyboardEStop& operator=(const KeyboardEStop&) = delete;
@@ -34,6 +37,7 @@ class KeyboardEStop {
 
   int fd_;
   std::string message_;
+  std::function<void(char)> other_key_;
   KeyWatch state_ = KeyWatch::Off;
   termios saved_{};
   std::atomic<bool> pressed_{false};

@@ -28,14 +28,17 @@ add_library(seedumi_pipelines STATIC
   collect/collect_teleop.cpp
   # Policy rollouts on the sim robot hand (issue 13).
   rollout/dataset_contract.cpp
+  rollout/live_rollout.cpp
   rollout/policy_factory.cpp
   rollout/replay_commands.cpp
+  rollout/rollout_common.cpp
   rollout/rollout_scene.cpp
   rollout/sim_rollout.cpp
   rollout/task_record.cpp
   # Evaluation campaigns over the rollouts, and the report's pictures (issue 13).
   eval/eval_charts.cpp
-  eval/eval_run.cpp)
+  eval/eval_run.cpp
+  eval/operator_run.cpp)
 seedumi_layer(seedumi_pipelines pipelines)
 target_link_libraries(seedumi_pipelines PUBLIC seedumi_calibration_types seedumi_drivers_sim
                                                seedumi_drivers_sim_camera seedumi_drivers_policy

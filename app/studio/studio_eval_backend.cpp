@@ -42,6 +42,11 @@ std::string end_message(const EvalRunResult& r) {
              std::to_string(r.planned) + " rollouts done; Run resumes.";
     case EvalRunEnd::CellStopped:
       return "Stopped: " + r.reason + " (fix it and Run again; nothing filed is lost)";
+    case EvalRunEnd::Paused:
+      return "Paused by the operator (" + r.reason + "): " + std::to_string(r.done) + " of " +
+             std::to_string(r.planned) + " rollouts done; Run resumes.";
+    case EvalRunEnd::EStopped:
+      return "E-stopped: " + r.reason + " (the hand was disabled; nothing filed is lost)";
   }
   return {};
 }

@@ -36,7 +36,8 @@ std::optional<std::string> RecordingController::current_uid() const {
   return record_.uid;
 }
 
-EpisodeHeader RecordingController::make_header(const EpisodeRecord& record) const {
+EpisodeHeader RecordingController::make_header(
+    const EpisodeRecord& record, const std::map<std::string, std::string>& extra) const {
   EpisodeHeader h;
   h.episode_uid = record.uid;
   h.session_uid = record.session_uid;
@@ -47,6 +48,7 @@ EpisodeHeader RecordingController::make_header(const EpisodeRecord& record) cons
   h.rig = rig_;
   h.mapping_uid = record.mapping_uid;
   h.start_anchor = ClockAnchor::now();
+  h.extra = extra;
   return h;
 }
 
@@ -74,7 +76,7 @@ std::string RecordingController::start_episode(const EpisodeRequest& request) {
 
   StartedEpisode started =
       start_episode_files(store_, catalog_, record, [&](const std::filesystem::path& dir) {
-        return std::make_shared<Recorder>(dir, make_header(record), options_);
+        return std::make_shared<Recorder>(dir, make_header(record, request.header_extra), options_);
       });
   record_ = record;
   staged_ = std::move(started.staged);

@@ -3,6 +3,7 @@
 // staging folder, the recorder and the catalog in step. Called from one
 // control thread (the GUI thread or the CLI's main thread).
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <random>
@@ -22,6 +23,8 @@ struct EpisodeRequest {
   std::string operator_name;
   std::string notes;
   std::string mapping_uid;
+  // Free-form header keys (EpisodeHeader::extra), e.g. a rollout's policy and seed.
+  std::map<std::string, std::string> header_extra;
 };
 
 struct EpisodeSummary {
@@ -57,7 +60,8 @@ class RecordingController {
   std::string recorder_failure() const { return recorder_ ? recorder_->failure() : std::string(); }
 
  private:
-  EpisodeHeader make_header(const EpisodeRecord& record) const;
+  EpisodeHeader make_header(const EpisodeRecord& record,
+                            const std::map<std::string, std::string>& extra) const;
   void emit_event(EventKind kind, const std::string& text);
 
   EpisodeStore& store_;

@@ -1,6 +1,6 @@
 # seedumi_drivers_all: one place that knows every driver family, so the
 # studio and the CLI build rigs from the same registry.
-add_library(seedumi_drivers_all STATIC all_drivers.cpp live_rig.cpp)
+add_library(seedumi_drivers_all STATIC all_drivers.cpp external_drive.cpp live_rig.cpp)
 if(TARGET seedumi_drivers_sim_camera)
   target_sources(seedumi_drivers_all PRIVATE sim_camera_driver.cpp)
 endif()

@@ -4,9 +4,7 @@
 // terminal gets its settings back. Against the local openpi-protocol server
 // (tests/drivers/policy/fake_policy_server.py) on the default scene.
 #include <gtest/gtest.h>
-#include <pty.h>
 #include <signal.h>
-#include <sys/ioctl.h>
 #include <sys/wait.h>
 #include <termios.h>
 #include <unistd.h>
@@ -17,37 +15,11 @@
 #include <thread>
 
 #include "tests/app/support/cli_run.hpp"
+#include "tests/app/support/cli_terminal.hpp"
 #include "tests/core/temp_dir.hpp"
 
 namespace fs = std::filesystem;
 using namespace seedumi::cli_test;
-
-namespace {
-
-// `seedumi --data DATA ARGS` with the pty's slave as its controlling terminal and stdin, stdout
-// and stderr into `log`.
-pid_t spawn_on_terminal(int slave, const fs::path& data, std::vector<std::string> args,
-                        const fs::path& log) {
-  std::vector<std::string> argv{SEEDUMI_CLI, "--data", data.string()};
-  argv.insert(argv.end(), args.begin(), args.end());
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::setsid();
-    ::ioctl(slave, TIOCSCTTY, 0);
-    ::dup2(slave, 0);
-    std::FILE* out = std::fopen(log.c_str(), "w");
-    ::dup2(::fileno(out), 1);
-    ::dup2(::fileno(out), 2);
-    std::vector<char*> a;
-    for (auto& s : argv) a.push_back(s.data());
-    a.push_back(nullptr);
-    ::execv(a[0], a.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
-}  // namespace
 
 TEST(CliRolloutKeys, EOnTheTerminalEStopsTheRolloutAndFilesIt) {
   seedumi::test::TempDir dir;

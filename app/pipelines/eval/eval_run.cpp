@@ -6,8 +6,6 @@
 #include "core/errors.hpp"
 
 namespace seedumi {
-namespace {
-
 const CellState& state_of(const CampaignState& s, const CampaignCell& cell) {
   for (const auto& c : s.cells)
     if (c.cell.task == cell.task && c.cell.backbone == cell.backbone &&
@@ -15,6 +13,8 @@ const CellState& state_of(const CampaignState& s, const CampaignCell& cell) {
       return c;
   throw ConfigError("campaign " + s.campaign.name + " has no cell " + cell_label(cell));
 }
+
+namespace {
 
 struct CellRun {
   int filed = 0;
@@ -49,6 +49,22 @@ CellRun run_cell_pass(EpisodeStore& store, Catalog& catalog, const Campaign& cam
 }
 
 }  // namespace
+
+std::string_view eval_run_end_name(EvalRunEnd end) {
+  switch (end) {
+    case EvalRunEnd::Complete:
+      return "complete";
+    case EvalRunEnd::Cancelled:
+      return "cancelled";
+    case EvalRunEnd::CellStopped:
+      return "stopped";
+    case EvalRunEnd::Paused:
+      return "paused";
+    case EvalRunEnd::EStopped:
+      return "e-stopped";
+  }
+  return "unknown";
+}
 
 RolloutOptions cell_rollout_options(const Campaign& campaign, const CampaignCell& cell) {
   RolloutOptions ro;

@@ -43,7 +43,10 @@ enum class EvalRunEnd : std::uint8_t {
   Complete = 1,  // every cell has its rollouts
   Cancelled,     // the token: resumable
   CellStopped,   // a cell could not go on (EvalRunResult::reason): resumable once fixed
+  Paused,        // operator-paced runs: the operator paused at a prompt or during a rollout
+  EStopped,      // operator-paced runs: the e-stop (the hand was disabled)
 };
+std::string_view eval_run_end_name(EvalRunEnd end);
 
 struct EvalRunResult {
   EvalRunEnd end = EvalRunEnd::Complete;
@@ -57,6 +60,9 @@ struct EvalRunResult {
 // condition's mapping, and the dataset's contract when it has a dataset.
 // ConfigError when the dataset's condition or mapping is not the cell's.
 RolloutOptions cell_rollout_options(const Campaign& campaign, const CampaignCell& cell);
+
+// The cell's state in `state`; ConfigError when the campaign has no such cell.
+const CellState& state_of(const CampaignState& state, const CampaignCell& cell);
 
 // Registers the campaign (ConfigError when its name holds another
 // definition) and runs what is missing.

@@ -7,6 +7,7 @@
 #include <random>
 #include <thread>
 
+#include "app/pipelines/rollout/rollout_common.hpp"
 #include "app/pipelines/rollout/rollout_scene.hpp"
 #include "app/pipelines/rollout/task_record.hpp"
 #include "core/errors.hpp"
@@ -25,42 +26,6 @@ using SteadyClock = std::chrono::steady_clock;
 
 // How often (sim ticks) a task rollout asks the detector whether it has already succeeded.
 constexpr std::uint64_t kVerdictCheckTicks = 100;
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(std::ceil(p * static_cast<double>(v.size())));
-  return v[std::clamp<std::size_t>(i, 1, v.size()) - 1];
-}
-
-// The guard for policy commands at the hand's 1 kHz: one target per tick while a chunk covers
-// the step; three missed ticks and the guard holds.
-CommandGuardConfig rollout_guard_config() {
-  CommandGuardConfig c;
-  c.command_period_ns = kNsPerMs;
-  c.missed_periods_to_hold = 3;
-  return c;
-}
-
-nlohmann::json policy_json(const Policy& policy, const RolloutOptions& o) {
-  const PolicyMetadata& m = policy.metadata();
-  nlohmann::json reported =
-      nlohmann::json::parse(m.raw_json.empty() ? "{}" : m.raw_json, nullptr, false);
-  return {
-      {"kind", m.kind},
-      {"policy_id", m.policy_id},
-      {"checkpoint_hash", m.checkpoint_hash},
-      {"backbone", m.backbone},
-      {"condition", o.condition},
-      {"mapping", o.mapping},
-      {"execution", o.chunks.mode == ChunkExecution::TemporalEnsemble ? "temporal_ensemble"
-                                                                      : "receding_horizon"},
-      {"ensemble_decay", o.chunks.ensemble_decay},
-      {"execute_steps", o.chunks.execute_steps},
-      {"fps", o.sample.fps},
-      {"image", std::to_string(o.sample.image_width) + "x" + std::to_string(o.sample.image_height)},
-      {"reported", reported.is_discarded() ? nlohmann::json(m.raw_json) : reported}};
-}
 
 // What every episode of one run shares.
 struct RunSetup {
@@ -218,16 +183,7 @@ void EpisodeRun::log_records(TimeNs sim_ns) {
   for (const InferenceRecord& r : executor_.take_records()) {
     latencies_.push_back(r.latency_ms);
     ++out_.inferences;
-    event(EventKind::Mark, sim_ns,
-          nlohmann::json{{"chunk_step", r.step},
-                         {"sent_s", static_cast<double>(r.sent_ns) * 1e-9},
-                         {"received_s", static_cast<double>(r.received_ns) * 1e-9},
-                         {"latency_ms", r.latency_ms},
-                         {"infer_ms", std::isfinite(r.infer_ms) ? nlohmann::json(r.infer_ms)
-                                                                : nlohmann::json(nullptr)},
-                         {"horizon", r.horizon},
-                         {"first_used_step", r.first_used_step}}
-              .dump());
+    event(EventKind::Mark, sim_ns, inference_record_text(r));
   }
 }
 
@@ -413,9 +369,7 @@ RolloutEpisode EpisodeRun::file() {
     throw IoError("episode " + record_.uid + " could not be closed (" + error + "; " +
                   settled.error + ")");
   const PolicyMetadata& m = run_.policy.metadata();
-  std::string notes = record_.notes + " (" + m.backbone + ", checkpoint " + m.checkpoint_hash +
-                      "); ended: " + std::string(rollout_end_name(end_)) +
-                      (out_.reason.empty() ? std::string() : " (" + out_.reason + ")");
+  std::string notes = record_.notes + rollout_end_note(m, rollout_end_name(end_), out_.reason);
   if (out_.sim_instabilities > 0)
     notes +=
         "; the simulation went unstable " + std::to_string(out_.sim_instabilities) + " time(s)";
@@ -445,6 +399,8 @@ std::string_view rollout_end_name(RolloutEnd end) {
       return "e-stopped";
     case RolloutEnd::Cancelled:
       return "cancelled";
+    case RolloutEnd::OperatorStopped:
+      return "stopped by the operator";
   }
   return "unknown";
 }
@@ -472,11 +428,7 @@ RolloutReport run_sim_rollouts(EpisodeStore& store, Catalog& catalog, Policy& po
                                const RolloutOptions& o, CancelToken cancel,
                                const std::atomic<bool>* estop, const RolloutProgress& progress) {
   o.validate();
-  const std::size_t width = action_width(o.sample);
-  if (policy.metadata().action_width != 0 && policy.metadata().action_width != width)
-    throw ConfigError("rollout: the policy's actions are " +
-                      std::to_string(policy.metadata().action_width) +
-                      " wide, the sample options make them " + std::to_string(width));
+  check_action_width(policy, o.sample);
   RunSetup run{store, catalog, policy, o, rollout_task(o), {}, {}, policy_json(policy, o),
                {},    {},      0,      0};
   run.rng.seed(static_cast<std::uint32_t>(o.seed * 2654435761u + 7));

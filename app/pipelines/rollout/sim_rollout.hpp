@@ -55,6 +55,7 @@ enum class RolloutEnd : std::uint8_t {
   GuardFault,
   EStopped,
   Cancelled,
+  OperatorStopped,  // live rigs: the operator ended it (counts; the operator labels it)
 };
 std::string_view rollout_end_name(RolloutEnd end);
 
@@ -91,6 +92,10 @@ struct RolloutEpisode {
   double latency_p50_ms = 0.0;  // the executor's wall time around infer()
   double latency_p99_ms = 0.0;
   double hold_s = 0.0;  // sim time in which no chunk covered the step
+  // Live rollouts (live_rollout.hpp): hand commands the guard sent, and control ticks that
+  // started more than 1 ms after their wall-clock deadline.
+  std::uint64_t commands_sent = 0;
+  std::uint64_t late_ticks = 0;
   std::uint64_t frames = 0;
   std::uint64_t dropped = 0;
   // Task scenes: the task, the demo seed and start the rollout began from, the detector's verdict.
