@@ -19,6 +19,7 @@ add_library(seedumi_studio_app STATIC
   studio_app.cpp
   studio_calibration_backend.cpp
   studio_eval_backend.cpp
+  studio_operator_gate.cpp
   studio_export_backend.cpp
   studio_options.cpp
   recorder_session_task.cpp

@@ -165,9 +165,9 @@ int run_studio(int argc, char** argv) {
   // File > Export…: datasets from this data root (outlives the window; its destructor stops an
   // export in progress).
   StudioExportBackend exporter(session->root(), session->catalog());
-  // The Evaluation dock's campaigns on the offline sim robot (outlives the window; its
-  // destructor ends the rollout in progress safely).
-  StudioEvalBackend evaluator(session->root(), session->catalog());
+  // The Evaluation dock's campaigns on the offline sim robot, or operator-paced on the studio's
+  // rig (outlives the window; its destructor ends the rollout in progress safely).
+  StudioEvalBackend evaluator(session->root(), session->catalog(), &rig);
   session->attach_rig(&rig);
   StudioSceneProps scene_props(rig);  // outlives the window, which polls it
   MainWindow window(rig.hub(), *session, layout, &episodes);

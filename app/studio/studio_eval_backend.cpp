@@ -7,9 +7,13 @@
 
 #include "app/pipelines/eval/eval_charts.hpp"
 #include "app/pipelines/eval/eval_run.hpp"
+#include "app/pipelines/eval/operator_run.hpp"
+#include "app/studio/studio_operator_gate.hpp"
+#include "app/studio/studio_rig.hpp"
 #include "core/errors.hpp"
 #include "core/eval/eval_report.hpp"
 #include "core/storage/episode_store.hpp"
+#include "drivers/rig/rig_factory.hpp"
 #include "drivers/sim/tasks/task_spec.hpp"
 
 namespace seedumi::studio {
@@ -53,8 +57,9 @@ std::string end_message(const EvalRunResult& r) {
 
 }  // namespace
 
-StudioEvalBackend::StudioEvalBackend(DataRoot root, Catalog& gui_catalog, QObject* parent)
-    : QObject(parent), root_(std::move(root)), gui_catalog_(gui_catalog) {}
+StudioEvalBackend::StudioEvalBackend(DataRoot root, Catalog& gui_catalog, StudioRig* rig,
+                                     QObject* parent)
+    : QObject(parent), root_(std::move(root)), gui_catalog_(gui_catalog), rig_(rig) {}
 
 StudioEvalBackend::~StudioEvalBackend() {
   cancel_.cancel();
@@ -92,30 +97,23 @@ std::string StudioEvalBackend::define(const std::string& campaign_json,
   return campaign.name;
 }
 
-bool StudioEvalBackend::start(const std::string& name, ChangedFn changed, FinishedFn finished) {
-  if (busy_) return false;
-  if (worker_.joinable()) worker_.join();  // the last run said finished already
-  const Campaign campaign = load_campaign(gui_catalog_, name);  // throws naming it
+void StudioEvalBackend::launch(RunFn run, ChangedFn changed, FinishedFn finished) {
   busy_ = true;
-  cancel_.reset();
   auto on_changed = std::make_shared<ChangedFn>(std::move(changed));
   auto on_finished = std::make_shared<FinishedFn>(std::move(finished));
-  worker_ = std::thread([this, campaign, on_changed, on_finished] {
+  worker_ = std::thread([this, run = std::move(run), on_changed, on_finished] {
     std::string message;
     try {
       EpisodeStore store(root_);
       Catalog catalog(root_.catalog_path());  // a catalog belongs to one thread
-      const EvalPolicyFactory factory = catalog_policy_factory(root_, catalog, campaign);
-      const EvalRunResult r = run_campaign(store, catalog, campaign, factory, cancel_.token(),
-                                           [this, on_changed](const EvalRunEvent&) {
-                                             QMetaObject::invokeMethod(
-                                                 this,
-                                                 [on_changed] {
-                                                   if (*on_changed) (*on_changed)();
-                                                 },
-                                                 Qt::QueuedConnection);
-                                           });
-      message = end_message(r);
+      message = end_message(run(store, catalog, [this, on_changed](const EvalRunEvent&) {
+        QMetaObject::invokeMethod(
+            this,
+            [on_changed] {
+              if (*on_changed) (*on_changed)();
+            },
+            Qt::QueuedConnection);
+      }));
     } catch (const std::exception& e) {
       message = std::string("Stopped: ") + e.what();
     }
@@ -127,7 +125,65 @@ bool StudioEvalBackend::start(const std::string& name, ChangedFn changed, Finish
         },
         Qt::QueuedConnection);
   });
+}
+
+bool StudioEvalBackend::start(const std::string& name, ChangedFn changed, FinishedFn finished) {
+  if (busy_) return false;
+  if (worker_.joinable()) worker_.join();  // the last run said finished already
+  const Campaign campaign = load_campaign(gui_catalog_, name);  // throws naming it
+  cancel_.reset();
+  launch(
+      [this, campaign](EpisodeStore& store, Catalog& catalog, const EvalRunProgress& progress) {
+        const EvalPolicyFactory factory = catalog_policy_factory(root_, catalog, campaign);
+        return run_campaign(store, catalog, campaign, factory, cancel_.token(), progress);
+      },
+      std::move(changed), std::move(finished));
   return true;
+}
+
+std::string StudioEvalBackend::operator_unavailable() const {
+  if (rig_ == nullptr) return "the studio has no live rig here";
+  Rig* devices = rig_->devices();
+  if (devices == nullptr || !devices->hand() || !devices->arm() || !rig_->has_camera())
+    return "the studio's rig '" + rig_->name() +
+           "' has no robot hand, arm and camera for policy rollouts";
+  return {};
+}
+
+bool StudioEvalBackend::start_operator(const std::string& name, ChangedFn changed,
+                                       FinishedFn finished, PromptFn prompt) {
+  if (busy_) return false;
+  if (const std::string why = operator_unavailable(); !why.empty()) throw ConfigError(why);
+  if (rig_->teleop() != nullptr)
+    throw ConfigError("teleoperation holds the hand: stop it in the Session panel first");
+  if (worker_.joinable()) worker_.join();
+  const Campaign campaign = load_campaign(gui_catalog_, name);  // throws naming it
+  // The sim's robot follows the program's commands, as for teleoperation (a real rig's always do).
+  if (rig_->is_sim()) rig_->rebuild(rig_->running_task(), StudioRobotDrive::Teleoperation);
+  rig_->rollout_estop().store(false);
+  cancel_.reset();
+  gate_ = std::make_unique<StudioOperatorGate>(this, std::make_shared<PromptFn>(std::move(prompt)),
+                                               cancel_.token());
+  launch(
+      [this, campaign](EpisodeStore& store, Catalog& catalog, const EvalRunProgress& progress) {
+        RecorderOptions ropts;
+        ropts.video = VideoMode::Record;
+        RecordingController recording(store, catalog, rig_->hub(), ropts, "eval " + campaign.name,
+                                      rig_->name());
+        Rig* devices = rig_->devices();
+        LiveRolloutRig live{*devices->hand(), devices->arm().get(), rig_->rollout_tap(), recording,
+                            catalog,          rig_->name()};
+        const LiveRolloutControl control{cancel_.token(), &gate_->pause_flag(), &gate_->stop_flag(),
+                                         &rig_->rollout_estop()};
+        const EvalPolicyFactory factory = catalog_policy_factory(root_, catalog, campaign);
+        return run_operator_campaign(catalog, campaign, factory, live, *gate_, control, progress);
+      },
+      std::move(changed), std::move(finished));
+  return true;
+}
+
+void StudioEvalBackend::answer(OperatorAnswer a) {
+  if (gate_ && busy_) gate_->answer(a);
 }
 
 std::filesystem::path StudioEvalBackend::write_report(const std::string& name,

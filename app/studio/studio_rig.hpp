@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "app/pipelines/rollout/live_rollout.hpp"
 #include "app/pipelines/teleop/teleop_runner.hpp"
 #include "app/studio/studio_options.hpp"
 #include "core/stream/stream_hub.hpp"
@@ -54,12 +55,22 @@ class StudioRig {
   // rig is stopped or rebuilt (a driver thread may still be inside the tap until then).
   void stop_teleop();
   TeleopLoop* teleop() { return loop_.get(); }  // null when not teleoperating
+
+  // Policy rollouts of operator-paced evaluation campaigns (StudioEvalBackend): the rig's
+  // devices, the tap the rollout reads the robot side through (every sample passes it on its
+  // way to the hub), and the e-stop flag the studio's e-stop sets while a rollout runs.
+  Rig* devices() { return rig_->rig(); }
+  bool has_camera() const { return rig_->has_camera(); }
+  RolloutTap& rollout_tap() { return rollout_tap_; }
+  std::atomic<bool>& rollout_estop() { return rollout_estop_; }
   const TeleopMapper* teleop_mapper() const { return mapper_.get(); }
 
  private:
   void release_teleop();
   StreamHub hub_;  // declared first: the rig pushes into it until it is gone
-  TeleopTap tap_{&hub_};
+  RolloutTap rollout_tap_{&hub_};
+  TeleopTap tap_{&rollout_tap_};
+  std::atomic<bool> rollout_estop_{false};
   std::string base_argument_;
   bool sim_base_ = false;
   std::string base_task_;  // the task the rig file the studio was started on runs, if any

@@ -50,10 +50,11 @@ struct Terminal {
   int slave = -1;
   pid_t pid = -1;
   fs::path log;
-  Terminal(const fs::path& data, const fs::path& campaign, const fs::path& log_file) : log(log_file) {
+  Terminal(const fs::path& data, const fs::path& campaign, const fs::path& log_file)
+      : log(log_file) {
     EXPECT_EQ(::openpty(&master, &slave, nullptr, nullptr, nullptr), 0);
-    pid = spawn_on_terminal(slave, data, {"--json", "eval", "run", campaign.string(), "--rig", "sim"},
-                            log);
+    pid = spawn_on_terminal(slave, data,
+                            {"--json", "eval", "run", campaign.string(), "--rig", "sim"}, log);
   }
   ~Terminal() {
     ::close(master);
@@ -81,7 +82,7 @@ TEST(CliEvalOperator, TypedLabelsAreTheCatalogsAndAPauseResumesWithTheMissingRol
   seedumi::test::TempDir dir;
   const fs::path data = dir.path() / "data";
   const auto demo = json_of(
-      run_cli(data, "--json teleop --debug-sim-ideal-mapping --record --duration-s 1 </dev/null"));
+      run_cli(data, "--json teleop --debug-sim-ideal-mapping --record --duration-s 3 </dev/null"));
   ASSERT_TRUE(demo.contains("episode")) << demo.dump(2);
   const std::string demo_uid = demo["episode"]["uid"];
   const fs::path campaign = dir.path() / "campaign.json";
@@ -89,7 +90,8 @@ TEST(CliEvalOperator, TypedLabelsAreTheCatalogsAndAPauseResumesWithTheMissingRol
 
   {  // Rollout 1 labelled success; a pause at the second prompt.
     const Terminal t(data, campaign, dir.path() / "run1.log");
-    ASSERT_TRUE(t.wait_for("rollout 1 of 2 (campaign 0/2 done), then press Enter")) << read_all(t.log);
+    ASSERT_TRUE(t.wait_for("rollout 1 of 2 (campaign 0/2 done), then press Enter"))
+        << read_all(t.log);
     t.type("\n");
     ASSERT_TRUE(t.wait_for("success or failure?")) << read_all(t.log);
     t.type("s");
@@ -146,8 +148,8 @@ TEST(CliEvalOperator, WithoutATerminalTheOperatorModeSaysWhy) {
   seedumi::test::TempDir dir;
   const fs::path campaign = dir.path() / "campaign.json";
   write_campaign(campaign, "ep-none");
-  const auto r = run_cli(dir.path() / "data",
-                         "eval run '" + campaign.string() + "' --rig sim </dev/null");
+  const auto r =
+      run_cli(dir.path() / "data", "eval run '" + campaign.string() + "' --rig sim </dev/null");
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("stdin is not one"), std::string::npos) << r.err;
 }

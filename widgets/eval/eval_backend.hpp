@@ -5,6 +5,7 @@
 //
 // Thread rule: every call and every callback on the GUI thread. start() returns at once; changed
 // and finished follow later, never from inside the call.
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -13,6 +14,19 @@
 #include "core/eval/campaign_state.hpp"
 
 namespace seedumi {
+
+// Operator-paced runs on the studio's live rig (docs/EVALUATION.md, "On the robot"): what the
+// panel shows the operator, and the operator's answers.
+struct OperatorPrompt {
+  enum class Step : std::uint8_t { None = 0, AwaitStart, Running, AwaitLabel };
+  Step step = Step::None;
+  std::string cell;  // "task / backbone / condition"
+  int rollout = 0;   // 1-based, of `of`
+  int of = 0;
+  std::string episode_uid;  // AwaitLabel: the rollout to label, and how it ended
+  std::string end;
+};
+enum class OperatorAnswer : std::uint8_t { Start = 0, Stop, Success, Failure, Pause };
 
 // What the definition form offers.
 struct EvalChoices {
@@ -28,6 +42,7 @@ class EvalBackend {
   // Empty message: every cell has its rollouts; else why the run stopped (paused, a cell that
   // could not go on). The campaign stays resumable either way.
   using FinishedFn = std::function<void(const std::string& message)>;
+  using PromptFn = std::function<void(const OperatorPrompt& prompt)>;
 
   virtual ~EvalBackend() = default;
   virtual EvalChoices choices() const = 0;
@@ -44,6 +59,13 @@ class EvalBackend {
   // Ends the rollout in progress safely and stops; resumable.
   virtual void pause() = 0;
   virtual bool busy() const = 0;
+  // Operator mode: empty when the studio's live rig can run rollouts, else why not (the panel
+  // shows it). start_operator runs the campaign through prompts (each one on the GUI thread);
+  // answer() replies to the prompt shown (Stop and Pause also while a rollout runs).
+  virtual std::string operator_unavailable() const = 0;
+  virtual bool start_operator(const std::string& name, ChangedFn changed, FinishedFn finished,
+                              PromptFn prompt) = 0;
+  virtual void answer(OperatorAnswer answer) = 0;
   // report.md, report.csv and report.png of the campaign into `dir`; returns the PNG's path.
   // Throws seedumi::Error naming what could not be written.
   virtual std::filesystem::path write_report(const std::string& name,

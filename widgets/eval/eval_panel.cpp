@@ -1,5 +1,6 @@
 #include "widgets/eval/eval_panel.hpp"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QFile>
 #include <QFileDialog>
@@ -42,6 +43,9 @@ EvalPanel::EvalPanel(EvalBackend& backend, QWidget* parent) : QWidget(parent), b
   report_ = new QPushButton(tr("Report\u2026"), this);
   for (QPushButton* b : {define_, open_file_, run_, pause_, report_}) top->addWidget(b);
   layout->addLayout(top);
+  buildOperatorRow();
+  layout->addWidget(operator_);
+  layout->addWidget(operator_row_);
   status_ = new QLabel(tr("No campaign yet: New\u2026 defines one."), this);
   status_->setObjectName("eval_status");
   status_->setWordWrap(true);
@@ -80,6 +84,77 @@ EvalPanel::EvalPanel(EvalBackend& backend, QWidget* parent) : QWidget(parent), b
     if (!dir.isEmpty()) writeReport(dir);
   });
   refresh();
+}
+
+void EvalPanel::buildOperatorRow() {
+  operator_ =
+      new QCheckBox(tr("Operator-paced on the live rig (reset, start, label each rollout)"), this);
+  operator_->setObjectName("eval_operator");
+  const std::string why = backend_.operator_unavailable();
+  operator_->setEnabled(why.empty());
+  operator_->setToolTip(why.empty() ? tr("Rollouts run on the studio's rig, one at a time")
+                                    : QString::fromStdString(why));
+  operator_row_ = new QWidget(this);
+  auto* row = new QHBoxLayout(operator_row_);
+  row->setContentsMargins(0, 0, 0, 0);
+  prompt_ = new QLabel(operator_row_);
+  prompt_->setObjectName("eval_prompt");
+  prompt_->setWordWrap(true);
+  prompt_->setStyleSheet("font-weight: bold;");
+  row->addWidget(prompt_, 1);
+  start_rollout_ = new QPushButton(tr("\u25B6 Start rollout"), operator_row_);
+  start_rollout_->setObjectName("eval_start_rollout");
+  stop_rollout_ = new QPushButton(tr("\u25A0 Stop"), operator_row_);
+  stop_rollout_->setObjectName("eval_stop_rollout");
+  success_ = new QPushButton(tr("\u2714 Success"), operator_row_);
+  success_->setObjectName("eval_success");
+  failure_ = new QPushButton(tr("\u2718 Failure"), operator_row_);
+  failure_->setObjectName("eval_failure");
+  for (QPushButton* b : {start_rollout_, stop_rollout_, success_, failure_}) row->addWidget(b);
+  connect(start_rollout_, &QPushButton::clicked, this, [this] { answer(OperatorAnswer::Start); });
+  connect(stop_rollout_, &QPushButton::clicked, this, [this] { answer(OperatorAnswer::Stop); });
+  connect(success_, &QPushButton::clicked, this, [this] { answer(OperatorAnswer::Success); });
+  connect(failure_, &QPushButton::clicked, this, [this] { answer(OperatorAnswer::Failure); });
+  operator_row_->setVisible(false);
+}
+
+void EvalPanel::showPrompt(const OperatorPrompt& p) {
+  using Step = OperatorPrompt::Step;
+  step_ = p.step;
+  const QString cell = QString::fromStdString(p.cell);
+  switch (p.step) {
+    case Step::AwaitStart:
+      prompt_->setText(tr("Reset the scene for %1, rollout %2 of %3, then press Start rollout.")
+                           .arg(cell)
+                           .arg(p.rollout)
+                           .arg(p.of));
+      break;
+    case Step::Running:
+      prompt_->setText(tr("%1, rollout %2 of %3 running: Stop ends it (it counts); Pause ends "
+                          "it without counting.")
+                           .arg(cell)
+                           .arg(p.rollout)
+                           .arg(p.of));
+      break;
+    case Step::AwaitLabel:
+      prompt_->setText(
+          tr("%1: rollout %2 ended %3. Success or failure?")
+              .arg(cell, QString::fromStdString(p.episode_uid), QString::fromStdString(p.end)));
+      break;
+    case Step::None:
+      prompt_->clear();
+      break;
+  }
+  operator_row_->setVisible(p.step != Step::None);
+  start_rollout_->setVisible(p.step == Step::AwaitStart);
+  stop_rollout_->setVisible(p.step == Step::Running);
+  success_->setVisible(p.step == Step::AwaitLabel);
+  failure_->setVisible(p.step == Step::AwaitLabel);
+}
+
+void EvalPanel::answer(OperatorAnswer a) {
+  if (step_ == OperatorPrompt::Step::None) return;
+  backend_.answer(a);
 }
 
 void EvalPanel::refresh() {
@@ -173,6 +248,7 @@ void EvalPanel::updateButtons() {
   define_->setEnabled(!busy);
   open_file_->setEnabled(!busy);
   campaigns_->setEnabled(!busy);
+  operator_->setEnabled(!busy && backend_.operator_unavailable().empty());
 }
 
 bool EvalPanel::run() {
@@ -184,14 +260,7 @@ bool EvalPanel::run() {
   }
   bool started = false;
   try {
-    started = backend_.start(
-        name, [this] { showState(); },
-        [this](const std::string& message) {
-          running_.clear();
-          message_->setText(message.empty() ? tr("Campaign complete: every cell has its rollouts.")
-                                            : QString::fromStdString(message));
-          showState();
-        });
+    started = startRun(name);
   } catch (const Error& e) {  // e.g. the campaign left the catalog
     message_->setText(QString::fromStdString(e.what()));
     return false;
@@ -205,9 +274,26 @@ bool EvalPanel::run() {
   return true;
 }
 
+bool EvalPanel::startRun(const std::string& name) {
+  auto changed = [this] { showState(); };
+  auto finished = [this](const std::string& message) {
+    running_.clear();
+    showPrompt({});
+    message_->setText(message.empty() ? tr("Campaign complete: every cell has its rollouts.")
+                                      : QString::fromStdString(message));
+    showState();
+  };
+  if (!operator_->isChecked()) return backend_.start(name, changed, finished);
+  return backend_.start_operator(name, changed, finished,
+                                 [this](const OperatorPrompt& p) { showPrompt(p); });
+}
+
 void EvalPanel::pause() {
   if (!backend_.busy()) return;
-  backend_.pause();
+  if (step_ != OperatorPrompt::Step::None)
+    backend_.answer(OperatorAnswer::Pause);
+  else
+    backend_.pause();
   message_->setText(tr("Pausing: the rollout in progress ends safely, then the run stops."));
 }
 

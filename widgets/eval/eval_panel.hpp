@@ -4,12 +4,16 @@
 // (the state lives in the catalog, so a crash or a restart loses nothing filed), and watch the
 // matrix of success rates with Wilson intervals fill in; the P+ - P- lift and every rollout
 // below it; "Report…" writes the Markdown, CSV and PNG `seedumi eval report` writes.
+// "Operator-paced on the live rig" runs it on the studio's rig instead of the lockstep sim: the
+// panel shows the operator's prompt (which cell, which rollout, what to do) with Start rollout,
+// Stop during a rollout, and Success / Failure after it.
 #include <string>
 
 #include <QWidget>
 
 #include "widgets/eval/eval_backend.hpp"
 
+class QCheckBox;
 class QComboBox;
 class QLabel;
 class QPushButton;
@@ -47,10 +51,20 @@ class EvalPanel : public QWidget {
   QLabel* messageLabel() const { return message_; }
   QPushButton* runButton() const { return run_; }
   QPushButton* pauseButton() const { return pause_; }
+  QCheckBox* operatorBox() const { return operator_; }
+  QLabel* promptLabel() const { return prompt_; }
+  QPushButton* startRolloutButton() const { return start_rollout_; }
+  QPushButton* stopRolloutButton() const { return stop_rollout_; }
+  QPushButton* successButton() const { return success_; }
+  QPushButton* failureButton() const { return failure_; }
 
  private:
   void showState();
   void updateButtons();
+  void showPrompt(const OperatorPrompt& prompt);
+  void answer(OperatorAnswer a);
+  bool startRun(const std::string& name);
+  void buildOperatorRow();
 
   EvalBackend& backend_;
   QComboBox* campaigns_ = nullptr;
@@ -64,6 +78,14 @@ class EvalPanel : public QWidget {
   QLabel* lift_ = nullptr;
   QTableWidget* rollouts_ = nullptr;
   QLabel* message_ = nullptr;
+  QCheckBox* operator_ = nullptr;
+  QWidget* operator_row_ = nullptr;
+  QLabel* prompt_ = nullptr;
+  QPushButton* start_rollout_ = nullptr;
+  QPushButton* stop_rollout_ = nullptr;
+  QPushButton* success_ = nullptr;
+  QPushButton* failure_ = nullptr;
+  OperatorPrompt::Step step_ = OperatorPrompt::Step::None;
   std::string running_;  // the campaign a run is going on, empty when none
 };
 

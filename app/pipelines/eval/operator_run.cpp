@@ -67,8 +67,8 @@ class OperatorRun {
       if (!label_missing(cs)) return stop_as(EvalRunEnd::Paused, "at the label prompt");
       if (cs.missing() == 0) return true;
       if (control_.cancel.cancelled()) return stop_as(EvalRunEnd::Cancelled);
-      EvalRunEvent event{&cell, nullptr, cs.counted(), cs.planned, state.counted(),
-                         state.planned()};
+      EvalRunEvent event{&cell,      nullptr,         cs.counted(),
+                         cs.planned, state.counted(), state.planned()};
       if (!policy) {
         ro = cell_rollout_options(campaign_, cell);
         ro.duration_s = campaign_.duration_s;  // the live rig's scene is the operator's

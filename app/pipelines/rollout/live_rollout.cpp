@@ -175,8 +175,7 @@ void LiveRun::run(const LiveRolloutControl& control) {
   for (std::uint64_t i = 0; i < total; ++i) {
     const TimeNs deadline = t0_ + static_cast<TimeNs>(i) * kNsPerMs;
     TimeNs now = monotonic_now_ns();
-    if (now < deadline)
-      std::this_thread::sleep_for(std::chrono::nanoseconds(deadline - now));
+    if (now < deadline) std::this_thread::sleep_for(std::chrono::nanoseconds(deadline - now));
     now = monotonic_now_ns();
     if (now - deadline > kLateTickNs) ++out_.late_ticks;
     if (now - deadline > kCatchUpNs) i = static_cast<std::uint64_t>((now - t0_) / kNsPerMs);

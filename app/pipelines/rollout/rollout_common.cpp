@@ -36,14 +36,14 @@ nlohmann::json policy_json(const Policy& policy, const RolloutOptions& o) {
 }
 
 std::string inference_record_text(const InferenceRecord& r) {
-  return nlohmann::json{
-      {"chunk_step", r.step},
-      {"sent_s", static_cast<double>(r.sent_ns) * 1e-9},
-      {"received_s", static_cast<double>(r.received_ns) * 1e-9},
-      {"latency_ms", r.latency_ms},
-      {"infer_ms", std::isfinite(r.infer_ms) ? nlohmann::json(r.infer_ms) : nlohmann::json(nullptr)},
-      {"horizon", r.horizon},
-      {"first_used_step", r.first_used_step}}
+  return nlohmann::json{{"chunk_step", r.step},
+                        {"sent_s", static_cast<double>(r.sent_ns) * 1e-9},
+                        {"received_s", static_cast<double>(r.received_ns) * 1e-9},
+                        {"latency_ms", r.latency_ms},
+                        {"infer_ms", std::isfinite(r.infer_ms) ? nlohmann::json(r.infer_ms)
+                                                               : nlohmann::json(nullptr)},
+                        {"horizon", r.horizon},
+                        {"first_used_step", r.first_used_step}}
       .dump();
 }
 
@@ -64,8 +64,8 @@ double percentile(std::vector<double> v, double p) {
 
 std::string rollout_end_note(const PolicyMetadata& m, std::string_view end,
                              const std::string& reason) {
-  return " (" + m.backbone + ", checkpoint " + m.checkpoint_hash + "); ended: " +
-         std::string(end) + (reason.empty() ? std::string() : " (" + reason + ")");
+  return " (" + m.backbone + ", checkpoint " + m.checkpoint_hash + "); ended: " + std::string(end) +
+         (reason.empty() ? std::string() : " (" + reason + ")");
 }
 
 }  // namespace seedumi
