@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
 
 #include "tests/app/support/cli_run.hpp"
 #include "tests/app/support/cli_terminal.hpp"
@@ -29,13 +30,13 @@ namespace {
 constexpr auto kWait = std::chrono::seconds(90);
 constexpr auto kPoll = std::chrono::milliseconds(50);
 
-void write_campaign(const fs::path& file, const std::string& replay_uid) {
+void write_campaign(const fs::path& file, const std::string& replay_uid, double duration_s = 1.5) {
   std::ofstream(file) << json{{"name", "live"},
                               {"tasks", {"ball_throwing"}},
                               {"backbones", {"replay"}},
                               {"conditions", {{{"condition", "T"}}}},
                               {"rollouts_per_cell", 2},
-                              {"duration_s", 1.5},
+                              {"duration_s", duration_s},
                               {"cells",
                                {{{"task", "ball_throwing"},
                                  {"backbone", "replay"},
@@ -142,6 +143,43 @@ TEST(CliEvalOperator, TypedLabelsAreTheCatalogsAndAPauseResumesWithTheMissingRol
   ASSERT_EQ(run_cli(data, "eval report live --out '" + out.string() + "'").exit_code, 0);
   const std::string csv = read_all(out / "report.csv");
   EXPECT_NE(csv.find("ball_throwing,replay,T,2,2,1,1,0,0.5000,"), std::string::npos) << csv;
+}
+
+// Keys during a rollout: q pauses (the rollout is filed cancelled and does not count), e is the
+// e-stop (the hand disabled, the rollout filed e-stopped, exit 4); neither counts.
+TEST(CliEvalOperator, PauseAndEStopDuringARolloutFileItWithoutCounting) {
+  seedumi::test::TempDir dir;
+  const fs::path data = dir.path() / "data";
+  const auto demo = json_of(
+      run_cli(data, "--json teleop --debug-sim-ideal-mapping --record --duration-s 3 </dev/null"));
+  ASSERT_TRUE(demo.contains("episode")) << demo.dump(2);
+  const fs::path campaign = dir.path() / "campaign.json";
+  write_campaign(campaign, demo["episode"]["uid"], 30.0);
+  for (const char* key : {"q", "e"}) {
+    const Terminal t(data, campaign, dir.path() / (std::string("run-") + key + ".log"));
+    ASSERT_TRUE(t.wait_for("then press Enter")) << read_all(t.log);
+    t.type("\n");
+    ASSERT_TRUE(t.wait_for("running: Enter stops it")) << read_all(t.log);
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));  // into the rollout
+    t.type(key);
+    const int status = t.exit_status();
+    const json r = t.result();
+    if (key[0] == 'q') {
+      EXPECT_EQ(status, 0) << read_all(t.log);
+      EXPECT_EQ(r["end"], "paused") << read_all(t.log);
+    } else {
+      EXPECT_EQ(status, 4) << read_all(t.log);
+      EXPECT_EQ(r["end"], "e-stopped") << read_all(t.log);
+      EXPECT_NE(read_all(t.log).find("E-STOP from the keyboard"), std::string::npos);
+    }
+    EXPECT_EQ(r["filed"], 1);
+    EXPECT_EQ(r["done"], 0);
+  }
+  const auto status = json_of(run_cli(data, "eval status live --json"));
+  ASSERT_EQ(status["rollouts"].size(), 2u);
+  EXPECT_EQ(status["rollouts"][0]["end"], "cancelled");
+  EXPECT_EQ(status["rollouts"][1]["end"], "e-stopped");
+  for (const auto& roll : status["rollouts"]) EXPECT_FALSE(roll["counts"].get<bool>());
 }
 
 TEST(CliEvalOperator, WithoutATerminalTheOperatorModeSaysWhy) {
