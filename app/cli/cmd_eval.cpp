@@ -121,7 +121,7 @@ EvalRunResult run_on_rig(CliContext& ctx, const Campaign& campaign, const std::s
   gate.set_estop(&keys.flag());
   live.start();
   LiveRolloutRig lr{*rig->hand(), rig->arm().get(), tap, recording, ctx.catalog(), live.name()};
-  const LiveRolloutControl control{watch.token(), &gate.pause_flag(), &gate.stop_flag(),
+  const LiveRolloutControl control{watch.token(), &gate.flags().pause(), &gate.flags().stop(),
                                    &keys.flag()};
   const EvalRunResult r =
       run_operator_campaign(ctx.catalog(), campaign, factory, lr, gate, control, print_event);

@@ -13,10 +13,10 @@ bool is_enter(char c) {
 }  // namespace
 
 void TerminalGate::on_key(char c) {
-  if (running_.load()) {
-    if (is_enter(c) && !stop_.exchange(true))
+  if (flags_.running()) {
+    if (is_enter(c) && flags_.request_stop())
       std::cerr << "eval: stopping the rollout (it counts; label it next)" << std::endl;
-    if ((c == 'q' || c == 'Q') && !pause_.exchange(true))
+    if ((c == 'q' || c == 'Q') && flags_.request_pause())
       std::cerr << "eval: pausing: the rollout is filed as cancelled and redone on resume"
                 << std::endl;
     return;
@@ -53,15 +53,13 @@ GateStart TerminalGate::await_start(const StartPrompt& p) {
 }
 
 void TerminalGate::rollout_started(const StartPrompt& p) {
-  stop_.store(false);
-  pause_.store(false);
-  running_.store(true);
+  flags_.begin();
   std::cerr << "eval: " << cell_label(*p.cell) << " rollout " << p.rollout << " of " << p.of
             << " running: Enter stops it, q pauses, press e or Esc to e-stop" << std::endl;
 }
 
 void TerminalGate::rollout_ended(const RolloutEpisode&) {
-  running_.store(false);
+  flags_.end();
   std::lock_guard lock(mutex_);
   keys_.clear();  // nothing typed during the rollout answers the next prompt
 }

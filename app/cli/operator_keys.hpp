@@ -27,8 +27,7 @@ class TerminalGate final : public OperatorGate {
   void rollout_ended(const RolloutEpisode& episode) override;
   GateLabel await_label(const LabelPrompt& prompt) override;
 
-  const std::atomic<bool>& stop_flag() const { return stop_; }
-  const std::atomic<bool>& pause_flag() const { return pause_; }
+  const RolloutFlags& flags() const { return flags_; }
 
  private:
   // The next key; 0 when Ctrl-C or the e-stop came first.
@@ -36,9 +35,7 @@ class TerminalGate final : public OperatorGate {
 
   CancelToken cancel_;
   const std::atomic<bool>* estop_ = nullptr;
-  std::atomic<bool> running_{false};
-  std::atomic<bool> stop_{false};
-  std::atomic<bool> pause_{false};
+  RolloutFlags flags_;
   std::mutex mutex_;
   std::condition_variable key_cv_;
   std::deque<char> keys_;

@@ -173,8 +173,8 @@ bool StudioEvalBackend::start_operator(const std::string& name, ChangedFn change
         Rig* devices = rig_->devices();
         LiveRolloutRig live{*devices->hand(), devices->arm().get(), rig_->rollout_tap(), recording,
                             catalog,          rig_->name()};
-        const LiveRolloutControl control{cancel_.token(), &gate_->pause_flag(), &gate_->stop_flag(),
-                                         &rig_->rollout_estop()};
+        const LiveRolloutControl control{cancel_.token(), &gate_->flags().pause(),
+                                         &gate_->flags().stop(), &rig_->rollout_estop()};
         const EvalPolicyFactory factory = catalog_policy_factory(root_, catalog, campaign);
         return run_operator_campaign(catalog, campaign, factory, live, *gate_, control, progress);
       },

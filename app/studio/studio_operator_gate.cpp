@@ -11,9 +11,9 @@ StudioOperatorGate::StudioOperatorGate(QObject* context,
     : context_(context), prompt_(std::move(prompt)), cancel_(std::move(cancel)) {}
 
 void StudioOperatorGate::answer(OperatorAnswer a) {
-  if (running_.load()) {
-    if (a == OperatorAnswer::Stop) stop_.store(true);
-    if (a == OperatorAnswer::Pause) pause_.store(true);
+  if (flags_.running()) {
+    if (a == OperatorAnswer::Stop) flags_.request_stop();
+    if (a == OperatorAnswer::Pause) flags_.request_pause();
     return;
   }
   {
@@ -57,14 +57,12 @@ GateStart StudioOperatorGate::await_start(const StartPrompt& p) {
 }
 
 void StudioOperatorGate::rollout_started(const StartPrompt& p) {
-  stop_.store(false);
-  pause_.store(false);
-  running_.store(true);
+  flags_.begin();
   post({OperatorPrompt::Step::Running, cell_label(*p.cell), p.rollout, p.of, {}, {}});
 }
 
 void StudioOperatorGate::rollout_ended(const RolloutEpisode&) {
-  running_.store(false);
+  flags_.end();
 }
 
 GateLabel StudioOperatorGate::await_label(const LabelPrompt& p) {

@@ -30,8 +30,7 @@ class StudioOperatorGate final : public OperatorGate {
   void rollout_ended(const RolloutEpisode& episode) override;
   GateLabel await_label(const LabelPrompt& prompt) override;
 
-  const std::atomic<bool>& stop_flag() const { return stop_; }
-  const std::atomic<bool>& pause_flag() const { return pause_; }
+  const RolloutFlags& flags() const { return flags_; }
 
  private:
   void post(const OperatorPrompt& prompt);
@@ -40,9 +39,7 @@ class StudioOperatorGate final : public OperatorGate {
   QObject* context_;
   std::shared_ptr<EvalBackend::PromptFn> prompt_;
   CancelToken cancel_;
-  std::atomic<bool> running_{false};
-  std::atomic<bool> stop_{false};
-  std::atomic<bool> pause_{false};
+  RolloutFlags flags_;
   std::mutex mutex_;
   std::condition_variable cv_;
   std::optional<OperatorAnswer> answer_;

@@ -13,6 +13,7 @@
 // the state, as for the sim: a pause at a prompt, a pause during a rollout (filed cancelled, not
 // counted) or a crash leaves the campaign resumable, and the next run first asks for the label
 // of every counted rollout that has none, then runs only the missing ones.
+#include <atomic>
 #include <cstdint>
 #include <string>
 
@@ -37,6 +38,30 @@ struct LabelPrompt {
   std::string episode_uid;
   std::string end;     // how it ended (rollout_end_name)
   std::string reason;  // empty for a resumed rollout
+};
+
+// What a gate shares with the rollout in progress: between rollout_started and rollout_ended the
+// operator's Stop and Pause set these flags (LiveRolloutControl::stop / pause) instead of
+// answering a prompt. Any thread.
+class RolloutFlags {
+ public:
+  void begin() {
+    stop_.store(false);
+    pause_.store(false);
+    running_.store(true);
+  }
+  void end() { running_.store(false); }
+  bool running() const { return running_.load(); }
+  // True the first time (so a front end says it once).
+  bool request_stop() { return !stop_.exchange(true); }
+  bool request_pause() { return !pause_.exchange(true); }
+  const std::atomic<bool>& stop() const { return stop_; }
+  const std::atomic<bool>& pause() const { return pause_; }
+
+ private:
+  std::atomic<bool> running_{false};
+  std::atomic<bool> stop_{false};
+  std::atomic<bool> pause_{false};
 };
 
 // Called on the run's thread; each call may block until the operator answers.
