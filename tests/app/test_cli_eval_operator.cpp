@@ -45,6 +45,15 @@ void write_campaign(const fs::path& file, const std::string& replay_uid, double 
                              .dump(2);
 }
 
+// The replay's source: a 3 s teleoperation demo on the sim (robot commands and a fisheye with
+// frames even on a loaded machine); its uid, empty (the test fails) when it could not be made.
+std::string record_demo(const fs::path& data) {
+  const auto demo = json_of(
+      run_cli(data, "--json teleop --debug-sim-ideal-mapping --record --duration-s 3 </dev/null"));
+  EXPECT_TRUE(demo.contains("episode")) << demo.dump(2);
+  return demo.contains("episode") ? demo["episode"]["uid"].get<std::string>() : std::string();
+}
+
 // The campaign run on a fresh pty; the test types on `master`.
 struct Terminal {
   int master = -1;
@@ -82,10 +91,8 @@ struct Terminal {
 TEST(CliEvalOperator, TypedLabelsAreTheCatalogsAndAPauseResumesWithTheMissingRollout) {
   seedumi::test::TempDir dir;
   const fs::path data = dir.path() / "data";
-  const auto demo = json_of(
-      run_cli(data, "--json teleop --debug-sim-ideal-mapping --record --duration-s 3 </dev/null"));
-  ASSERT_TRUE(demo.contains("episode")) << demo.dump(2);
-  const std::string demo_uid = demo["episode"]["uid"];
+  const std::string demo_uid = record_demo(data);
+  ASSERT_FALSE(demo_uid.empty());
   const fs::path campaign = dir.path() / "campaign.json";
   write_campaign(campaign, demo_uid);
 
@@ -150,11 +157,10 @@ TEST(CliEvalOperator, TypedLabelsAreTheCatalogsAndAPauseResumesWithTheMissingRol
 TEST(CliEvalOperator, PauseAndEStopDuringARolloutFileItWithoutCounting) {
   seedumi::test::TempDir dir;
   const fs::path data = dir.path() / "data";
-  const auto demo = json_of(
-      run_cli(data, "--json teleop --debug-sim-ideal-mapping --record --duration-s 3 </dev/null"));
-  ASSERT_TRUE(demo.contains("episode")) << demo.dump(2);
+  const std::string demo_uid = record_demo(data);
+  ASSERT_FALSE(demo_uid.empty());
   const fs::path campaign = dir.path() / "campaign.json";
-  write_campaign(campaign, demo["episode"]["uid"], 30.0);
+  write_campaign(campaign, demo_uid, 30.0);
   for (const char* key : {"q", "e"}) {
     const Terminal t(data, campaign, dir.path() / (std::string("run-") + key + ".log"));
     ASSERT_TRUE(t.wait_for("then press Enter")) << read_all(t.log);
