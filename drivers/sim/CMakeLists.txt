@@ -18,3 +18,11 @@ if(SEEDUMI_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/rig_bench.cpp)
   seedumi_warnings(bench_rig)
 endif()
 
+
+# The grasp-variety measurement (docs/SIMULATION.md quotes its figures).
+if(SEEDUMI_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/grasp_spread_bench.cpp)
+  add_executable(bench_grasp_spread ${PROJECT_SOURCE_DIR}/bench/grasp_spread_bench.cpp)
+  seedumi_layer(bench_grasp_spread bench)
+  target_link_libraries(bench_grasp_spread PRIVATE seedumi_drivers_sim seedumi_drivers seedumi_core)
+  seedumi_warnings(bench_grasp_spread)
+endif()

@@ -99,6 +99,17 @@ GraspIntent default_intent(SimObject object) {
   return intent;
 }
 
+std::vector<GraspType> grasp_types_for(SimObject object) {
+  return {grasp_type_for(object)};
+}
+
+GraspIntent randomised_intent(SimObject object) {
+  GraspIntent intent = default_intent(object);
+  intent.variety = GraspVariety::Randomised;
+  intent.grasp_types = grasp_types_for(object);
+  return intent;
+}
+
 void MotionPlan::add_keyframe(std::size_t finger, double t_s, const JointVector& posture) {
   Keyframe k{t_s, {}};
   for (std::size_t i = 0; i < kJointsPerFinger; ++i)
@@ -126,7 +137,14 @@ void MotionPlan::draw_tremor(std::uint64_t seed, double amplitude_rad) {
 }
 
 MotionPlan MotionPlan::grasp(const GraspIntent& intent, std::uint64_t seed) {
+  const GraspDraw draw = draw_grasp(intent, seed);
+  return grasp(intent, draw, table_postures(draw), seed);
+}
+
+MotionPlan MotionPlan::grasp(const GraspIntent& intent, const GraspDraw& draw,
+                             const GraspPostures& postures, std::uint64_t seed) {
   MotionPlan plan;
+  plan.draw_ = draw;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   std::uniform_real_distribution<double> stagger(0.0, std::max(intent.finger_stagger_s, 0.0));
@@ -137,8 +155,8 @@ MotionPlan MotionPlan::grasp(const GraspIntent& intent, std::uint64_t seed) {
   const double hold = jittered(intent.hold_s);
   const double release = jittered(intent.release_s);
   const double rest = jittered(intent.rest_s);
-  const JointVector open = preshape_posture(intent.type);
-  const JointVector closed = closed_posture(intent.type, intent.squeeze);
+  const JointVector& open = postures.preshape_rad;
+  const JointVector& closed = postures.closed_rad;
   const double t_close = approach;
   const double t_hold = t_close + close;
   const double t_release = t_hold + hold;

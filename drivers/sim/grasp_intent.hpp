@@ -21,6 +21,33 @@ namespace seedumi {
 enum class GraspType : std::uint8_t { Power = 0, TripodPrecision, Pinch, Spherical, LateralPalmar };
 enum class Gesture : std::uint8_t { OpenClose = 0, FingerWave, Point, Spread };
 enum class MotionPhase : std::uint8_t { Approach = 0, Close, Hold, Release, Rest, Gesture };
+// Fixed: every grasp of an object is the same grasp (one type, pose, squeeze,
+// posture); a seed moves only timing, stagger and tremor. Randomised: a seed
+// also draws the grasp type from the intent's list, the squeeze depth, a
+// perturbed contact posture, the approach (palm pose relative to the object)
+// and the uninvolved fingers' posture, within GraspRanges.
+enum class GraspVariety : std::uint8_t { Fixed = 0, Randomised };
+std::string_view grasp_variety_name(GraspVariety variety);
+std::optional<GraspVariety> grasp_variety_from_name(std::string_view name);
+
+// The spreads a Randomised grasp draws from (uniform within each).
+struct GraspRanges {
+  double squeeze_min = 0.7;
+  double squeeze_max = 1.3;
+  double contact_jitter_rad = 0.06;      // used fingers' flexion joints (abduction: a third)
+  double approach_offset_m = 0.004;      // palm position in the grasp frame, per axis
+  double approach_angle_rad = 0.052;     // palm orientation (about 3 degrees), per axis
+  double idle_finger_open_max = 0.6;     // uninvolved fingers: 0 tucked .. 1 relaxed
+  double idle_finger_jitter_rad = 0.08;  // and a per-joint spread on top
+};
+
+// The palm's pose relative to the object's nominal grasp pose: a translation
+// in the grasp frame and a small rotation (rotation vector, grasp frame).
+// Moving the palm this way is the same as moving the object the other way.
+struct GraspApproach {
+  std::array<double, 3> offset_m{};
+  std::array<double, 3> rotation_rad{};
+};
 
 std::string_view grasp_type_name(GraspType type);
 std::optional<GraspType> grasp_type_from_name(std::string_view name);
@@ -40,12 +67,44 @@ struct GraspIntent {
   double timing_jitter = 0.15;     // relative spread of each phase duration
   double finger_stagger_s = 0.04;  // spread of each finger's start
   double tremor_rad = 0.003;       // tremor amplitude at the flexion joints
+  GraspVariety variety = GraspVariety::Fixed;
+  GraspRanges ranges;
+  // Randomised: the types a seed draws from (empty: just `type`).
+  std::vector<GraspType> grasp_types;
 };
+
+// What one seed drew for a grasp (Fixed: the nominal grasp). Deterministic
+// in (intent, seed), and drawn from its own stream so that Fixed plans keep
+// the timing they always had.
+struct GraspDraw {
+  GraspType type = GraspType::Power;
+  double squeeze = 1.0;
+  GraspApproach approach;
+  JointVector contact_offset_rad{};              // added to the used fingers' contact posture
+  std::array<double, kFingerCount> idle_open{};  // uninvolved fingers, 0 tucked .. 1 relaxed
+  JointVector idle_offset_rad{};                 // added to the uninvolved fingers' posture
+};
+GraspDraw draw_grasp(const GraspIntent& intent, std::uint64_t seed);
+
+// The two postures a grasp moves between: the pre-shape (open hand, at the
+// start and after release) and the closure the operator means (past the
+// object). The contact posture lies between them.
+struct GraspPostures {
+  JointVector preshape_rad{};
+  JointVector contact_rad{};
+  JointVector closed_rad{};
+};
+// From the offline tables (grasp_postures.cpp), with the draw's perturbations.
+GraspPostures table_postures(const GraspDraw& draw);
 
 // The grasp each calibration object is held with (paper 5.1, catalog seeds);
 // free space gets the spherical grasp, closing on nothing.
 GraspType grasp_type_for(SimObject object);
 GraspIntent default_intent(SimObject object);
+// The same intent in Randomised mode, drawing from the object's grasp types.
+GraspIntent randomised_intent(SimObject object);
+// The grasp types an object can be held with, its default first.
+std::vector<GraspType> grasp_types_for(SimObject object);
 
 struct GestureIntent {
   Gesture gesture = Gesture::OpenClose;
@@ -68,7 +127,11 @@ std::array<bool, kJointCount> closing_joints(GraspType type);
 // segments, plus tremor on top.
 class MotionPlan {
  public:
+  // Fixed intents use the tables; Randomised ones the tables perturbed by
+  // the draw (SimHuman solves the contact posture in its scene instead).
   static MotionPlan grasp(const GraspIntent& intent, std::uint64_t seed);
+  static MotionPlan grasp(const GraspIntent& intent, const GraspDraw& draw,
+                          const GraspPostures& postures, std::uint64_t seed);
   static MotionPlan gesture(const GestureIntent& intent, std::uint64_t seed);
 
   double duration_s() const { return duration_s_; }
@@ -80,6 +143,8 @@ class MotionPlan {
   MotionPhase phase(double t_s) const;
   // Start times of the phases (grasps; a gesture has one Gesture phase).
   const std::vector<std::pair<double, MotionPhase>>& phases() const { return phases_; }
+  // What the grasp drew (a gesture: the defaults).
+  const GraspDraw& draw() const { return draw_; }
 
  private:
   struct Keyframe {
@@ -92,6 +157,7 @@ class MotionPlan {
   std::array<std::vector<Keyframe>, kFingerCount> keys_{};
   std::vector<std::pair<double, MotionPhase>> phases_;
   double duration_s_ = 0.0;
+  GraspDraw draw_;
   std::array<double, kJointCount> tremor_amp_{};
   std::array<double, kJointCount> tremor_f1_hz_{};
   std::array<double, kJointCount> tremor_f2_hz_{};

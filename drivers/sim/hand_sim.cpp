@@ -54,8 +54,38 @@ void HandSim::apply_object_affinity() {
   }
 }
 
+MountPose HandSim::approach_pose(SimObject object, const GraspApproach& approach) const {
+  const MountPose grasp = grasp_pose(object);
+  mjtNum quat[4], offset[3], rotvec[3];
+  for (int k = 0; k < 4; ++k) quat[k] = grasp.orientation_wxyz[static_cast<std::size_t>(k)];
+  for (int k = 0; k < 3; ++k) rotvec[k] = approach.rotation_rad[static_cast<std::size_t>(k)];
+  mju_rotVecQuat(offset, approach.offset_m.data(), quat);
+  MountPose pose;
+  for (int k = 0; k < 3; ++k)
+    pose.position_m[static_cast<std::size_t>(k)] =
+        grasp.position_m[static_cast<std::size_t>(k)] + offset[k];
+  mjtNum turn[4] = {1.0, 0.0, 0.0, 0.0};
+  const mjtNum angle = mju_norm3(rotvec);
+  if (angle > 0.0) {
+    mju_scl3(rotvec, rotvec, 1.0 / angle);
+    mju_axisAngle2Quat(turn, rotvec, angle);
+  }
+  mjtNum out[4];
+  mju_mulQuat(out, quat, turn);  // the turn is in the grasp frame
+  for (int k = 0; k < 4; ++k) pose.orientation_wxyz[static_cast<std::size_t>(k)] = out[k];
+  return pose;
+}
+
+void HandSim::set_approach(const GraspApproach& approach) {
+  approach_ = approach;
+  set_mount_pose(approach_pose(object_, approach_));
+  place_hand_at_mount();
+  mj_forward(scene_.model.get(), scene_.data.get());
+}
+
 void HandSim::set_object(SimObject object) {
   object_ = object;
+  approach_ = GraspApproach{};
   apply_object_affinity();
   reset(reset_posture_);
 }
@@ -112,7 +142,7 @@ void HandSim::reset(const JointVector& q0_rad) {
     d.ctrl[scene_.index.actuator[j]] = reset_posture_[j];
   }
   last_setpoint_ = reset_posture_;
-  set_mount_pose(grasp_pose(object_));
+  set_mount_pose(approach_pose(object_, approach_));
   place_hand_at_mount();
   mj_forward(&m, &d);
   contacts_ = ContactState{};

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/hand/hand_layout.hpp"
+#include "drivers/sim/grasp_intent.hpp"
 #include "drivers/sim/mujoco_model.hpp"
 #include "drivers/sim/sim_objects.hpp"
 #include "drivers/sim/sim_params.hpp"
@@ -50,6 +51,14 @@ class HandSim {
   void set_servo_mode(ServoMode mode);
   // The grasp pose of an object (the palm frame), from the scene's grasp site.
   MountPose grasp_pose(SimObject object) const;
+  // The palm's pose relative to the object's grasp pose for the grasps that
+  // follow (a Randomised approach); set_object() clears it. Moves the mount
+  // now and is kept across resets. The robot replaying a human demo sets the
+  // demo's approach, so both hands meet the object the same way.
+  void set_approach(const GraspApproach& approach);
+  const GraspApproach& approach() const { return approach_; }
+  // The mount pose for an object's grasp with an approach applied.
+  MountPose approach_pose(SimObject object, const GraspApproach& approach) const;
   // Moves the hand mount (the wrist); physics takes it from the next step.
   void set_mount_pose(const MountPose& pose);
   // A floating hand (task scenes) is put at the mount pose, at rest; the weld
@@ -90,6 +99,7 @@ class HandSim {
   HandDynamics dynamics_;
   SimObject object_ = SimObject::FreeSpace;
   std::array<MountPose, kObjectCount> grasp_poses_{};
+  GraspApproach approach_;
   JointVector last_setpoint_{};
   JointVector reset_posture_{};
   ContactState contacts_;

@@ -34,11 +34,12 @@ PairedEpisode paired_replay(SimHuman& human, SimRobot& robot, const GraspIntent&
                             SimObject object, std::uint64_t seed, ReplayMapping mapping) {
   PairedEpisode episode;
   episode.object = object;
-  episode.grasp = intent.type;
   // The human demonstration first, then the robot replays it (calibration order).
   const HumanTrace trace = human.run(intent, object, seed);
+  episode.grasp = trace.draw.type;  // Randomised intents draw it
   if (trace.samples.empty()) return episode;
   robot.set_object(object, apply_mapping(robot, trace.samples.front().encoder_rad, mapping));
+  robot.hand().set_approach(trace.draw.approach);
   episode.steps.reserve(trace.samples.size());
   for (const auto& h : trace.samples) {
     ReplayStep s;

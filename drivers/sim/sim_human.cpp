@@ -35,7 +35,9 @@ const HumanSample& SimHuman::step(const JointVector& intent_rad, MotionPhase pha
 HumanTrace SimHuman::run(const MotionPlan& plan, SimObject object) {
   HumanTrace trace;
   trace.object = object;
+  trace.draw = plan.draw();
   set_object(object, plan.start_posture());
+  hand_.set_approach(plan.draw().approach);
   const double dt = hand_.timestep_s();
   const auto steps = static_cast<std::size_t>(std::ceil(plan.duration_s() / dt));
   trace.samples.reserve(steps);

@@ -29,6 +29,7 @@ struct HumanSample {
 
 struct HumanTrace {
   SimObject object = SimObject::FreeSpace;
+  GraspDraw draw;  // what the seed drew: type, squeeze, approach (replay it with the approach)
   std::vector<HumanSample> samples;  // one per 1 ms physics step
 };
 
