@@ -100,6 +100,22 @@ GraspIntent default_intent(SimObject object) {
 }
 
 std::vector<GraspType> grasp_types_for(SimObject object) {
+  // Each closes on its object with >= 2 fingers in every seed tried
+  // (test_grasp_solver); the contact postures are solved at run time.
+  switch (object) {
+    case SimObject::RigidBlock:
+      return {GraspType::TripodPrecision, GraspType::Pinch, GraspType::Power};
+    case SimObject::MarkerPen:
+      return {GraspType::Pinch, GraspType::TripodPrecision};
+    case SimObject::RubberBall:
+      return {GraspType::Spherical, GraspType::TripodPrecision, GraspType::Power};
+    case SimObject::FoamCylinder:
+      return {GraspType::Power, GraspType::Spherical};
+    case SimObject::SpongeBlock:
+      return {GraspType::LateralPalmar, GraspType::Power, GraspType::TripodPrecision};
+    case SimObject::FreeSpace:
+      break;
+  }
   return {grasp_type_for(object)};
 }
 

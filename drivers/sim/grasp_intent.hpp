@@ -118,6 +118,8 @@ JointVector contact_posture(GraspType type);
 JointVector preshape_posture(GraspType type);
 JointVector closed_posture(GraspType type, double squeeze);
 JointVector relaxed_posture();
+// The joint change from the contact posture to the nominal closure (squeeze 1).
+JointVector closure_delta(GraspType type);
 // The fingers a grasp closes on the object, and the joints that close it
 // (flexion joints of those fingers; all four thumb joints).
 std::array<bool, kFingerCount> grasp_fingers(GraspType type);

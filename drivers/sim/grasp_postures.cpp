@@ -126,6 +126,10 @@ JointVector closed_posture(GraspType type, double squeeze) {
   return HandLayout::wuji().clamp(q);
 }
 
+JointVector closure_delta(GraspType type) {
+  return closing_delta(type);
+}
+
 std::array<bool, kFingerCount> grasp_fingers(GraspType type) {
   return fingers_used(type);
 }

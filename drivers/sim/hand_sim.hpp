@@ -73,6 +73,15 @@ class HandSim {
   // reset posture and raises the instability counter instead of throwing.
   void step(const JointVector& setpoint_rad);
 
+  // Kinematics only (no physics step, state restored after): per finger, the
+  // smallest distance from its distal phalanx (the pad) or from any of its
+  // phalanges to the selected object with the hand at q, up to search_m
+  // (farther, or no object: search_m). Negative: penetration. The grasp
+  // solver closes fingers on the object with it.
+  enum class Phalanges : std::uint8_t { Distal = 0, All };
+  std::array<double, kFingerCount> finger_clearance_m(const JointVector& q_rad, double search_m,
+                                                      Phalanges phalanges = Phalanges::Distal);
+
   double time_s() const;
   double timestep_s() const;
   JointVector positions() const;

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "drivers/sim/grasp_solver.hpp"
+
 namespace seedumi {
 
 SimHuman::SimHuman(SimHumanConfig config)
@@ -49,7 +51,15 @@ HumanTrace SimHuman::run(const MotionPlan& plan, SimObject object) {
 }
 
 HumanTrace SimHuman::run(const GraspIntent& intent, SimObject object, std::uint64_t seed) {
-  return run(MotionPlan::grasp(intent, seed), object);
+  if (intent.variety == GraspVariety::Fixed || object == SimObject::FreeSpace)
+    return run(MotionPlan::grasp(intent, seed), object);
+  // Randomised: the fingers close on the object where this grasp's approach
+  // puts it, so the contact posture is solved in the scene, not looked up.
+  const GraspDraw draw = draw_grasp(intent, seed);
+  hand_.set_object(object);
+  hand_.set_approach(draw.approach);
+  const GraspPostures postures = solved_postures(hand_, draw);
+  return run(MotionPlan::grasp(intent, draw, postures, seed), object);
 }
 
 HumanTrace SimHuman::run(const GestureIntent& gesture, std::uint64_t seed) {
