@@ -5,9 +5,10 @@ Outputs (all committed; rerun after editing the table):
   resources/hand/seedumi_hand.urdf   20-DoF hand for the 3D view (primitives)
   resources/hand/seedumi_exo.urdf    the exoskeleton's outer links, same joints
   resources/hand/meshes/exo_*.stl    binary STL, one per exo link
-  resources/sim/scene.xml            MuJoCo scene: table, the five calibration
-                                     objects, the hand on a mocap mount, position
-                                     servos, the exo layer and the fisheye_mount site
+  resources/sim/scene.xml            MuJoCo scene template: table, the hand on a
+                                     mocap mount, position servos, the exo layer,
+                                     the fisheye_mount site, and the place the
+                                     objects of resources/sim/objects/*.json go
 
 Standard library only. Hand frame: palm centre at the origin, fingers along
 +x, thumb toward +y (a right hand), dorsal side +z, palm facing -z. Flexion is
@@ -50,29 +51,15 @@ SERVO = {
     "cmc_flex": (8.0, 0.90), "cmc_abd": (8.0, 0.80), "mcp": (8.0, 0.70), "ip": (5.0, 0.45),
 }
 JOINT_DAMPING, JOINT_FRICTION, JOINT_ARMATURE = 0.12, 0.010, 0.001
-# Calibration objects (names from the catalog seeds): position on the table
-# (x, y), shape, size, orientation, where the object sits in the palm frame
-# during its grasp (the grasp site is the inverse of this), soft contact
-# (solref time constant, damping ratio; solimp dmin, dmax, width) and colour.
-# Stiffness order: sponge < foam < rubber < rigid; the two rigid objects are
-# limited by the exo's silicone fingertip pads.
-ALONG_X = (0.7071068, 0, 0.7071068, 0)
-ALONG_Y = (0.7071068, 0.7071068, 0, 0)
-OBJECTS = [
-    ("rigid_block", (0.45, 0.00), "box", (0.020, 0.020, 0.020), None, (0.070, 0.024, -0.046),
-     (0.020, 1.0), (0.55, 0.60, 0.002), "0.76 0.60 0.42 1"),
-    ("marker_pen", (0.45, 0.18), "cylinder", (0.006, 0.065), ALONG_Y, (0.072, 0.030, -0.056),
-     (0.020, 1.0), (0.55, 0.60, 0.002), "0.15 0.15 0.80 1"),
-    ("rubber_ball", (0.45, -0.18), "sphere", (0.0325,), None, (0.060, 0.000, -0.050),
-     (0.030, 1.0), (0.40, 0.45, 0.004), "0.85 0.20 0.15 1"),
-    ("foam_cylinder", (0.62, 0.10), "cylinder", (0.030, 0.060), ALONG_Y, (0.055, -0.005, -0.045),
-     (0.055, 1.0), (0.26, 0.31, 0.010), "0.95 0.85 0.30 1"),
-    ("sponge_block", (0.62, -0.12), "box", (0.030, 0.045, 0.020), None, (0.060, 0.000, -0.035),
-     (0.060, 1.0), (0.22, 0.26, 0.015), "0.55 0.85 0.35 1"),
-]
+# The calibration objects are data: resources/sim/objects/<name>.json (shape,
+# size, pose, softness, grasp types), put into scene.xml where the
+# seedumi:objects comment is when the scene loads (drivers/sim/object_catalog.cpp).
+OBJECTS_MARKER = "<!-- seedumi:objects -->"
+# Where the mount starts: the rigid block's grasp (block at (0.45, 0, 0.02),
+# its centre (0.070, 0.024, -0.046) in the palm frame).
+HOME_MOUNT = (0.45 - 0.070, 0.0 - 0.024, 0.02 + 0.046)
 TABLE_HEIGHT_M = 0.75  # table top (z = 0) above the floor of the task scenes
 FREE_SITE = (0.30, -0.35, 0.25)  # free-space gestures: nothing within reach
-OBJECT_STAND_Z = {"marker_pen": 0.040}  # the pen sits on a post, above the table
 
 
 def fmt(*v):
@@ -437,22 +424,6 @@ def mjcf_body(links_by_parent, parent, indent):
     return s
 
 
-def object_geom(name, shape, size, quat, solref, solimp, rgba):
-    common = (f'name="{name}" class="object" solref="{fmt(*solref)}" solimp="{fmt(*solimp)} 0.5 2" '
-              f'rgba="{rgba}"')
-    if quat:
-        common += f' quat="{fmt(*quat)}"'
-    if shape == "box":
-        return f'<geom {common} type="box" size="{fmt(*size)}"/>'
-    if shape == "sphere":
-        return f'<geom {common} type="sphere" size="{fmt(*size)}"/>'
-    return f'<geom {common} type="cylinder" size="{fmt(*size)}"/>'
-
-
-def object_half_height(shape, size):
-    return size[2] if shape == "box" else size[0]
-
-
 # Task scenes only: MuJoCo's soft friction lets a held or pressed body creep
 # at a rate set by the force it transmits (traced on the wipe pad: under a
 # 60 N press and 18 N of table drag the palm slid 25-70 mm over it in a
@@ -467,9 +438,11 @@ def scene_xml(task=None):
     table and servos with the task's bodies instead of the five fixed objects."""
     px, py, pz = PALM_HALF
     head = (TASK_COMMENT.format(task, TASKS[task][0]) if task else
-            '<!-- The simulated rig: a table with the five calibration objects, each fixed at one pose, and the\n'
-            '     20-DoF hand (wearing the exoskeleton) on a mocap mount that the wrist pose moves. Each\n'
-            '     object carries a site grasp_<name>: where the palm centre goes for its grasp. -->\n')
+            '<!-- The simulated rig: a table with the objects of resources/sim/objects/*.json, each fixed at\n'
+            '     its nominal pose, and the 20-DoF hand (wearing the exoskeleton) on a mocap mount that the\n'
+            '     wrist pose moves. The loader puts the objects\' bodies where the seedumi:objects comment is\n'
+            '     (drivers/sim/object_catalog.cpp); each carries a site grasp_<name>: where the palm centre\n'
+            '     goes for its grasp. -->\n')
     s = ['<!-- Generated by scripts/gen_hand_model.py: do not edit by hand. -->\n', head,
          f'<mujoco model="{"seedumi_task_" + task if task else "seedumi_rig"}">\n',
          '  <compiler angle="radian" meshdir="../hand/meshes" autolimits="true"/>\n',
@@ -512,20 +485,11 @@ def scene_xml(task=None):
     else:
         s.append('    <geom name="table" class="scenery" type="box" pos="0.5 0 -0.01" size="0.35 0.5 0.01" '
                  'material="table"/>\n')
-    for name, (x, y), shape, size, quat, in_palm, solref, solimp, rgba in ([] if task else OBJECTS):
-        z = object_half_height(shape, size) + OBJECT_STAND_Z.get(name, 0.0)
-        grasp = tuple(-c for c in in_palm)
-        s.append(f'    <body name="{name}" pos="{fmt(x, y, z)}">\n')
-        s.append(f'      {object_geom(name, shape, size, quat, solref, solimp, rgba)}\n')
-        if name in OBJECT_STAND_Z:
-            h = OBJECT_STAND_Z[name]
-            s.append(f'      <geom class="scenery" type="cylinder" size="0.004 {h / 2:.4g}" '
-                     f'pos="0 0 {-h / 2 - size[0]:.4g}" rgba="0.3 0.3 0.3 1"/>\n')
-        s.append(f'      <site name="grasp_{name}" pos="{fmt(*grasp)}" size="0.003"/>\n    </body>\n')
+    if not task:
+        s.append(f'    {OBJECTS_MARKER}\n')
     if not task:
         s.append(f'    <site name="grasp_free" pos="{fmt(*FREE_SITE)}" size="0.003"/>\n')
-    g = OBJECTS[0]
-    home = (g[1][0] - g[5][0], g[1][1] - g[5][1], object_half_height(g[2], g[3]) - g[5][2])
+    home = HOME_MOUNT
     if task:
         # In a task scene the palm is a free body that a stiff soft weld holds to
         # the operator's mocap wrist: a mocap body has no velocity, so a palm

@@ -84,14 +84,13 @@ nlohmann::json stream_json(const CountingSink& sink) {
 nlohmann::json live_json(const SimRigStats& stats) {
   nlohmann::json objects = nlohmann::json::array();
   const auto& d = stats.discrepancy;
-  for (std::size_t o = 0; o < kObjectCount; ++o) {
-    const auto object = static_cast<SimObject>(o);
-    if (d.free_ticks[o] + d.contact_ticks[o] == 0) continue;
+  for (const auto& [object, tally] : d.per_object) {
+    if (tally.free_ticks + tally.contact_ticks == 0) continue;
     objects.push_back({{"object", object_name(object)},
                        {"free_space_rad", d.free_mean(object)},
-                       {"free_space_ticks", d.free_ticks[o]},
+                       {"free_space_ticks", tally.free_ticks},
                        {"contact_rad", d.contact_mean(object)},
-                       {"contact_ticks", d.contact_ticks[o]}});
+                       {"contact_ticks", tally.contact_ticks}});
   }
   return objects;
 }

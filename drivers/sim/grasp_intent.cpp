@@ -75,57 +75,6 @@ std::optional<Gesture> gesture_from_name(std::string_view name) {
   return std::nullopt;
 }
 
-GraspType grasp_type_for(SimObject object) {
-  switch (object) {
-    case SimObject::RigidBlock:
-      return GraspType::TripodPrecision;
-    case SimObject::MarkerPen:
-      return GraspType::Pinch;
-    case SimObject::RubberBall:
-      return GraspType::Spherical;
-    case SimObject::FoamCylinder:
-      return GraspType::Power;
-    case SimObject::SpongeBlock:
-      return GraspType::LateralPalmar;
-    case SimObject::FreeSpace:
-      return GraspType::Spherical;  // the ball's grasp, closing on nothing
-  }
-  return GraspType::Power;
-}
-
-GraspIntent default_intent(SimObject object) {
-  GraspIntent intent;
-  intent.type = grasp_type_for(object);
-  return intent;
-}
-
-std::vector<GraspType> grasp_types_for(SimObject object) {
-  // Each closes on its object with >= 2 fingers in every seed tried
-  // (test_grasp_solver); the contact postures are solved at run time.
-  switch (object) {
-    case SimObject::RigidBlock:
-      return {GraspType::TripodPrecision, GraspType::Pinch, GraspType::Power};
-    case SimObject::MarkerPen:
-      return {GraspType::Pinch, GraspType::TripodPrecision};
-    case SimObject::RubberBall:
-      return {GraspType::Spherical, GraspType::TripodPrecision, GraspType::Power};
-    case SimObject::FoamCylinder:
-      return {GraspType::Power, GraspType::Spherical};
-    case SimObject::SpongeBlock:
-      return {GraspType::LateralPalmar, GraspType::Power, GraspType::TripodPrecision};
-    case SimObject::FreeSpace:
-      break;
-  }
-  return {grasp_type_for(object)};
-}
-
-GraspIntent randomised_intent(SimObject object) {
-  GraspIntent intent = default_intent(object);
-  intent.variety = GraspVariety::Randomised;
-  intent.grasp_types = grasp_types_for(object);
-  return intent;
-}
-
 void MotionPlan::add_keyframe(std::size_t finger, double t_s, const JointVector& posture) {
   Keyframe k{t_s, {}};
   for (std::size_t i = 0; i < kJointsPerFinger; ++i)

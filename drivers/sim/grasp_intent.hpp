@@ -32,8 +32,6 @@ std::optional<GraspVariety> grasp_variety_from_name(std::string_view name);
 
 // The spreads a Randomised grasp draws from (uniform within each).
 struct GraspRanges {
-  double squeeze_min = 0.7;
-  double squeeze_max = 1.3;
   double contact_jitter_rad = 0.06;      // used fingers' flexion joints (abduction: a third)
   double approach_offset_m = 0.004;      // palm position in the grasp frame, per axis
   double approach_angle_rad = 0.052;     // palm orientation (about 3 degrees), per axis
@@ -55,6 +53,14 @@ std::string_view gesture_name(Gesture gesture);
 std::optional<Gesture> gesture_from_name(std::string_view name);
 std::string_view phase_name(MotionPhase phase);
 
+// One grasp type an object can be held with, and the squeeze depths a
+// Randomised grasp draws for it (1 = the nominal closure past contact).
+struct GraspOption {
+  GraspType type = GraspType::Power;
+  double squeeze_min = 0.7;
+  double squeeze_max = 1.3;
+};
+
 struct GraspIntent {
   GraspType type = GraspType::Power;
   double squeeze =
@@ -69,8 +75,9 @@ struct GraspIntent {
   double tremor_rad = 0.003;       // tremor amplitude at the flexion joints
   GraspVariety variety = GraspVariety::Fixed;
   GraspRanges ranges;
-  // Randomised: the types a seed draws from (empty: just `type`).
-  std::vector<GraspType> grasp_types;
+  // Randomised: the types a seed draws from, each with its squeeze range
+  // (empty: just `type`, squeeze 0.7-1.3).
+  std::vector<GraspOption> grasp_types;
 };
 
 // What one seed drew for a grasp (Fixed: the nominal grasp). Deterministic
@@ -97,14 +104,17 @@ struct GraspPostures {
 // From the offline tables (grasp_postures.cpp), with the draw's perturbations.
 GraspPostures table_postures(const GraspDraw& draw);
 
-// The grasp each calibration object is held with (paper 5.1, catalog seeds);
-// free space gets the spherical grasp, closing on nothing.
+// The grasp an object is held with in Fixed mode: the first grasp type of its
+// object file (paper 5.1 for the calibration objects); free space gets the
+// spherical grasp, closing on nothing. These read the default object catalog
+// (resources/sim/objects/) on each call; object_intent() takes a spec.
 GraspType grasp_type_for(SimObject object);
 GraspIntent default_intent(SimObject object);
-// The same intent in Randomised mode, drawing from the object's grasp types.
+// The same intent in Randomised mode, drawing from the object's grasp types
+// and within its pose range.
 GraspIntent randomised_intent(SimObject object);
 // The grasp types an object can be held with, its default first.
-std::vector<GraspType> grasp_types_for(SimObject object);
+std::vector<GraspOption> grasp_types_for(SimObject object);
 
 struct GestureIntent {
   Gesture gesture = Gesture::OpenClose;

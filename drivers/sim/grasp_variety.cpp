@@ -40,11 +40,13 @@ GraspDraw draw_grasp(const GraspIntent& intent, std::uint64_t seed) {
   std::mt19937_64 rng(seed ^ kVarietyStream);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   std::uniform_real_distribution<double> fraction(0.0, 1.0);
+  GraspOption option{intent.type};
   if (!intent.grasp_types.empty()) {
     std::uniform_int_distribution<std::size_t> pick(0, intent.grasp_types.size() - 1);
-    draw.type = intent.grasp_types[pick(rng)];
+    option = intent.grasp_types[pick(rng)];
   }
-  draw.squeeze = r.squeeze_min + (r.squeeze_max - r.squeeze_min) * fraction(rng);
+  draw.type = option.type;
+  draw.squeeze = option.squeeze_min + (option.squeeze_max - option.squeeze_min) * fraction(rng);
   for (std::size_t k = 0; k < 3; ++k) {
     draw.approach.offset_m[k] = r.approach_offset_m * unit(rng);
     draw.approach.rotation_rad[k] = r.approach_angle_rad * unit(rng);

@@ -17,8 +17,7 @@ std::array<double, kFingerCount> HandSim::finger_clearance_m(const JointVector& 
   out.fill(search_m);
   mjModel& m = *scene_.model;
   mjData& d = *scene_.data;
-  const int object_geom =
-      object_ == SimObject::FreeSpace ? -1 : scene_.index.object_geom[object_index(object_)];
+  const int object_geom = scene_.index.object_geom(object_);
   if (object_geom < 0) return out;
   const std::vector<double> saved_qpos(d.qpos, d.qpos + m.nq);
   const double saved_margin = m.geom_margin[object_geom];

@@ -25,16 +25,18 @@ HandSim::HandSim(const std::filesystem::path& scene_path, const HandDynamics& dy
                       std::to_string(m.opt.timestep));
   }
   mj_forward(&m, &d);
-  for (std::size_t o = 0; o < kObjectCount; ++o) {
-    const int site = scene_.index.grasp_site[o];
+  const auto site_pose = [&](int site) {
     MountPose pose;
     for (int k = 0; k < 3; ++k)
       pose.position_m[static_cast<std::size_t>(k)] = d.site_xpos[3 * site + k];
     mjtNum quat[4];
     mju_mat2Quat(quat, d.site_xmat + 9 * site);
     for (int k = 0; k < 4; ++k) pose.orientation_wxyz[static_cast<std::size_t>(k)] = quat[k];
-    grasp_poses_[o] = pose;
-  }
+    return pose;
+  };
+  for (const auto& entry : scene_.index.objects)
+    grasp_poses_.push_back(site_pose(entry.grasp_site));
+  free_pose_ = site_pose(scene_.index.free_site);
   masked_efc_.assign(static_cast<std::size_t>(m.njmax), 0.0);
   qfrc_contact_.assign(static_cast<std::size_t>(m.nv), 0.0);
   reset_posture_ = HandLayout::wuji().clamp(JointVector{});
@@ -42,16 +44,19 @@ HandSim::HandSim(const std::filesystem::path& scene_path, const HandDynamics& dy
 }
 
 MountPose HandSim::grasp_pose(SimObject object) const {
-  return grasp_poses_.at(object_index(object));
+  const auto& objects = scene_.index.objects;
+  if (object == SimObject::FreeSpace || objects.empty()) return free_pose_;
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    if (objects[i].object == object) return grasp_poses_[i];
+  }
+  (void)scene_.index.grasp_site(object);  // throws, naming the object and the scene's objects
+  return free_pose_;
 }
 
 void HandSim::apply_object_affinity() {
   mjModel& m = *scene_.model;
-  for (std::size_t o = 1; o < kObjectCount; ++o) {
-    if (scene_.index.object_geom[o] < 0) continue;  // a task scene
-    m.geom_conaffinity[scene_.index.object_geom[o]] =
-        (o == object_index(object_)) ? kObjectAffinity : 0;
-  }
+  for (const auto& entry : scene_.index.objects)
+    m.geom_conaffinity[entry.geom] = entry.object == object_ ? kObjectAffinity : 0;
 }
 
 MountPose HandSim::approach_pose(SimObject object, const GraspApproach& approach) const {
@@ -84,6 +89,8 @@ void HandSim::set_approach(const GraspApproach& approach) {
 }
 
 void HandSim::set_object(SimObject object) {
+  if (!(object == SimObject::FreeSpace) && !scene_.index.task_scene())
+    (void)scene_.index.grasp_site(object);  // an object this scene lacks: a ConfigError
   object_ = object;
   approach_ = GraspApproach{};
   apply_object_affinity();
@@ -186,8 +193,8 @@ void HandSim::update_contacts() {
   mjData& d = *scene_.data;
   contacts_ = ContactState{};
   const bool task_objects = !contact_bodies_.empty();
-  if ((object_ == SimObject::FreeSpace && !task_objects) || d.ncon == 0) return;
-  const int object_geom = task_objects ? -1 : scene_.index.object_geom[object_index(object_)];
+  if ((scene_.index.object_geom(object_) < 0 && !task_objects) || d.ncon == 0) return;
+  const int object_geom = task_objects ? -1 : scene_.index.object_geom(object_);
   const auto is_object = [&](int geom) {
     if (!task_objects) return geom == object_geom;
     const int body = m.geom_bodyid[geom];

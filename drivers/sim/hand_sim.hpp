@@ -107,7 +107,8 @@ class HandSim {
   LoadedScene scene_;
   HandDynamics dynamics_;
   SimObject object_ = SimObject::FreeSpace;
-  std::array<MountPose, kObjectCount> grasp_poses_{};
+  std::vector<MountPose> grasp_poses_;  // per index().objects entry
+  MountPose free_pose_;
   GraspApproach approach_;
   JointVector last_setpoint_{};
   JointVector reset_posture_{};

@@ -5,10 +5,15 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <iostream>
 #include <mutex>
+#include <optional>
+#include <random>
+#include <sstream>
 
 #include "core/errors.hpp"
+#include "drivers/sim/object_catalog.hpp"
 
 namespace seedumi {
 namespace {
@@ -37,7 +42,69 @@ int find(const mjModel& m, int type, const std::string& name) {
   return mj_name2id(&m, type, name.c_str());
 }
 
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path.string() + ": cannot read the model file");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A template's objects come from <its folder>/objects; its relative meshdir
+// is made absolute, since the expanded text compiles from a temporary file.
+std::optional<std::string> expand_template(const std::filesystem::path& path) {
+  std::string text = read_text(path);
+  const std::size_t at = text.find(kObjectsMarker);
+  if (at == std::string::npos) return std::nullopt;
+  const ObjectCatalog catalog = load_object_catalog(path.parent_path() / "objects");
+  text.replace(
+      at, kObjectsMarker.size(),
+      "<!-- objects of " + catalog.folder.string() + " -->\n" + object_bodies_mjcf(catalog));
+  const std::string key = "meshdir=\"";
+  if (const std::size_t m = text.find(key); m != std::string::npos) {
+    const std::size_t start = m + key.size();
+    const std::size_t end = text.find('"', start);
+    const std::filesystem::path dir = text.substr(start, end - start);
+    if (dir.is_relative()) {
+      const auto absolute = std::filesystem::absolute(path.parent_path() / dir).lexically_normal();
+      text.replace(start, end - start, absolute.string());
+    }
+  }
+  return text;
+}
+
+// The expanded scene in a temporary file for mj_loadXML, removed afterwards.
+class GeneratedFile {
+ public:
+  GeneratedFile(const std::filesystem::path& source, const std::string& text) {
+    std::random_device rd;
+    const auto tag = (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
+    path_ = std::filesystem::temp_directory_path() /
+            ("seedumi-" + source.stem().string() + "-" + std::to_string(tag) + ".xml");
+    std::ofstream out(path_, std::ios::binary);
+    out << text;
+    if (!out)
+      throw ConfigError(source.string() + ": cannot write the generated scene to " +
+                        path_.string());
+  }
+  ~GeneratedFile() {
+    std::error_code ec;
+    std::filesystem::remove(path_, ec);
+  }
+  GeneratedFile(const GeneratedFile&) = delete;
+  GeneratedFile& operator=(const GeneratedFile&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
 }  // namespace
+
+std::string scene_mjcf(const std::filesystem::path& path) {
+  if (auto text = expand_template(path)) return *text;
+  return read_text(path);
+}
 
 void install_mujoco_handlers() {
   static std::once_flag once;  // MuJoCo's handlers are process-wide by design
@@ -75,8 +142,12 @@ ModelPtr load_mujoco_model(const std::filesystem::path& path) {
   }
   char error[1024] = {0};
   mjModel* model = nullptr;
+  const std::optional<std::string> expanded = ext == ".urdf" ? std::nullopt : expand_template(path);
+  std::optional<GeneratedFile> generated;
+  if (expanded) generated.emplace(path, *expanded);
+  const std::string load_path = generated ? generated->path().string() : path.string();
   try {
-    model = mj_loadXML(path.string().c_str(), nullptr, error, sizeof error);
+    model = mj_loadXML(load_path.c_str(), nullptr, error, sizeof error);
   } catch (const Error& e) {
     throw ConfigError(path.string() + ": " + e.what());
   }
@@ -136,27 +207,22 @@ SceneIndex index_scene(const mjModel& m, const std::filesystem::path& path) {
       idx.body_finger[ub] = idx.body_finger[parent];
     }
   }
-  // A task scene (resources/sim/task-*.xml) has none of the calibration
-  // objects: every object then stands for free space. A scene with some of
-  // them is a broken calibration scene.
-  bool task_scene = true;
-  for (SimObject object : kCalibrationObjects) {
-    task_scene = task_scene && find(m, mjOBJ_GEOM, std::string(object_name(object))) < 0;
-  }
-  for (std::size_t o = 0; o < kObjectCount; ++o) {
-    const auto object = static_cast<SimObject>(o);
-    const std::string name(object_name(object));
-    const bool free_space = object == SimObject::FreeSpace || task_scene;
-    const int site = find(m, mjOBJ_SITE, free_space ? "grasp_free" : "grasp_" + name);
-    if (site < 0) throw ConfigError(where + "scene has no grasp site for '" + name + "'");
-    idx.grasp_site[o] = site;
-    if (free_space) {
-      idx.object_geom[o] = -1;
-      continue;
-    }
+  // Objects: each site grasp_<name> (but grasp_free) with its geom <name>.
+  // A task scene (resources/sim/task-*.xml) has none: every object then
+  // stands for free space.
+  idx.free_site = find(m, mjOBJ_SITE, "grasp_free");
+  if (idx.free_site < 0) throw ConfigError(where + "scene has no free-space site 'grasp_free'");
+  for (int site = 0; site < m.nsite; ++site) {
+    const char* raw = mj_id2name(&m, mjOBJ_SITE, site);
+    const std::string site_name = raw ? raw : "";
+    if (site_name.rfind("grasp_", 0) != 0 || site == idx.free_site) continue;
+    const std::string name = site_name.substr(6);
     const int geom = find(m, mjOBJ_GEOM, name);
-    if (geom < 0) throw ConfigError(where + "scene has no object geom '" + name + "'");
-    idx.object_geom[o] = geom;
+    if (geom < 0)
+      throw ConfigError(where + "grasp site '" + site_name + "' has no object geom '" + name + "'");
+    if (name.size() > SimObject::kMaxNameLength)
+      throw ConfigError(where + "object name '" + name + "' is too long");
+    idx.objects.push_back({SimObject(name), geom, site});
   }
   const int mount = find(m, mjOBJ_BODY, "hand_mount");
   if (mount < 0 || m.body_mocapid[mount] < 0) {
@@ -175,6 +241,24 @@ SceneIndex index_scene(const mjModel& m, const std::filesystem::path& path) {
   idx.fisheye_site = find(m, mjOBJ_SITE, "fisheye_mount");
   if (idx.fisheye_site < 0) throw ConfigError(where + "scene has no site 'fisheye_mount'");
   return idx;
+}
+
+int SceneIndex::object_geom(const SimObject& object) const {
+  for (const ObjectEntry& e : objects) {
+    if (e.object == object) return e.geom;
+  }
+  return -1;
+}
+
+int SceneIndex::grasp_site(const SimObject& object) const {
+  if (object == SimObject::FreeSpace || task_scene()) return free_site;
+  for (const ObjectEntry& e : objects) {
+    if (e.object == object) return e.grasp_site;
+  }
+  std::string known;
+  for (const ObjectEntry& e : objects) known += " " + std::string(e.object.name());
+  throw ConfigError("the scene has no object '" + std::string(object.name()) +
+                    "' (objects:" + known + ")");
 }
 
 LoadedScene load_scene(const std::filesystem::path& path) {

@@ -38,19 +38,37 @@ using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
 using DataPtr = std::unique_ptr<mjData, DataDeleter>;
 
 // Loads an MJCF or URDF file. Throws ConfigError("<path>: <MuJoCo's message>").
+// An MJCF scene with the comment kObjectsMarker in its worldbody is a
+// template: the objects of <its folder>/objects/*.json are put there first
+// (object_catalog.hpp), so the calibration scene is generated at load time.
 ModelPtr load_mujoco_model(const std::filesystem::path& path);
+inline constexpr std::string_view kObjectsMarker = "<!-- seedumi:objects -->";
+// The MJCF text a scene file compiles from (the template expanded).
+std::string scene_mjcf(const std::filesystem::path& path);
 
 // Indices of the rig scene, checked: every HandLayout joint has a hinge and a
-// position actuator of the same name, the five objects and their grasp sites
-// exist (a task scene has none of them: object_geom is -1 and every grasp site
-// is grasp_free), the hand sits on a mocap mount, and the fisheye_mount site is there.
+// position actuator of the same name, every object (a site grasp_<name> beside
+// a geom <name>) and the free-space site grasp_free exist (a task scene has no
+// objects: every object stands for free space there), the hand sits on a
+// mocap mount, and the fisheye_mount site is there.
 struct SceneIndex {
   std::array<int, kJointCount> qpos_adr{};
   std::array<int, kJointCount> dof_adr{};
   std::array<int, kJointCount> actuator{};
   std::array<int, kJointCount> joint_id{};
-  std::array<int, kObjectCount> object_geom{};
-  std::array<int, kObjectCount> grasp_site{};  // index kFreeSpace: the free-space site
+  struct ObjectEntry {
+    SimObject object;
+    int geom = -1;
+    int grasp_site = -1;
+  };
+  std::vector<ObjectEntry> objects;  // the scene's objects, in model order
+  int free_site = -1;
+  // -1: free space, an object the scene lacks, or a task scene.
+  int object_geom(const SimObject& object) const;
+  // The free-space site for free space and in a task scene; ConfigError for
+  // an object a calibration scene lacks.
+  int grasp_site(const SimObject& object) const;
+  bool task_scene() const { return objects.empty(); }
   int mocap = -1;
   // The hand's root body: the palm. In a task scene it is a free body held to
   // the mocap 'hand_mount' by a soft weld (so it has a velocity and its

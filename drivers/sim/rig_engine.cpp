@@ -105,13 +105,25 @@ std::uint64_t task_episode_seed(std::uint64_t seed, std::uint64_t index) {
 }
 
 double LiveDiscrepancy::free_mean(SimObject o) const {
-  const auto i = object_index(o);
-  return free_ticks[i] ? free_sum_rad[i] / static_cast<double>(free_ticks[i]) : 0.0;
+  const auto it = per_object.find(o);
+  if (it == per_object.end() || it->second.free_ticks == 0) return 0.0;
+  return it->second.free_sum_rad / static_cast<double>(it->second.free_ticks);
 }
 
 double LiveDiscrepancy::contact_mean(SimObject o) const {
-  const auto i = object_index(o);
-  return contact_ticks[i] ? contact_sum_rad[i] / static_cast<double>(contact_ticks[i]) : 0.0;
+  const auto it = per_object.find(o);
+  if (it == per_object.end() || it->second.contact_ticks == 0) return 0.0;
+  return it->second.contact_sum_rad / static_cast<double>(it->second.contact_ticks);
+}
+
+std::uint64_t LiveDiscrepancy::free_ticks(SimObject o) const {
+  const auto it = per_object.find(o);
+  return it == per_object.end() ? 0 : it->second.free_ticks;
+}
+
+std::uint64_t LiveDiscrepancy::contact_ticks(SimObject o) const {
+  const auto it = per_object.find(o);
+  return it == per_object.end() ? 0 : it->second.contact_ticks;
 }
 
 namespace {
@@ -365,13 +377,13 @@ const RigTickOutput& RigEngine::tick() {
     ++n;
   }
   if (fastest > kSettledSpeedRad_s) return out_;
-  const auto o = object_index(a.object);
+  LiveDiscrepancy::Tally& tally = live_.per_object[a.object];
   if (h.contact.any() || r.contact.any()) {
-    live_.contact_sum_rad[o] += sum / std::max(n, 1);
-    ++live_.contact_ticks[o];
+    tally.contact_sum_rad += sum / std::max(n, 1);
+    ++tally.contact_ticks;
   } else {
-    live_.free_sum_rad[o] += sum / std::max(n, 1);
-    ++live_.free_ticks[o];
+    tally.free_sum_rad += sum / std::max(n, 1);
+    ++tally.free_ticks;
   }
   return out_;
 }

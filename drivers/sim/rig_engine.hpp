@@ -10,6 +10,7 @@
 #include <array>
 #include <cstdint>
 #include <deque>
+#include <map>
 #include <memory>
 
 #include "core/safety/command_guard.hpp"
@@ -74,12 +75,17 @@ std::uint64_t task_episode_seed(std::uint64_t seed, std::uint64_t index);
 // is quasi-static (every closing joint slower than 0.15 rad/s), split by
 // ground-truth contact (either hand touching the object), per object.
 struct LiveDiscrepancy {
-  std::array<double, kObjectCount> free_sum_rad{};
-  std::array<std::uint64_t, kObjectCount> free_ticks{};
-  std::array<double, kObjectCount> contact_sum_rad{};
-  std::array<std::uint64_t, kObjectCount> contact_ticks{};
+  struct Tally {
+    double free_sum_rad = 0.0;
+    std::uint64_t free_ticks = 0;
+    double contact_sum_rad = 0.0;
+    std::uint64_t contact_ticks = 0;
+  };
+  std::map<SimObject, Tally> per_object;  // objects seen so far
   double free_mean(SimObject o) const;
   double contact_mean(SimObject o) const;
+  std::uint64_t free_ticks(SimObject o) const;
+  std::uint64_t contact_ticks(SimObject o) const;
 };
 
 class RigEngine {

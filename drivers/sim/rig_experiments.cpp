@@ -91,9 +91,7 @@ void write_geometry_csv(const std::filesystem::path& path, const HandSim& hand) 
   if (!out) throw IoError(path.string() + ": cannot open for writing");
   out.precision(6);
   out << "name,type,x,y,z,r0,r1,r2,r3,r4,r5,r6,r7,r8,size0,size1,size2,group,in_contact\n";
-  const int selected = hand.object() == SimObject::FreeSpace
-                           ? -1
-                           : hand.index().object_geom[object_index(hand.object())];
+  const int selected = hand.index().object_geom(hand.object());
   for (int g = 0; g < m.ngeom; ++g) {
     const bool object = m.geom_group[g] == 0;
     if (object && g != selected) continue;  // only the object in use, no table or other objects

@@ -1,21 +1,18 @@
 #include "drivers/sim/sim_objects.hpp"
 
+#include "drivers/sim/object_catalog.hpp"
+
 namespace seedumi {
-namespace {
 
-constexpr std::array<std::string_view, kObjectCount> kNames{
-    "free_space", "rigid_block", "marker_pen", "rubber_ball", "foam_cylinder", "sponge_block"};
-
-}  // namespace
-
-std::string_view object_name(SimObject object) {
-  return kNames.at(object_index(object));
+std::string_view object_name(const SimObject& object) {
+  return object.name();
 }
 
 std::optional<SimObject> object_from_name(std::string_view name) {
-  for (std::size_t i = 0; i < kNames.size(); ++i) {
-    if (kNames[i] == name) return static_cast<SimObject>(i);
-  }
+  if (name == SimObject::FreeSpace.name()) return SimObject::FreeSpace;
+  if (name.empty() || name.size() > SimObject::kMaxNameLength) return std::nullopt;
+  const ObjectCatalog catalog = default_object_catalog();
+  if (const ObjectSpec* spec = catalog.find(SimObject(name))) return spec->object;
   return std::nullopt;
 }
 

@@ -78,9 +78,10 @@ TEST(GraspSolver, EveryGraspTypeOfEveryObjectMakesContact) {
   for (const SimObject object : kCalibrationObjects) {
     const auto types = grasp_types_for(object);
     EXPECT_GE(types.size(), 2u) << object_name(object);
-    for (const GraspType type : types) {
+    for (const GraspOption& option : types) {
+      const GraspType type = option.type;
       GraspIntent intent = randomised_intent(object);
-      intent.grasp_types = {type};
+      intent.grasp_types = {option};
       const GraspSpread s = grasp_spread(run_grasps(human(), intent, object, 1, 3));
       // The pre-shape starts clear of the object: contact comes from closing.
       EXPECT_GT(s.onset_min_s, intent.approach_s * 0.5)

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -64,8 +65,11 @@ TEST(GraspVariety, RandomisedDrawIsDeterministicPerSeedAndDiffersAcrossSeeds) {
   const GraspRanges& r = intent.ranges;
   for (std::uint64_t seed = 1; seed < 40; ++seed) {
     const GraspDraw d = draw_grasp(intent, seed);
-    EXPECT_GE(d.squeeze, r.squeeze_min);
-    EXPECT_LE(d.squeeze, r.squeeze_max);
+    const auto option = std::find_if(intent.grasp_types.begin(), intent.grasp_types.end(),
+                                     [&](const GraspOption& o) { return o.type == d.type; });
+    ASSERT_NE(option, intent.grasp_types.end());
+    EXPECT_GE(d.squeeze, option->squeeze_min);
+    EXPECT_LE(d.squeeze, option->squeeze_max);
     for (std::size_t k = 0; k < 3; ++k) {
       EXPECT_LE(std::abs(d.approach.offset_m[k]), r.approach_offset_m);
       EXPECT_LE(std::abs(d.approach.rotation_rad[k]), r.approach_angle_rad);
@@ -75,7 +79,7 @@ TEST(GraspVariety, RandomisedDrawIsDeterministicPerSeedAndDiffersAcrossSeeds) {
 
 TEST(GraspVariety, RandomisedDrawsEveryListedTypeAndMovesTheIdleFingers) {
   GraspIntent intent = randomised_intent(SimObject::RigidBlock);
-  intent.grasp_types = {GraspType::TripodPrecision, GraspType::Pinch};
+  intent.grasp_types = {GraspOption{GraspType::TripodPrecision}, GraspOption{GraspType::Pinch}};
   std::map<GraspType, int> seen;
   double idle_spread = 0.0;
   for (std::uint64_t seed = 1; seed < 30; ++seed) {

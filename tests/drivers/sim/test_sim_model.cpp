@@ -65,7 +65,7 @@ TEST(SimModel, SceneHasTheHandObjectsAndCameraMount) {
   EXPECT_DOUBLE_EQ(m.opt.timestep, 0.001);
   for (SimObject o : kCalibrationObjects) {
     EXPECT_GE(mj_name2id(&m, mjOBJ_BODY, std::string(object_name(o)).c_str()), 0) << object_name(o);
-    EXPECT_GE(scene.index.object_geom[object_index(o)], 0);
+    EXPECT_GE(scene.index.object_geom(o), 0);
   }
   EXPECT_GE(scene.index.fisheye_site, 0);
   EXPECT_GE(mj_name2id(&m, mjOBJ_CAMERA, "fisheye"), 0);
@@ -100,12 +100,8 @@ TEST(SimModel, RobotDynamicsMatchTheSceneDefaults) {
 TEST(SimModel, ObjectsAreOrderedByContactSoftness) {
   const LoadedScene scene = load_scene(default_scene_path());
   const mjModel& m = *scene.model;
-  auto timeconst = [&](SimObject o) {
-    return m.geom_solref[2 * scene.index.object_geom[object_index(o)]];
-  };
-  auto dmax = [&](SimObject o) {
-    return m.geom_solimp[5 * scene.index.object_geom[object_index(o)] + 1];
-  };
+  auto timeconst = [&](SimObject o) { return m.geom_solref[2 * scene.index.object_geom(o)]; };
+  auto dmax = [&](SimObject o) { return m.geom_solimp[5 * scene.index.object_geom(o) + 1]; };
   EXPECT_LT(timeconst(SimObject::RigidBlock), timeconst(SimObject::FoamCylinder));
   EXPECT_LT(timeconst(SimObject::RubberBall), timeconst(SimObject::FoamCylinder));
   EXPECT_LT(timeconst(SimObject::FoamCylinder), timeconst(SimObject::SpongeBlock));
@@ -191,14 +187,11 @@ TEST(SimModelBadInput, AValidModelThatIsNotTheRig) {
 
 TEST(SimModelBadInput, SceneWithWrongTimestep) {
   const fs::path dir = scratch("timestep");
-  std::ifstream in(default_scene_path());
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // The generated scene (objects in place, meshdir absolute) stands on its own.
+  std::string text = scene_mjcf(default_scene_path());
   const auto at = text.find("timestep=\"0.001\"");
   ASSERT_NE(at, std::string::npos);
   text.replace(at, 16, "timestep=\"0.002\"");
-  const auto meshdir = text.find("meshdir=\"../hand/meshes\"");
-  ASSERT_NE(meshdir, std::string::npos);
-  text.replace(meshdir, 24, "meshdir=\"" + (resources() / "hand" / "meshes").string() + "\"");
   write(dir / "scene.xml", text);
   try {
     HandSim sim(dir / "scene.xml", robot_dynamics());

@@ -106,7 +106,7 @@ TEST(RigEngine, WorksThroughTheScheduleAndMeasuresTheGap) {
   EXPECT_EQ(seen[2], SimObject::FreeSpace);
   EXPECT_GE(engine.activity_count(), 3u);
   const auto& live = engine.live_discrepancy();
-  EXPECT_GT(live.contact_ticks[object_index(SimObject::RubberBall)], 500u);
+  EXPECT_GT(live.contact_ticks(SimObject::RubberBall), 500u);
   EXPECT_GT(live.contact_mean(SimObject::RubberBall), live.free_mean(SimObject::FreeSpace));
   EXPECT_EQ(engine.instability_count(), 0);
 }
