@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/hand/hand_layout.hpp"
+#include "drivers/sim/grasp_intent.hpp"
 #include "drivers/sim/mujoco_model.hpp"
 #include "drivers/sim/sim_objects.hpp"
 #include "drivers/sim/sim_params.hpp"
@@ -50,6 +51,14 @@ class HandSim {
   void set_servo_mode(ServoMode mode);
   // The grasp pose of an object (the palm frame), from the scene's grasp site.
   MountPose grasp_pose(SimObject object) const;
+  // The palm's pose relative to the object's grasp pose for the grasps that
+  // follow (a Randomised approach); set_object() clears it. Moves the mount
+  // now and is kept across resets. The robot replaying a human demo sets the
+  // demo's approach, so both hands meet the object the same way.
+  void set_approach(const GraspApproach& approach);
+  const GraspApproach& approach() const { return approach_; }
+  // The mount pose for an object's grasp with an approach applied.
+  MountPose approach_pose(SimObject object, const GraspApproach& approach) const;
   // Moves the hand mount (the wrist); physics takes it from the next step.
   void set_mount_pose(const MountPose& pose);
   // A floating hand (task scenes) is put at the mount pose, at rest; the weld
@@ -63,6 +72,15 @@ class HandSim {
   // the previous ones. A MuJoCo failure (instability) resets to the last
   // reset posture and raises the instability counter instead of throwing.
   void step(const JointVector& setpoint_rad);
+
+  // Kinematics only (no physics step, state restored after): per finger, the
+  // smallest distance from its distal phalanx (the pad) or from any of its
+  // phalanges to the selected object with the hand at q, up to search_m
+  // (farther, or no object: search_m). Negative: penetration. The grasp
+  // solver closes fingers on the object with it.
+  enum class Phalanges : std::uint8_t { Distal = 0, All };
+  std::array<double, kFingerCount> finger_clearance_m(const JointVector& q_rad, double search_m,
+                                                      Phalanges phalanges = Phalanges::Distal);
 
   double time_s() const;
   double timestep_s() const;
@@ -89,7 +107,9 @@ class HandSim {
   LoadedScene scene_;
   HandDynamics dynamics_;
   SimObject object_ = SimObject::FreeSpace;
-  std::array<MountPose, kObjectCount> grasp_poses_{};
+  std::vector<MountPose> grasp_poses_;  // per index().objects entry
+  MountPose free_pose_;
+  GraspApproach approach_;
   JointVector last_setpoint_{};
   JointVector reset_posture_{};
   ContactState contacts_;
