@@ -13,7 +13,7 @@ seedumi_warnings(seedumi_cli_lib)
 # commands as the tool does. Ctrl-C stays a clean stop with libtorch's threads because
 # stop_signals.cpp uses a handler, not thread masks.
 add_library(seedumi_cli_calibrate STATIC cmd_calibrate.cpp cmd_calibrate_replay.cpp
-                                         cmd_calibrate_stages.cpp cmd_export.cpp cmd_teleop.cpp
+                                         cmd_calibrate_stages.cpp cmd_calibrate_study.cpp cmd_export.cpp cmd_teleop.cpp
                                          cmd_collect.cpp cmd_rollout.cpp
                                          cmd_eval.cpp)
 seedumi_layer(seedumi_cli_calibrate cli)

@@ -1,7 +1,8 @@
 // seedumi calibrate all --rig sim --scale tiny|quick|paper [--seed N] [--save] [--json]
 // The stage commands in one go over the catalog (app/pipelines/calibration/catalog_calibration):
 // babbling -> f_θ0 and the polynomial baseline -> the sim operator's demos -> paired replay ->
-// g_φ -> Eq. 1, then P−, P+, the polynomial and the baselines judged on held-out demos
+// g_φ -> Eq. 1, then P−, P+, the polynomial and the baselines judged on the validation demos and
+// scored once on the test demos (disjoint seed ranges, core/calibration seed_splits)
 // (encoder-tracking RMSE: free vs contact by the human side's ground truth, hold vs moving,
 // contact excess, per object) and the verdict on P+ (per object). Every babbling, demo and
 // replay episode is recorded in --data's catalog.
@@ -16,6 +17,7 @@
 #include "app/cli/cli_context.hpp"
 #include "app/cli/cmd_calibrate_replay.hpp"
 #include "app/cli/cmd_calibrate_stages.hpp"
+#include "app/cli/cmd_calibrate_study.hpp"
 #include "app/pipelines/calibration/catalog_calibration.hpp"
 #include "app/pipelines/calibration/mapping_store.hpp"
 #include "core/calibration/mapping_verdict.hpp"
@@ -43,6 +45,7 @@ struct CalibrateOptions {
   std::size_t refine_rounds = 0;  // 0: the scale's default
   std::size_t train_grasps = 0;
   std::size_t heldout_grasps = 0;
+  std::size_t test_grasps = 0;
   int polynomial_degree = 0;  // 0: the scale's default
   std::vector<std::string> unseen_objects;
   bool save = false;
@@ -68,18 +71,28 @@ void print_row(const std::string& name, const nlohmann::json& m) {
               m["contact_excess_rad"].get<double>(), m["contact_max_abs_rad"].get<double>());
 }
 
-void print_text(const nlohmann::json& j) {
-  std::printf("calibration on the sim rig: %llu paired episodes, %llu held-out, %.1f s\n",
-              static_cast<unsigned long long>(j["paired_episodes"].get<std::uint64_t>()),
-              static_cast<unsigned long long>(j["heldout_episodes"].get<std::uint64_t>()),
-              j["wall_s"].get<double>());
-  std::printf("contact: %s\n", j["scoring"]["contact_source"].get<std::string>().c_str());
-  std::printf("%-20s %9s %9s %9s %9s %9s %9s  (RMSE, rad)\n", "mapping", "free", "contact", "hold",
-              "moving", "excess", "cont_max");
-  for (const auto& [name, m] : j["mappings"].items()) {
+void print_split(const char* title, const nlohmann::json& mappings) {
+  std::printf("%s\n%-20s %9s %9s %9s %9s %9s %9s  (RMSE, rad)\n", title, "mapping", "free",
+              "contact", "hold", "moving", "excess", "cont_max");
+  for (const auto& [name, m] : mappings.items()) {
     print_row(name, m);
     for (const auto& [object, o] : m["per_object"].items()) print_row("  " + object, o);
   }
+}
+
+void print_text(const nlohmann::json& j) {
+  std::printf(
+      "calibration on the sim rig: %llu paired episodes, %llu validation, %llu test, %.1f s\n",
+      static_cast<unsigned long long>(j["paired_episodes"].get<std::uint64_t>()),
+      static_cast<unsigned long long>(j["heldout_episodes"].get<std::uint64_t>()),
+      static_cast<unsigned long long>(j["test_episodes"].get<std::uint64_t>()),
+      j["wall_s"].get<double>());
+  std::printf("exoskeleton units: human %llu, robot %llu\n",
+              static_cast<unsigned long long>(j["exo_units"]["human_seed"].get<std::uint64_t>()),
+              static_cast<unsigned long long>(j["exo_units"]["robot_seed"].get<std::uint64_t>()));
+  std::printf("contact: %s\n", j["scoring"]["contact_source"].get<std::string>().c_str());
+  print_split("validation split (the verdict's figures):", j["mappings"]);
+  print_split("test split (scored once, after everything was chosen):", j["test_mappings"]);
   if (j.contains("verdict"))
     std::printf("verdict on P+: %s\n",
                 j["verdict"]["passed"].get<bool>()
@@ -110,6 +123,7 @@ int run_calibrate(const GlobalOptions& global, const CalibrateOptions& o) {
   if (o.refine_rounds > 0) options.refine_rounds = o.refine_rounds;
   if (o.train_grasps > 0) options.train_grasps_per_object = o.train_grasps;
   if (o.heldout_grasps > 0) options.heldout_grasps_per_object = o.heldout_grasps;
+  if (o.test_grasps > 0) options.test_grasps_per_object = o.test_grasps;
   if (o.polynomial_degree != 0) options.polynomial_degree = o.polynomial_degree;
   options.unseen_objects = o.unseen_objects;  // checked by the pipeline, names listed
   // Ctrl-C sets a pending stop; the watch turns it into the cancel flag.
@@ -168,6 +182,7 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
   cmd->require_subcommand(1);
   add_calibrate_replay_command(*cmd, run);
   add_calibrate_stage_commands(*cmd, run);
+  add_calibrate_study_command(*cmd, run);
   auto* all = cmd->add_subcommand(
       "all",
       "babbling, f0, paired replay, forward model, Eq. 1; P-/P+/polynomial and baselines on "
@@ -192,7 +207,10 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
   all->add_option("--refine-rounds", opts->refine_rounds,
                   "replay-and-refine rounds of M.2 (2 = one more round)");
   all->add_option("--train-grasps", opts->train_grasps, "paired training grasps per object");
-  all->add_option("--heldout-grasps", opts->heldout_grasps, "held-out grasps per object");
+  all->add_option("--heldout-grasps", opts->heldout_grasps,
+                  "validation grasps per object (the verdict and the rounds are judged on them)");
+  all->add_option("--test-grasps", opts->test_grasps,
+                  "test grasps per object (scored once, at the end)");
   all->add_option("--polynomial-degree", opts->polynomial_degree,
                   "degree of the per-joint polynomial baseline (1..12; default 3)");
   all->add_option("--unseen-object", opts->unseen_objects,

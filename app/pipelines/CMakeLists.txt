@@ -5,6 +5,8 @@ add_library(seedumi_pipelines STATIC
   # Calibration (paper §4, M.1 + M.2): stage by stage over the catalog (catalog_*), sequenced
   # by one pipeline (catalog_calibration), one artifact writer (mapping_store).
   calibration/calibration_data.cpp
+  calibration/calibration_study.cpp
+  calibration/calibration_study_charts.cpp
   calibration/catalog_babbling.cpp
   calibration/catalog_calibration.cpp
   calibration/catalog_demos.cpp

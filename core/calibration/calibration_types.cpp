@@ -2,6 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <utility>
+
+#include "core/errors.hpp"
 
 namespace seedumi {
 
@@ -64,8 +68,48 @@ std::optional<CalibrationScale> scale_from_name(std::string_view name) {
   return std::nullopt;
 }
 
-const MappingEvaluation* find_evaluation(const CalibrationReport& report, std::string_view name) {
-  for (const MappingEvaluation& m : report.mappings)
+std::string split_name(DataSplit split) {
+  switch (split) {
+    case DataSplit::Train:
+      return "train";
+    case DataSplit::Validation:
+      return "validation";
+    case DataSplit::Test:
+      return "test";
+  }
+  return "unknown";
+}
+
+SeedSplits seed_splits(const CalibrationOptions& o, std::size_t object_count) {
+  const std::uint64_t max_seed = std::numeric_limits<std::uint64_t>::max() / (4 * kSplitSeedSpan);
+  if (o.seed > max_seed)
+    throw ConfigError("calibration: seed " + std::to_string(o.seed) + " is too large (at most " +
+                      std::to_string(max_seed) + ")");
+  const std::uint64_t base = o.seed * 3 * kSplitSeedSpan;
+  SeedSplits s;
+  s.train = {base, o.train_grasps_per_object * object_count};
+  s.validation = {base + kSplitSeedSpan, o.heldout_grasps_per_object * object_count};
+  s.test = {base + 2 * kSplitSeedSpan, o.test_grasps_per_object * object_count};
+  for (const auto& [name, range] :
+       {std::pair{"training", s.train}, {"validation", s.validation}, {"test", s.test}})
+    if (range.count > kSplitSeedSpan)
+      throw ConfigError(std::string("calibration: the ") + name + " split needs " +
+                        std::to_string(range.count) + " grasps, more than the " +
+                        std::to_string(kSplitSeedSpan) + " seeds a split owns");
+  return s;
+}
+
+ExoUnitSeeds exo_unit_seeds(const CalibrationOptions& o) {
+  ExoUnitSeeds u;
+  u.human = o.human_exo_seed.value_or(2 * o.seed - 1);
+  u.robot = o.robot_exo_seed.value_or(2 * o.seed);
+  return u;
+}
+
+const MappingEvaluation* find_evaluation(const CalibrationReport& report, std::string_view name,
+                                         DataSplit split) {
+  const auto& list = split == DataSplit::Test ? report.test_mappings : report.mappings;
+  for (const MappingEvaluation& m : list)
     if (m.name == name) return &m;
   return nullptr;
 }
@@ -77,6 +121,7 @@ CalibrationOptions calibration_options(CalibrationScale scale) {
       o.babbling_s = 200.0;  // the sweeps reach the last finger at ~190 s
       o.train_grasps_per_object = 1;
       o.heldout_grasps_per_object = 1;
+      o.test_grasps_per_object = 1;
       o.f_hidden = {16};
       o.g_hidden = {16};
       o.f_epochs = 3;
@@ -94,6 +139,7 @@ CalibrationOptions calibration_options(CalibrationScale scale) {
       o.babbling_s = 600.0;
       o.train_grasps_per_object = 50;  // 5 objects x 50 = 250 paired episodes
       o.heldout_grasps_per_object = 5;
+      o.test_grasps_per_object = 5;
       // Joint-local nets see 20x the rows of a dense one: 64-64 is as accurate on this rig and
       // keeps Eq. 1 at paper scale inside the 10-minute goal (bench/learn_bench.cpp).
       o.f_epochs = 100;
@@ -135,6 +181,29 @@ nlohmann::json summary_with_joints(const TrackingMetrics& m) {
   e["joint_contact_excess_rad"] = m.contact_excess.rad;
   return e;
 }
+nlohmann::json mappings_json(const std::vector<MappingEvaluation>& list) {
+  nlohmann::json maps = nlohmann::json::object();
+  for (const auto& m : list) {
+    // Per joint, HandLayout order: what the report's heatmap shows.
+    nlohmann::json e = summary_with_joints(m.overall);
+    e["joint_lag_s"] = m.overall.lag.lag_s;
+    nlohmann::json per = nlohmann::json::object();
+    for (const auto& [name, metrics] : m.per_object) per[name] = summary_with_joints(metrics);
+    e["per_object"] = std::move(per);
+    maps[m.name] = std::move(e);
+  }
+  return maps;
+}
+
+nlohmann::json to_json(const SeedRange& r) {
+  return {{"first", r.first}, {"count", r.count}};
+}
+
+nlohmann::json to_json(const SeedSplits& s) {
+  return {{"train", to_json(s.train)},
+          {"validation", to_json(s.validation)},
+          {"test", to_json(s.test)}};
+}
 }  // namespace
 
 nlohmann::json to_json(const CalibrationOptions& o) {
@@ -145,6 +214,7 @@ nlohmann::json to_json(const CalibrationOptions& o) {
   return {{"babbling_s", o.babbling_s},
           {"train_grasps_per_object", o.train_grasps_per_object},
           {"heldout_grasps_per_object", o.heldout_grasps_per_object},
+          {"test_grasps_per_object", o.test_grasps_per_object},
           {"history_length_k", o.history_length},
           {"f_layout", layout(o.f_layout)},
           {"g_layout", layout(o.g_layout)},
@@ -162,41 +232,43 @@ nlohmann::json to_json(const CalibrationOptions& o) {
           {"forward_model_stride", o.forward_model_stride},
           {"polynomial_degree", o.polynomial_degree},
           {"seed", o.seed},
-          {"heldout_seed_offset", o.heldout_seed_offset},
+          {"human_exo_seed", o.human_exo_seed ? nlohmann::json(*o.human_exo_seed) : nullptr},
+          {"robot_exo_seed", o.robot_exo_seed ? nlohmann::json(*o.robot_exo_seed) : nullptr},
           {"refine_rounds", o.refine_rounds},
           {"unseen_objects", o.unseen_objects}};
 }
 
 nlohmann::json to_json(const CalibrationReport& r) {
-  nlohmann::json j{{"cancelled", r.cancelled},
-                   {"wall_s", r.wall_s},
-                   {"babbling_s", r.options.babbling_s},
-                   {"babbling_samples", r.babbling_samples},
-                   {"paired_episodes", r.train_seeds.size()},
-                   {"paired_rows", r.paired_rows},
-                   {"heldout_episodes", r.heldout_seeds.size()},
-                   {"train_seeds", r.train_seeds},
-                   {"heldout_seeds", r.heldout_seeds},
-                   {"objects", r.objects},
-                   {"f0_val_loss", r.f0_val_loss},
-                   {"g_val_loss", r.g_val_loss},
-                   {"f0_loss", r.f0_loss},
-                   {"episodes",
-                    {{"babbling", r.babbling_uids},
-                     {"training", r.train_episode_uids},
-                     {"heldout", r.heldout_episode_uids},
-                     {"replays", r.replay_uids}}}};
-  nlohmann::json maps = nlohmann::json::object();
-  for (const auto& m : r.mappings) {
-    // Per joint, HandLayout order: what the report's heatmap shows.
-    nlohmann::json e = summary_with_joints(m.overall);
-    e["joint_lag_s"] = m.overall.lag.lag_s;
-    nlohmann::json per = nlohmann::json::object();
-    for (const auto& [name, metrics] : m.per_object) per[name] = summary_with_joints(metrics);
-    e["per_object"] = std::move(per);
-    maps[m.name] = std::move(e);
-  }
-  j["mappings"] = std::move(maps);
+  nlohmann::json j{
+      {"cancelled", r.cancelled},
+      {"wall_s", r.wall_s},
+      {"babbling_s", r.options.babbling_s},
+      {"babbling_samples", r.babbling_samples},
+      {"paired_episodes", r.train_seeds.size()},
+      {"paired_rows", r.paired_rows},
+      {"heldout_episodes", r.heldout_seeds.size()},
+      {"train_seeds", r.train_seeds},
+      {"heldout_seeds", r.heldout_seeds},
+      {"test_episodes", r.test_seeds.size()},
+      {"test_seeds", r.test_seeds},
+      {"splits", to_json(r.splits)},
+      {"exo_units", {{"human_seed", r.exo_units.human}, {"robot_seed", r.exo_units.robot}}},
+      {"objects", r.objects},
+      {"f0_val_loss", r.f0_val_loss},
+      {"g_val_loss", r.g_val_loss},
+      {"f0_loss", r.f0_loss},
+      {"episodes",
+       {{"babbling", r.babbling_uids},
+        {"training", r.train_episode_uids},
+        {"heldout", r.heldout_episode_uids},
+        {"test", r.test_episode_uids},
+        {"replays", r.replay_uids}}}};
+  // "mappings" is the validation split (what the verdict judged), "test_mappings" the test
+  // split; "mappings_split" says so for a reader of the JSON alone.
+  j["mappings"] = mappings_json(r.mappings);
+  j["mappings_split"] = split_name(DataSplit::Validation);
+  j["test_mappings"] = mappings_json(r.test_mappings);
+  j["test_mappings_split"] = split_name(DataSplit::Test);
   j["scoring"] = {{"contact_source", r.contact_source},
                   {"hold_rule", to_json(r.hold_rule)},
                   {"p_minus_offset_rad", r.free_space_offset_rad}};

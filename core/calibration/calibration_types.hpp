@@ -30,10 +30,33 @@ std::optional<CalibrationScale> scale_from_name(std::string_view name);
 // learn it from whole-hand data.
 enum class PoseContext : std::uint8_t { None = 1, Pose };
 
+// The three disjoint sets of grasps of a run: M.2 trains on Train, every setting and the verdict
+// are judged on Validation, and Test is scored once, at the end, for the report only.
+enum class DataSplit : std::uint8_t { Train = 1, Validation, Test };
+std::string split_name(DataSplit split);  // "train", "validation", "test"
+
+// Grasp seeds [first, first + count).
+struct SeedRange {
+  std::uint64_t first = 0;
+  std::uint64_t count = 0;
+  std::uint64_t end() const { return first + count; }
+  bool overlaps(const SeedRange& other) const {
+    return count > 0 && other.count > 0 && first < other.end() && other.first < end();
+  }
+};
+// Each split of a run owns kSplitSeedSpan seeds, and a run with seed s owns the 3 spans from
+// s * 3 * kSplitSeedSpan: no split of one run shares a grasp with another split, nor with any
+// split of a run of another seed (the studies give every run its own seed).
+inline constexpr std::uint64_t kSplitSeedSpan = 100000;
+struct SeedSplits {
+  SeedRange train, validation, test;
+};
+
 struct CalibrationOptions {
   double babbling_s = 200.0;                  // default.json sweeps every joint once in ~190 s
   std::size_t train_grasps_per_object = 3;    // paired episodes per object for M.2
-  std::size_t heldout_grasps_per_object = 2;  // evaluation episodes per object (other seeds)
+  std::size_t heldout_grasps_per_object = 2;  // validation episodes per object (verdict, rounds)
+  std::size_t test_grasps_per_object = 2;     // test episodes per object, scored once at the end
   std::size_t history_length = 4;             // K
   // f: one net per joint (shared weights) by default; see learn::MlpLayout for why.
   learn::MlpLayout f_layout = learn::MlpLayout::JointLocal;
@@ -56,7 +79,11 @@ struct CalibrationOptions {
   std::size_t forward_model_stride = 1;
   int polynomial_degree = 3;
   std::uint64_t seed = 1;
-  std::uint64_t heldout_seed_offset = 100000;  // held-out grasp seeds start here
+  // The exoskeleton units of this run, each drawn within the rig's manufacturing tolerances
+  // (core/exo/exo_unit.hpp) from its seed; absent: derived from `seed` (exo_unit_seeds), so
+  // every run of a study wears other units. The report records the seeds used.
+  std::optional<std::uint64_t> human_exo_seed{};
+  std::optional<std::uint64_t> robot_exo_seed{};
   // M.2 replay-and-refine rounds: each replays the demonstrations through the current mapping,
   // refits g on all replays so far and fine-tunes again (paper §4: "one more round on request").
   std::size_t refine_rounds = 1;
@@ -65,6 +92,18 @@ struct CalibrationOptions {
   std::vector<std::string> unseen_objects;
 };
 CalibrationOptions calibration_options(CalibrationScale scale);
+
+// The run's grasp seeds per split for `object_count` objects (the train range counts every
+// object, unseen ones too, so leaving one out does not move the others' seeds). ConfigError
+// when a split needs more than kSplitSeedSpan seeds or the seed is too large for its spans.
+SeedSplits seed_splits(const CalibrationOptions& options, std::size_t object_count);
+
+// The units a run wears when the options name none: human 2s - 1, robot 2s (seed 1 wears the
+// rig's default units 1 and 2).
+struct ExoUnitSeeds {
+  std::uint64_t human = 1, robot = 2;
+};
+ExoUnitSeeds exo_unit_seeds(const CalibrationOptions& options);
 
 struct MappingEvaluation {
   // "p_minus", "p_plus", "polynomial" and the baselines "robot_unit_inverse" (sim oracle),
@@ -87,20 +126,27 @@ struct CalibrationReport {
   std::size_t babbling_samples = 0;
   std::size_t paired_rows = 0;
   std::vector<std::uint64_t> train_seeds;    // grasp seeds used for M.2 training
-  std::vector<std::uint64_t> heldout_seeds;  // grasp seeds used for evaluation
+  std::vector<std::uint64_t> heldout_seeds;  // grasp seeds of the validation split
+  std::vector<std::uint64_t> test_seeds;     // grasp seeds of the test split
+  SeedSplits splits;                         // the ranges they were drawn from
+  ExoUnitSeeds exo_units;                    // the exoskeleton units the run wore
   std::vector<std::string> objects;          // catalog names, in the order they were grasped
   // The catalog episodes behind the figures (the one-shot pipeline records every one of them).
   std::vector<std::string> babbling_uids;
   std::vector<std::string> train_episode_uids;    // human_demo, paired training
-  std::vector<std::string> heldout_episode_uids;  // human_demo, evaluation only
+  std::vector<std::string> heldout_episode_uids;  // human_demo, validation split
+  std::vector<std::string> test_episode_uids;     // human_demo, test split
   std::vector<std::string> replay_uids;           // robot_replay of the training demos, all rounds
   double f0_val_loss = 0.0;                       // normalised units
   std::vector<double> f0_loss;                    // f_θ0 validation loss per epoch
   double g_val_loss = 0.0;
-  std::vector<MappingEvaluation> mappings;  // p_minus, p_plus, polynomial, the baselines
-  std::string contact_source;               // how the evaluation told contact from free space
-  HoldRule hold_rule;                       // and hold from moving
-  JointVector free_space_offset_rad{};      // the p_minus_offset baseline's offset
+  // On the validation split (the verdict's figures): p_minus, p_plus, polynomial, the baselines.
+  std::vector<MappingEvaluation> mappings;
+  // The same mappings on the test split, scored once after everything was chosen.
+  std::vector<MappingEvaluation> test_mappings;
+  std::string contact_source;           // how the evaluation told contact from free space
+  HoldRule hold_rule;                   // and hold from moving
+  JointVector free_space_offset_rad{};  // the p_minus_offset baseline's offset
   std::vector<RoundReport> rounds;
   // The fitted mappings (absent when cancelled before they existed).
   std::optional<learn::MlpRegressor> f0_model;
@@ -110,9 +156,10 @@ struct CalibrationReport {
   double wall_s = 0.0;
 };
 
-// The report's evaluation of one mapping ("p_minus", "p_plus", "polynomial"); nullptr when the
-// evaluate stage has not scored it.
-const MappingEvaluation* find_evaluation(const CalibrationReport& report, std::string_view name);
+// The report's evaluation of one mapping ("p_minus", "p_plus", "polynomial") on a split
+// (Validation or Test); nullptr when the evaluate stage has not scored it.
+const MappingEvaluation* find_evaluation(const CalibrationReport& report, std::string_view name,
+                                         DataSplit split = DataSplit::Validation);
 
 enum class CalibrationStage : std::uint8_t {
   Babbling = 1,     // M.1 motor babbling on the robot

@@ -97,13 +97,14 @@ RobotCheckPage::RobotCheckPage(CalibrationWizard& wizard) : wizard_(wizard) {
                                              : std::optional<std::string>(unseen.toStdString()));
     const CalibrationOptions o = wizard_.options();
     estimate_->setText(
-        tr("Babbling %1 s of robot time; %2 training and %3 held-out grasps per object; "
-           "f and g: %4 epochs, fine-tuning %5 epochs.")
+        tr("Babbling %1 s of robot time; %2 training, %3 validation and %6 test grasps per "
+           "object; f and g: %4 epochs, fine-tuning %5 epochs.")
             .arg(o.babbling_s, 0, 'f', 0)
             .arg(o.train_grasps_per_object)
             .arg(o.heldout_grasps_per_object)
             .arg(o.f_epochs)
-            .arg(o.finetune_epochs));
+            .arg(o.finetune_epochs)
+            .arg(o.test_grasps_per_object));
   };
   connect(scale_, &QComboBox::currentIndexChanged, this, update_options);
   connect(unseen_, &QComboBox::currentIndexChanged, this, update_options);
@@ -413,7 +414,8 @@ void ReplayPage::onStarted() {
     table_->setItem(r.row, kObjectName, new QTableWidgetItem(qs(object)));
     table_->setItem(r.row, kObjectRole,
                     new QTableWidgetItem(unseen ? tr("unseen: evaluated only") : tr("trained on")));
-    r.demos.total = int((unseen ? 0 : o.train_grasps_per_object) + o.heldout_grasps_per_object);
+    r.demos.total = int((unseen ? 0 : o.train_grasps_per_object) + o.heldout_grasps_per_object +
+                        o.test_grasps_per_object);
     r.replays.total = unseen ? 0 : int(o.train_grasps_per_object);
     table_->setItem(r.row, kDemos, new QTableWidgetItem);
     table_->setItem(r.row, kReplays, new QTableWidgetItem);

@@ -97,8 +97,11 @@ void ReportPage::onProgress(const CalibrationProgress&) {}
 
 void ReportPage::onDone() {
   showReport(wizard_.backend().report());
-  setStatus(
-      tr("Evaluated on %1 held-out grasps").arg(wizard_.backend().report().heldout_seeds.size()));
+  const CalibrationReport& r = wizard_.backend().report();
+  setStatus(tr("Judged on %1 validation grasps; %2 test grasps scored once (calibrate all --json "
+               "reports them)")
+                .arg(r.heldout_seeds.size())
+                .arg(r.test_seeds.size()));
 }
 
 void ReportPage::showReport(const CalibrationReport& r) {

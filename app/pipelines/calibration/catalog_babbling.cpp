@@ -99,7 +99,9 @@ BabbleStageResult babble_to_catalog(const DataRoot& root, Catalog& catalog,
   }
   BabbleStageResult out;
   // Phase 1, in memory: a cancelled or degenerate run (DegenerateRunError) records nothing.
-  SimRobot robot;
+  SimRobotConfig robot_config;
+  if (o.robot_exo_seed) robot_config.exo_seed = *o.robot_exo_seed;
+  SimRobot robot(robot_config);
   BabblingRun run;
   try {
     run = run_babbling(robot, protocol, bopt);

@@ -28,8 +28,10 @@ bool is_unseen(const CalibrationOptions& o, SimObject object) {
 void validate(const CalibrationOptions& o) {
   if (!(o.babbling_s > 0.5) || !std::isfinite(o.babbling_s))
     throw ConfigError("calibration: babbling_s must be > 0.5 s");
-  if (o.train_grasps_per_object == 0 || o.heldout_grasps_per_object == 0)
-    throw ConfigError("calibration: at least one training and one held-out grasp per object");
+  if (o.train_grasps_per_object == 0 || o.heldout_grasps_per_object == 0 ||
+      o.test_grasps_per_object == 0)
+    throw ConfigError(
+        "calibration: at least one training, one validation and one test grasp per object");
   if (o.babbling_stride == 0 || o.forward_model_stride == 0)
     throw ConfigError("calibration: babbling_stride and forward_model_stride must be >= 1");
   if (o.refine_rounds == 0) throw ConfigError("calibration: refine_rounds must be >= 1");
@@ -48,8 +50,7 @@ void validate(const CalibrationOptions& o) {
   }
   if (o.unseen_objects.size() >= kCalibrationObjects.size())
     throw ConfigError("calibration: at least one object must be left for paired training");
-  if (o.heldout_seed_offset < o.train_grasps_per_object * kCalibrationObjects.size())
-    throw ConfigError("calibration: heldout_seed_offset overlaps the training seeds");
+  seed_splits(o, kCalibrationObjects.size());  // throws when a split outgrows its seeds
 }
 
 StageControl control_of(const CalibrationProgressFn& progress, const CancelToken& cancel) {
@@ -73,6 +74,18 @@ struct RunModel {
   std::filesystem::path folder;
 };
 
+// Seeds [range.first, range.first + per_object * objects) as requests, object by object.
+void request_split(const SeedRange& range, std::size_t per_object, const char* role,
+                   const std::vector<SimObject>& objects, std::vector<SimDemoRequest>& requests,
+                   std::vector<std::uint64_t>& seeds) {
+  std::uint64_t seed = range.first;
+  for (const SimObject object : objects)
+    for (std::size_t g = 0; g < per_object; ++g) {
+      seeds.push_back(seed);
+      requests.push_back({std::string(object_name(object)), seed++, role});
+    }
+}
+
 // A mapping the held-out demos are replayed through, and the name the report gives it.
 struct HeldOutCandidate {
   std::string report_name;
@@ -93,7 +106,8 @@ struct CatalogCalibration::State {
   std::optional<MlpRegressor> f_current;
   std::optional<PolynomialBaseline> polynomial;
   std::optional<RunModel> f0, current;
-  std::vector<std::string> train_uids, heldout_uids;
+  std::vector<std::string> train_uids, heldout_uids, test_uids;
+  ExoUnitSeeds exo;
   std::vector<std::string> replays;  // every committed round's replays, oldest first
   std::size_t rounds = 0;
 
@@ -123,9 +137,11 @@ struct CatalogCalibration::State {
     return m;
   }
 
-  // The held-out demos replayed through each candidate and scored; nullopt when cancelled.
+  // The demos of one split (validation unless said) replayed through each candidate and
+  // scored; nullopt when cancelled.
   std::optional<std::vector<MappingEvaluation>> evaluate_held_out(
-      const std::vector<HeldOutCandidate>& candidates, const StageControl& control) {
+      const std::vector<HeldOutCandidate>& candidates, const StageControl& control,
+      DataSplit split = DataSplit::Validation) {
     std::vector<ReplayMapping> loaded;
     for (const HeldOutCandidate& c : candidates)
       loaded.push_back(ReplayMapping::load(c.source, options.history_length, c.uid));
@@ -134,8 +150,9 @@ struct CatalogCalibration::State {
       mappings.push_back({candidates[i].report_name, candidates[i].uid, &loaded[i]});
     EvaluateStageOptions eo;
     eo.rig = rig;
-    const EvaluateStageResult r =
-        score_mappings(root, catalog, heldout_uids, mappings, eo, control);
+    eo.robot_exo_seed = exo.robot;
+    const EvaluateStageResult r = score_mappings(
+        root, catalog, split == DataSplit::Test ? test_uids : heldout_uids, mappings, eo, control);
     if (!r.error.empty()) throw Error("calibration: evaluating " + r.error);
     if (r.cancelled || control.cancelled()) return std::nullopt;
     if (r.scores.size() != candidates.size())
@@ -158,6 +175,7 @@ struct CatalogCalibration::State {
     ro.history_length_k = options.history_length;
     ro.cancel = control.cancel;
     ro.progress_every_ticks = 1000;
+    ro.robot_exo_seed = exo.robot;
     ro.progress = [&](const PairedReplayProgress& p) {
       if (p.replay_uid.empty()) return;  // one event per replayed demo, named by its object
       const auto human = catalog.get_episode(train_uids[p.episodes_done - 1]);
@@ -213,6 +231,7 @@ struct CatalogCalibration::State {
     rounds = 0;
     report.rounds.clear();
     report.mappings.clear();
+    report.test_mappings.clear();
   }
 };
 
@@ -225,7 +244,12 @@ CatalogCalibration::CatalogCalibration(DataRoot root, Catalog& catalog, std::str
   validate(options);
   s_->rig = std::move(rig);
   s_->options = std::move(options);
+  s_->exo = exo_unit_seeds(s_->options);
+  s_->options.human_exo_seed = s_->exo.human;
+  s_->options.robot_exo_seed = s_->exo.robot;
   s_->report.options = s_->options;
+  s_->report.exo_units = s_->exo;
+  s_->report.splits = seed_splits(s_->options, kCalibrationObjects.size());
   const TimeNs now = realtime_now_ns();
   // The run's id, shaped like a mapping uid ("cal-<utc>-<random>").
   s_->run_id =
@@ -258,6 +282,7 @@ StageResult CatalogCalibration::babble(const CalibrationProgressFn& progress,
   b.duration_s = s.options.babbling_s;
   b.seed = s.options.seed;
   b.live_samples = true;
+  b.robot_exo_seed = s.exo.robot;
   const BabbleStageResult r = babble_to_catalog(s.root, s.catalog, b, s.control(progress, cancel));
   if (r.cancelled) return StageResult::Cancelled;
   s.babbling_uid = r.episode_uid;
@@ -309,31 +334,31 @@ StageResult CatalogCalibration::demonstrate(const CalibrationProgressFn& progres
                                             const CancelToken& cancel) {
   State& s = *s_;
   const CalibrationOptions& o = s.options;
-  // Unseen objects are left out of M.2 and only evaluated; held-out grasps use other seeds.
-  std::vector<SimDemoRequest> requests;
-  std::vector<std::uint64_t> train_seeds, heldout_seeds;
+  // Unseen objects are left out of M.2 and only evaluated (their training seeds stay unused,
+  // so the others' seeds do not move); validation and test grasps come from their own ranges.
+  const SeedSplits splits = seed_splits(o, kCalibrationObjects.size());
+  const std::vector<SimObject> all(kCalibrationObjects.begin(), kCalibrationObjects.end());
   std::vector<std::string> objects;
-  std::uint64_t seed = o.seed;
-  for (const SimObject object : kCalibrationObjects) {
-    objects.emplace_back(object_name(object));
-    if (is_unseen(o, object)) continue;
-    for (std::size_t g = 0; g < o.train_grasps_per_object; ++g) {
-      train_seeds.push_back(seed);
-      requests.push_back({std::string(object_name(object)), seed++, "training"});
-    }
-  }
-  seed = o.seed + o.heldout_seed_offset;
-  for (const SimObject object : kCalibrationObjects)
-    for (std::size_t g = 0; g < o.heldout_grasps_per_object; ++g) {
-      heldout_seeds.push_back(seed);
-      requests.push_back({std::string(object_name(object)), seed++, "held-out"});
-    }
-  const SimDemoBatch batch =
-      record_sim_demos(s.root, s.catalog, requests, s.rig, s.control(progress, cancel));
+  for (const SimObject object : all) objects.emplace_back(object_name(object));
+  std::vector<SimDemoRequest> requests;
+  std::vector<std::uint64_t> train_seeds, heldout_seeds, test_seeds;
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (!is_unseen(o, all[i]))
+      request_split({splits.train.first + i * o.train_grasps_per_object, o.train_grasps_per_object},
+                    o.train_grasps_per_object, "training", {all[i]}, requests, train_seeds);
+  request_split(splits.validation, o.heldout_grasps_per_object, "validation", all, requests,
+                heldout_seeds);
+  request_split(splits.test, o.test_grasps_per_object, "test", all, requests, test_seeds);
+  const SimDemoBatch batch = record_sim_demos(s.root, s.catalog, requests, s.rig,
+                                              s.control(progress, cancel), s.exo.human);
   if (batch.cancelled) return StageResult::Cancelled;
   const auto split = batch.episode_uids.begin() + static_cast<std::ptrdiff_t>(train_seeds.size());
+  const auto test_split = split + static_cast<std::ptrdiff_t>(heldout_seeds.size());
   s.train_uids.assign(batch.episode_uids.begin(), split);
-  s.heldout_uids.assign(split, batch.episode_uids.end());
+  s.heldout_uids.assign(split, test_split);
+  s.test_uids.assign(test_split, batch.episode_uids.end());
+  s.report.test_episode_uids = s.test_uids;
+  s.report.test_seeds = std::move(test_seeds);
   s.report.train_episode_uids = s.train_uids;
   s.report.heldout_episode_uids = s.heldout_uids;
   s.report.train_seeds = std::move(train_seeds);
@@ -406,23 +431,28 @@ StageResult CatalogCalibration::evaluate(const CalibrationProgressFn& progress,
   b.polynomial->save(paired_polynomial);
   ReplayMappingSource offset{ReplayMappingKind::Learned, s.f0->folder};
   offset.command_offset_rad = b.free_space_offset_rad;
-  const auto ev = s.evaluate_held_out(
-      {{"p_minus", s.f0->uid, {ReplayMappingKind::Learned, s.f0->folder}},
-       {"p_plus", s.current->uid, {ReplayMappingKind::Learned, s.current->folder}},
-       {"polynomial",
-        s.f0->uid + ".polynomial",
-        {ReplayMappingKind::Polynomial, s.f0->folder / kPolynomialFileName}},
-       {"robot_unit_inverse",
-        s.run_id + ".robot_unit_inverse",
-        {ReplayMappingKind::RobotUnitInverse, {}}},
-       {"p_minus_offset", s.run_id + ".p_minus_offset", offset},
-       {"polynomial_paired",
-        s.run_id + ".polynomial_paired",
-        {ReplayMappingKind::Polynomial, paired_polynomial}}},
-      s.control(progress, cancel));
+  ReplayMappingSource oracle{ReplayMappingKind::RobotUnitInverse, {}};
+  oracle.robot_exo_seed = s.exo.robot;
+  const std::vector<HeldOutCandidate> candidates{
+      {"p_minus", s.f0->uid, {ReplayMappingKind::Learned, s.f0->folder}},
+      {"p_plus", s.current->uid, {ReplayMappingKind::Learned, s.current->folder}},
+      {"polynomial",
+       s.f0->uid + ".polynomial",
+       {ReplayMappingKind::Polynomial, s.f0->folder / kPolynomialFileName}},
+      {"robot_unit_inverse", s.run_id + ".robot_unit_inverse", oracle},
+      {"p_minus_offset", s.run_id + ".p_minus_offset", offset},
+      {"polynomial_paired",
+       s.run_id + ".polynomial_paired",
+       {ReplayMappingKind::Polynomial, paired_polynomial}}};
+  const StageControl control = s.control(progress, cancel);
+  const auto ev = s.evaluate_held_out(candidates, control, DataSplit::Validation);
   if (!ev) return StageResult::Cancelled;
+  // The test split once, after every setting and round was fixed: the report's final figures.
+  const auto test = s.evaluate_held_out(candidates, control, DataSplit::Test);
+  if (!test) return StageResult::Cancelled;
   s.report.rounds.back().p_plus = (*ev)[1];
   s.report.mappings = *ev;
+  s.report.test_mappings = *test;
   s.report.free_space_offset_rad = b.free_space_offset_rad;
   return StageResult::Done;
 }

@@ -3,14 +3,19 @@
 // the studio's wizard alike: the stage commands' functions (catalog_stages.hpp) run in sequence,
 //   babble      M.1 motor babbling, recorded as a babbling episode
 //   fit         f_θ0 and the polynomial from that episode
-//   demonstrate the sim operator's grasps, recorded as human_demo episodes (training grasps of
-//               every object not left unseen, held-out grasps of every object, other seeds)
+//   demonstrate the sim operator's grasps, recorded as human_demo episodes: training grasps of
+//               every object not left unseen, validation and test grasps of every object, each
+//               split from its own seed range (seed_splits, never shared across runs)
 //   refine      one M.2 round: the training demos replayed through the current mapping
 //               (robot_replay episodes linked to them), g_φ on every round's replays plus
 //               babbling, Eq. 1 on this round's; from round 2 the mapping it starts from is
 //               scored on the held-out demos first (report().rounds[r].p_plus)
-//   evaluate    P−, P+ and the polynomial replayed for the held-out demos and scored (encoder
-//               tracking, free space vs contact from the recorded effort, per object)
+//   evaluate    P−, P+, the polynomial and the baselines replayed for the validation demos
+//               (report().mappings: what the verdict judges), then once for the test demos
+//               (report().test_mappings) and scored (encoder tracking, free space vs contact by
+//               the human side's ground truth, per object)
+// The run's two exoskeleton units come from exo_unit_seeds(options): the robot wears its unit
+// while babbling and replaying, the sim operator its own.
 // with one CalibrationProgress stream and one CancelToken. The models in progress are artifact
 // folders under <data>/calibration/<run>/ (not catalog mappings: the replays name them
 // "<run>.p_minus", "<run>.p_plus_r1", ...); only store_calibration registers the result.

@@ -52,7 +52,7 @@ std::string contact_intervals_ms(const HumanTrace& trace) {
 // One grasp's 1 kHz exoskeleton encoders into a staged human_demo episode, then committed.
 std::string record_one(EpisodeStore& store, Catalog& catalog, const SimDemoRequest& request,
                        const HumanTrace& trace, const std::string& session_uid,
-                       const std::string& rig, std::uint32_t random) {
+                       const std::string& rig, std::uint32_t random, std::uint64_t human_exo_seed) {
   EpisodeRecord record;
   record.started_ns = realtime_now_ns();
   record.uid = make_episode_uid(record.started_ns, random);
@@ -72,6 +72,7 @@ std::string record_one(EpisodeStore& store, Catalog& catalog, const SimDemoReque
   header.extra = {{"sim_grasp_seed", std::to_string(request.seed)},
                   {"sim_object", request.object},
                   {"calibration_role", request.role},
+                  {"sim_human_exo_seed", std::to_string(human_exo_seed)},
                   {std::string(kOperatorContactExtra), contact_intervals_ms(trace)}};
   const TimeNs origin_ns = header.start_anchor.monotonic_ns;
   CatalogRecording rec(store, catalog, record, std::move(header), EpisodeWriter::OwnRecorder);
@@ -97,7 +98,8 @@ std::string record_one(EpisodeStore& store, Catalog& catalog, const SimDemoReque
 
 SimDemoBatch record_sim_demos(const DataRoot& root, Catalog& catalog,
                               const std::vector<SimDemoRequest>& requests, const std::string& rig,
-                              const StageControl& control) {
+                              const StageControl& control,
+                              std::optional<std::uint64_t> human_exo_seed) {
   if (rig != "sim")
     throw ConfigError("demonstrations: rig '" + rig + "': only the simulated operator ('sim')");
   std::vector<SimObject> objects;
@@ -113,7 +115,9 @@ SimDemoBatch record_sim_demos(const DataRoot& root, Catalog& catalog,
   session.notes = "calibration grasps of the simulated operator";
   catalog.create_session(session);
   batch.session_uid = session.uid;
-  SimHuman human;
+  SimHumanConfig human_config;
+  if (human_exo_seed) human_config.exo_seed = *human_exo_seed;
+  SimHuman human(human_config);
   try {
     for (std::size_t i = 0; i < requests.size(); ++i) {
       // Between grasps only: each episode is recorded whole or not at all.
@@ -125,7 +129,8 @@ SimDemoBatch record_sim_demos(const DataRoot& root, Catalog& catalog,
       if (trace.samples.empty())
         throw ConfigError("sim human produced an empty grasp for " + requests[i].object);
       batch.episode_uids.push_back(record_one(store, catalog, requests[i], trace, session.uid, rig,
-                                              static_cast<std::uint32_t>(rng())));
+                                              static_cast<std::uint32_t>(rng()),
+                                              human_config.exo_seed));
       control.report(stage_event(CalibrationStage::Demonstrations, i + 1, requests.size(),
                                  "episodes", requests[i].object));
     }

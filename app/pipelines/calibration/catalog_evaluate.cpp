@@ -226,6 +226,7 @@ EvaluateStageResult score_mappings(const DataRoot& root, Catalog& catalog,
     ro.history_length_k = c.mapping->history_length_k();
     ro.cancel = control.cancel;
     ro.progress_every_ticks = 1000;
+    ro.robot_exo_seed = o.robot_exo_seed;
     ro.progress = [&](const PairedReplayProgress& p) {
       if (p.replay_uid.empty()) return;
       const auto h = catalog.get_episode(human_uids[p.episodes_done - 1]);

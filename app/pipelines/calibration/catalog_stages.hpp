@@ -69,6 +69,7 @@ struct BabbleStageOptions {
   // Also report the latest tick every simulated second (CalibrationProgress::sample, done in
   // ms): the wizard draws command vs encoder live.
   bool live_samples = false;
+  std::optional<std::uint64_t> robot_exo_seed{};  // the unit the robot wears (absent: the default)
 };
 
 struct BabbleStageResult {
@@ -240,7 +241,8 @@ struct EvaluateStageOptions {
   std::string polynomial_of;  // a mapping uid whose polynomial.json is evaluated too (optional)
   std::vector<std::string> human_uids;
   double contact_effort_fraction = kContactEffortFraction;  // the fallback rule only
-  HoldRule hold;  // the hold phase, from the human encoders
+  HoldRule hold;                                  // the hold phase, from the human encoders
+  std::optional<std::uint64_t> robot_exo_seed{};  // the unit the robot wears (absent: the default)
 };
 
 struct MappingScore {
@@ -319,7 +321,7 @@ PairedBaselines fit_paired_baselines(const DataRoot& root, const Catalog& catalo
 struct SimDemoRequest {
   std::string object;  // a calibration object, as the catalog names it
   std::uint64_t seed = 0;
-  std::string role;  // in the episode's notes ("training", "held-out")
+  std::string role;  // in the episode's notes ("training", "validation", "test")
 };
 
 struct SimDemoBatch {
@@ -331,8 +333,10 @@ struct SimDemoBatch {
 // The sim human grasps each object (drivers/sim/sim_human.hpp, its 1 kHz exoskeleton encoders)
 // and each grasp is recorded as a complete human_demo episode of one session; a cancel stops
 // between grasps, so no partial episode is left. ConfigError for an unknown object or rig.
+// `human_exo_seed`: the unit the operator wears (absent: the rig's default), in each header.
 SimDemoBatch record_sim_demos(const DataRoot& root, Catalog& catalog,
                               const std::vector<SimDemoRequest>& requests,
-                              const std::string& rig = "sim", const StageControl& control = {});
+                              const std::string& rig = "sim", const StageControl& control = {},
+                              std::optional<std::uint64_t> human_exo_seed = std::nullopt);
 
 }  // namespace seedumi

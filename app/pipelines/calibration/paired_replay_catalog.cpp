@@ -111,7 +111,7 @@ ReplayMapping ReplayMapping::load(const ReplayMappingSource& source, std::size_t
   } else {
     impl->uid = !uid.empty() ? uid : replay_mapping_kind_name(source.kind);
     check_mapping_uid(impl->uid, source.path);
-    impl->robot_unit.emplace(SimRobotConfig{}.exo_seed);
+    impl->robot_unit.emplace(source.robot_exo_seed.value_or(SimRobotConfig{}.exo_seed));
   }
   for (const double v : source.command_offset_rad)
     if (!std::isfinite(v))
@@ -487,7 +487,9 @@ PairedReplayBatch replay_human_episodes(const DataRoot& root, Catalog& catalog,
   };
 
   try {
-    SimRobot robot;
+    SimRobotConfig robot_config;
+    if (o.robot_exo_seed) robot_config.exo_seed = *o.robot_exo_seed;
+    SimRobot robot(robot_config);
     for (std::size_t i = 0; i < total; ++i) {
       if (cancelled(o)) {
         batch.cancelled = true;

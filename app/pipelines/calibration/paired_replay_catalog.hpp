@@ -42,6 +42,9 @@ struct ReplayMappingSource {
   std::filesystem::path path;  // Learned: an artifact folder; Polynomial: its JSON file
   // Added to every command (a per-joint offset baseline: P- plus the mean free-space residual).
   JointVector command_offset_rad{};
+  // RobotUnitInverse: the seed of the unit the robot wears in this run (absent: the rig's
+  // default unit, SimRobotConfig::exo_seed).
+  std::optional<std::uint64_t> robot_exo_seed{};
 };
 
 inline constexpr std::size_t kDefaultReplayHistoryK = 4;  // the rig's K (CalibrationOptions)
@@ -95,6 +98,8 @@ struct PairedReplayOptions {
   std::function<void(const PairedReplayProgress&)> progress;
   std::size_t progress_every_ticks = 250;
   CancelToken cancel;  // checked every tick
+  // The exoskeleton unit the sim robot wears (absent: the rig's default, SimRobotConfig).
+  std::optional<std::uint64_t> robot_exo_seed{};
 };
 
 enum class ReplayEnd : std::uint8_t {

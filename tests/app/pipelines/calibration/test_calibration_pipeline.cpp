@@ -39,15 +39,16 @@ TEST(CalibrationPipeline, TinyRunEndToEndGivesFiniteMetricsForAllThreeMappings) 
       [&](const CalibrationProgress& p) { stages.insert(stage_name(p.stage)); });
   ASSERT_FALSE(report.cancelled);
   // Every episode the run stands on is in the catalog: one babbling run, the demos, the
-  // training replays and the held-out replays of the six mappings (P-, P+, the polynomial and
-  // the three baselines).
+  // training replays and the validation and test replays of the six mappings (P-, P+, the
+  // polynomial and the three baselines).
   EXPECT_EQ(count(catalog, EpisodeKind::Babbling), 1U);
-  EXPECT_EQ(count(catalog, EpisodeKind::HumanDemo), 10U);
-  EXPECT_EQ(count(catalog, EpisodeKind::RobotReplay), 5U + 6U * 5U);
+  EXPECT_EQ(count(catalog, EpisodeKind::HumanDemo), 15U);
+  EXPECT_EQ(count(catalog, EpisodeKind::RobotReplay), 5U + 2U * 6U * 5U);
   expect_no_recording_rows(catalog);
   EXPECT_EQ(report.babbling_uids.size(), 1U);
   EXPECT_EQ(report.train_episode_uids.size(), 5U);
   EXPECT_EQ(report.heldout_episode_uids.size(), 5U);
+  EXPECT_EQ(report.test_episode_uids.size(), 5U);
   EXPECT_EQ(report.replay_uids.size(), 5U);
   for (const std::string& uid : report.replay_uids) {
     const auto link = catalog.source_of(uid);
@@ -62,11 +63,20 @@ TEST(CalibrationPipeline, TinyRunEndToEndGivesFiniteMetricsForAllThreeMappings) 
                         "finetune", "evaluate"})
     EXPECT_TRUE(stages.count(s)) << s;
 
-  // Held-out grasps are other seeds than the training ones.
+  // Validation and test grasps are other seeds than the training ones and than each other.
   EXPECT_EQ(report.train_seeds.size(), 5 * options.train_grasps_per_object);
   EXPECT_EQ(report.heldout_seeds.size(), 5 * options.heldout_grasps_per_object);
-  for (const auto seed : report.heldout_seeds)
+  EXPECT_EQ(report.test_seeds.size(), 5 * options.test_grasps_per_object);
+  for (const auto seed : report.heldout_seeds) {
     EXPECT_EQ(std::count(report.train_seeds.begin(), report.train_seeds.end(), seed), 0);
+    EXPECT_EQ(std::count(report.test_seeds.begin(), report.test_seeds.end(), seed), 0);
+  }
+  for (const auto seed : report.test_seeds)
+    EXPECT_EQ(std::count(report.train_seeds.begin(), report.train_seeds.end(), seed), 0);
+  // Every split scored every mapping, and the run wore the units its seed gives.
+  EXPECT_EQ(report.test_mappings.size(), report.mappings.size());
+  EXPECT_EQ(report.exo_units.human, exo_unit_seeds(options).human);
+  EXPECT_EQ(report.exo_units.robot, exo_unit_seeds(options).robot);
 
   ASSERT_EQ(report.objects.size(), 5U);
   // P-, P+, the polynomial, then the baselines, every one scored on the same rows (the split
@@ -118,11 +128,11 @@ TEST(CalibrationPipeline, SetCancelFlagStopsBeforeAnyMapping) {
   EXPECT_EQ(catalog.count_episodes(), 0U);
 }
 
-TEST(CalibrationPipeline, OverlappingHeldOutSeedsAreRejected) {
+TEST(CalibrationPipeline, SplitThatOutgrowsItsSeedsIsRejected) {
   test::TempDir dir("seedumi-calibration");
   Catalog catalog(dir / "catalog.sqlite");
   CalibrationOptions options = calibration_options(CalibrationScale::Tiny);
-  options.heldout_seed_offset = 1;
+  options.heldout_grasps_per_object = kSplitSeedSpan;  // 5 x the span: would overlap the test
   EXPECT_THROW(run_calibration_over_catalog(DataRoot(dir.path()), catalog, "sim", options),
                ConfigError);
   EXPECT_EQ(catalog.count_episodes(), 0U);

@@ -96,5 +96,32 @@ TEST(MappingValidation, AReportWithoutEvaluationIsAnError) {
   EXPECT_TRUE(judge_report(r).passed());
 }
 
+// The verdict judges the validation split only: the test split is for the report, scored once
+// after every choice, and never decides (or rescues) a mapping.
+TEST(MappingValidation, JudgedOnTheValidationSplitNotTheTest) {
+  CalibrationReport r;
+  MappingEvaluation minus{"p_minus", metrics(0.020, 0.040), {}};
+  MappingEvaluation plus{"p_plus", metrics(0.019, 0.020), {}};
+  minus.per_object = {{"rubber_ball", metrics(0.02, 0.040)}, {"sponge_block", metrics(0.02, 0.04)}};
+  plus.per_object = {{"rubber_ball", metrics(0.02, 0.045)}, {"sponge_block", metrics(0.02, 0.01)}};
+  MappingEvaluation test_plus = plus;
+  test_plus.per_object.at("rubber_ball") = metrics(0.02, 0.010);
+  r.mappings = {minus, plus};
+  r.test_mappings = {minus, test_plus};
+  // Worse on the rubber ball on validation: refused, the object named, whatever the test says.
+  MappingVerdict v = judge_report(r);
+  EXPECT_FALSE(v.passed());
+  EXPECT_EQ(v.failed_objects, std::vector<std::string>{"rubber_ball"});
+  EXPECT_NE(v.why.find("rubber_ball: worse than P- under contact"), std::string::npos) << v.why;
+  EXPECT_NE(v.why.find("validation"), std::string::npos) << v.why;
+  // Better on validation, worse on test: the verdict stands on validation.
+  std::swap(r.mappings, r.test_mappings);
+  EXPECT_TRUE(judge_report(r).passed());
+  EXPECT_EQ(find_evaluation(r, "p_plus", DataSplit::Test)
+                ->per_object.at("rubber_ball")
+                .contact.overall_rmse_rad,
+            0.045);
+}
+
 }  // namespace
 }  // namespace seedumi
