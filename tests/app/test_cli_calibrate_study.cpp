@@ -2,7 +2,11 @@
 // scale, its own few epochs: the figures say nothing here, the files and their shape do), and
 // its bad arguments. The study's figures themselves are in docs/results/ (make.sh each).
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <chrono>
+#include <csignal>
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -101,6 +105,33 @@ TEST(CalibrateStudy, BadArgumentsAreNamed) {
   EXPECT_NE(err_of("leave-one-out --demos 5").find("--demos does not apply"), std::string::npos);
   EXPECT_NE(err_of("leave-one-out --scale paper").find("--scale 'paper'"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir / "out"));  // nothing ran, nothing was written
+  fs::remove_all(dir);
+}
+
+// Ctrl-C stops the study after the current step: exit 130, and the folder says what was done
+// (no run finished yet here) and that it was cancelled.
+TEST(CalibrateStudy, CtrlCStopsAndKeepsTheFolder) {
+  const fs::path dir = scratch("sigint");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path log = dir / "log.txt";
+  const pid_t pid = spawn_cli(dir / "data",
+                              {"calibrate", "study", "labour", "--demos", "5,10", "--scale", "tiny",
+                               "--out", (dir / "out").string()},
+                              log);
+  ASSERT_TRUE(wait_for_log(log, "run 1/2 (5 demos) [babbling]", std::chrono::seconds(120),
+                           std::chrono::milliseconds(50)))
+      << read_all(log);
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << read_all(log);
+  EXPECT_EQ(WEXITSTATUS(status), 130) << read_all(log);
+  const nlohmann::json j = nlohmann::json::parse(read_all(dir / "out" / "study.json"));
+  EXPECT_TRUE(j["cancelled"].get<bool>());
+  EXPECT_EQ(j["rows"].size(), 0U);
+  EXPECT_EQ(j["runs"].size(), 2U);  // the plan, each run marked not done
+  EXPECT_FALSE(j["runs"][0]["done"].get<bool>());
   fs::remove_all(dir);
 }
 
