@@ -30,6 +30,7 @@ struct CalibrateOptions {
   std::string scale = "quick";
   std::uint64_t seed = 1;
   std::size_t history_k = 0;  // 0: the scale's default
+  std::string history_memory = "off";
   std::string f_layout = "joint-local";
   std::string g_layout = "joint-local";
   std::string f_context = "pose";
@@ -87,6 +88,11 @@ void print_text(const nlohmann::json& j) {
                     : ("FAILED: " + j["verdict"]["why"].get<std::string>()).c_str());
 }
 
+HistoryMemory parse_memory(const std::string& value) {
+  if (const auto m = history_memory_from_name(value)) return *m;
+  throw ConfigError("--history-memory '" + value + "': expected off or contact-onset");
+}
+
 PoseContext parse_context(const std::string& flag, const std::string& value) {
   if (value == "pose") return PoseContext::Pose;
   if (value == "none") return PoseContext::None;
@@ -97,6 +103,7 @@ int run_calibrate(const GlobalOptions& global, const CalibrateOptions& o) {
   CalibrationOptions options = calibration_options(parse_scale(o.scale));
   options.seed = o.seed;
   if (o.history_k > 0) options.history_length = o.history_k;
+  options.history_memory = parse_memory(o.history_memory);
   options.f_layout = parse_layout("--f-layout", o.f_layout);
   options.g_layout = parse_layout("--g-layout", o.g_layout);
   options.f_context = parse_context("--f-context", o.f_context);
@@ -176,6 +183,9 @@ void add_calibrate_command(CLI::App& app, Runner& run) {
   all->add_option("--scale", opts->scale, "tiny (test), quick (minutes) or paper (250 episodes)");
   all->add_option("--seed", opts->seed, "seed of babbling, grasps and training");
   all->add_option("--history-k", opts->history_k, "K previous encoder readings in f's input");
+  all->add_option("--history-memory", opts->history_memory,
+                  "longer-memory features in f's and g's input: off (default, M.1's history) or "
+                  "contact-onset (travel and time since the closing began, 100 ms difference)");
   all->add_option("--f-layout", opts->f_layout, "f's network: joint-local (default) or dense");
   all->add_option("--g-layout", opts->g_layout, "g's network: joint-local (default) or dense");
   all->add_option(

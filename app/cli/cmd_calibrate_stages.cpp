@@ -117,15 +117,21 @@ int run_babble(const GlobalOptions& global, const BabbleCli& o) {
 // The flags bind straight to the stage's options, so the stage's defaults are the CLI's.
 struct FitCli {
   FitStageOptions stage;
+  std::string history_memory = "off";
   bool activate = false;
   bool json = false;
 };
 
 int run_fit(const GlobalOptions& global, const FitCli& o) {
+  FitStageOptions stage = o.stage;
+  const auto memory = history_memory_from_name(o.history_memory);
+  if (!memory)
+    throw ConfigError("--history-memory '" + o.history_memory + "': expected off or contact-onset");
+  stage.history_memory = *memory;
   CliContext ctx(global);
   CancelWatch watch("calibrate fit: interrupted, stopping after the current batch");
   const FitStageResult r =
-      fit_from_babbling(ctx.root(), ctx.catalog(), o.stage, control_for("fit", watch));
+      fit_from_babbling(ctx.root(), ctx.catalog(), stage, control_for("fit", watch));
   if (r.cancelled) {
     std::cerr << "calibrate fit: cancelled; no mapping was stored\n";
     return kExitCancelled;
@@ -248,6 +254,9 @@ void add_calibrate_stage_commands(CLI::App& calibrate, Runner& run) {
                   "f0 training epochs (early stopping may end sooner)");
     c->add_option("--history-k", o->stage.history_length_k,
                   "K previous encoder readings in f's input");
+    c->add_option("--history-memory", o->history_memory,
+                  "longer-memory features: off (default) or contact-onset (fine-tuning and "
+                  "replay take it from the stored model)");
     c->add_option("--polynomial-degree", o->stage.polynomial_degree,
                   "degree of the per-joint polynomial baseline (1..12)");
     c->add_option("--seed", o->stage.seed, "training seed");

@@ -123,6 +123,11 @@ CalibrationReport report_from_json(const nlohmann::json& j, const std::string& s
       r.options.refine_rounds = in.count(o, "refine_rounds", "options.");
     if (o.contains("history_length_k"))
       r.options.history_length = in.count(o, "history_length_k", "options.");
+    if (o.contains("history_memory")) {  // absent before the memory existed: off
+      const auto m = history_memory_from_name(o.value("history_memory", std::string()));
+      if (!m) in.fail("options.history_memory", "is neither 'off' nor 'contact-onset'");
+      r.options.history_memory = *m;
+    }
   }
   const nlohmann::json& maps = in.need(j, "mappings", "");
   if (!maps.is_object()) in.fail("mappings", "is not an object");

@@ -146,6 +146,7 @@ nlohmann::json to_json(const CalibrationOptions& o) {
           {"train_grasps_per_object", o.train_grasps_per_object},
           {"heldout_grasps_per_object", o.heldout_grasps_per_object},
           {"history_length_k", o.history_length},
+          {"history_memory", history_memory_name(o.history_memory)},
           {"f_layout", layout(o.f_layout)},
           {"g_layout", layout(o.g_layout)},
           {"f_context", context(o.f_context)},

@@ -15,6 +15,7 @@
 
 #include "core/hand/hand_layout.hpp"
 #include "core/learn/mlp_regressor.hpp"
+#include "core/mapping/history.hpp"
 #include "core/mapping/metrics.hpp"
 #include "core/mapping/polynomial_baseline.hpp"
 
@@ -35,6 +36,8 @@ struct CalibrationOptions {
   std::size_t train_grasps_per_object = 3;    // paired episodes per object for M.2
   std::size_t heldout_grasps_per_object = 2;  // evaluation episodes per object (other seeds)
   std::size_t history_length = 4;             // K
+  // Longer-memory history features (docs/LEARNING.md "Longer memory"); Off: M.1's features.
+  HistoryMemory history_memory = HistoryMemory::Off;
   // f: one net per joint (shared weights) by default; see learn::MlpLayout for why.
   learn::MlpLayout f_layout = learn::MlpLayout::JointLocal;
   learn::MlpLayout g_layout = learn::MlpLayout::JointLocal;

@@ -125,11 +125,39 @@ std::string join(const std::vector<std::string>& v) {
 
 }  // namespace
 
-std::vector<InputSegment> standard_input_layout(std::size_t joint_count, std::size_t k) {
-  return {{"encoders", joint_count},
-          {"encoder_history", joint_count * k},
-          {"encoder_velocity", joint_count},
-          {"direction_closing", joint_count}};
+std::vector<InputSegment> standard_input_layout(std::size_t joint_count, std::size_t k,
+                                                HistoryMemory memory) {
+  std::vector<InputSegment> layout{{"encoders", joint_count},
+                                   {"encoder_history", joint_count * k},
+                                   {"encoder_velocity", joint_count},
+                                   {"direction_closing", joint_count}};
+  if (memory == HistoryMemory::ContactOnset)
+    for (const char* name : kContactOnsetSegments) layout.push_back({name, joint_count});
+  return layout;
+}
+
+HistoryMemory history_memory_of_layout(const std::vector<InputSegment>& layout,
+                                       std::size_t joint_count, std::size_t k,
+                                       const std::string& where) {
+  auto text = [](const std::vector<InputSegment>& l) {
+    std::string s;
+    for (const auto& seg : l)
+      s += (s.empty() ? "" : "|") + seg.name + ":" + std::to_string(seg.width);
+    return s;
+  };
+  std::string known;
+  for (const HistoryMemory m : {HistoryMemory::Off, HistoryMemory::ContactOnset}) {
+    const std::vector<InputSegment> want = standard_input_layout(joint_count, k, m);
+    bool same = want.size() == layout.size();
+    for (std::size_t i = 0; same && i < want.size(); ++i)
+      same = want[i].name == layout[i].name && want[i].width == layout[i].width;
+    if (same) return m;
+    known += "\n  " + history_memory_name(m) + ": " + text(want);
+  }
+  throw ConfigError("mapping model: " + where + " has the input layout " + text(layout) +
+                    ", which is no history feature set this build knows for " +
+                    std::to_string(joint_count) + " joints and K=" + std::to_string(k) + ":" +
+                    known + "\nretrain the mapping with this build or use the build that made it");
 }
 
 void save_artifact(const MlpRegressor& model, ArtifactMetadata metadata, const fs::path& folder) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/learn/mlp_regressor.hpp"
+#include "core/mapping/history.hpp"
 
 namespace seedumi::learn {
 
@@ -34,8 +35,18 @@ struct ArtifactMetadata {
   MlpShape shape;               // filled by save_artifact from the model
 };
 
-// The standard M.1 layout: current encoders, K previous readings, velocities, direction bits.
-std::vector<InputSegment> standard_input_layout(std::size_t joint_count, std::size_t k);
+// The standard M.1 layout: current encoders, K previous readings, velocities, direction bits;
+// then, with a memory, its segments (kContactOnsetSegments, joint_count wide each), the order
+// HistoryBuilder writes them in.
+std::vector<InputSegment> standard_input_layout(std::size_t joint_count, std::size_t k,
+                                                HistoryMemory memory = HistoryMemory::Off);
+
+// The memory whose standard layout `layout` is, so a consumer builds the features the model
+// was trained on. ConfigError naming `where` (the metadata file) and the first segment that
+// differs when the layout is no standard one this build knows.
+HistoryMemory history_memory_of_layout(const std::vector<InputSegment>& layout,
+                                       std::size_t joint_count, std::size_t k,
+                                       const std::string& where);
 
 // Writes folder/model.pt (TorchScript, raw in -> raw out) and folder/metadata.json.
 // Creates the folder. Throws IoError when it cannot be written, ConfigError when the

@@ -1,5 +1,6 @@
 #include "core/mapping/history.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -7,7 +8,29 @@
 
 namespace seedumi {
 
+std::string history_memory_name(HistoryMemory memory) {
+  switch (memory) {
+    case HistoryMemory::Off:
+      return "off";
+    case HistoryMemory::ContactOnset:
+      return "contact-onset";
+  }
+  return "unknown";
+}
+
+std::optional<HistoryMemory> history_memory_from_name(std::string_view name) {
+  for (const HistoryMemory m : {HistoryMemory::Off, HistoryMemory::ContactOnset})
+    if (name == history_memory_name(m)) return m;
+  return std::nullopt;
+}
+
 void HistoryConfig::validate() const {
+  if (memory != HistoryMemory::Off && memory != HistoryMemory::ContactOnset)
+    throw ConfigError("history: memory must be off or contact-onset");
+  if (!std::isfinite(onset_time_cap_s) || onset_time_cap_s <= 0.0)
+    throw ConfigError("history: onset_time_cap_s must be finite and > 0");
+  if (!std::isfinite(long_difference_s) || long_difference_s <= 0.0)
+    throw ConfigError("history: long_difference_s must be finite and > 0");
   if (history_length > 64) {
     throw ConfigError("history: history_length must be at most 64, got " +
                       std::to_string(history_length));
@@ -49,6 +72,9 @@ HistoryBuilder::HistoryBuilder(HistoryConfig config) : config_(config) {
   past_.assign(config_.history_length, JointVector{});
   direction_.fill(DirectionTracker(config_.direction_deadband_rad));
   out_.values.assign(feature_count(), 0.0);
+  // Room for L at 1 kHz and some jitter, so the live path does not grow the ring.
+  if (config_.memory == HistoryMemory::ContactOnset)
+    long_.resize(static_cast<std::size_t>(std::ceil(config_.long_difference_s * 1000.0)) + 16);
 }
 
 void HistoryBuilder::reset() {
@@ -56,6 +82,46 @@ void HistoryBuilder::reset() {
   past_head_ = 0;
   has_previous_ = false;
   for (auto& d : direction_) d.reset();
+  onset_.fill(Onset{});
+  long_head_ = 0;
+  long_size_ = 0;
+}
+
+void HistoryBuilder::push_memory(double t_s, const JointVector& e, const double* dir, double* out) {
+  // Onsets: mirrors DirectionTracker, whose extremum while opening is the running low.
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    Onset& o = onset_[j];
+    const bool closing = dir[j] > 0.5;
+    if (!has_previous_) {
+      o = {e[j], t_s, e[j], t_s, closing};
+    } else if (closing && !o.was_closing) {
+      o.onset_rad = o.low_rad;  // the closing began at the low before the bit turned
+      o.onset_t_s = o.low_t_s;
+    } else if (!closing && (o.was_closing || e[j] < o.low_rad)) {
+      o.low_rad = e[j];
+      o.low_t_s = t_s;
+    }
+    o.was_closing = closing;
+    out[j] = e[j] - o.onset_rad;
+    out[kJointCount + j] = std::min(t_s - o.onset_t_s, config_.onset_time_cap_s);
+  }
+  // e_{t-L}: drop the oldest reading while the next one is at or before t - L.
+  const std::size_t cap = long_.size();
+  const double horizon_s = t_s - config_.long_difference_s;
+  while (long_size_ >= 2 && long_[(long_head_ + 1) % cap].t_s <= horizon_s) {
+    long_head_ = (long_head_ + 1) % cap;
+    --long_size_;
+  }
+  const JointVector& then = long_size_ > 0 ? long_[long_head_].e : e;
+  for (std::size_t j = 0; j < kJointCount; ++j) out[2 * kJointCount + j] = e[j] - then[j];
+  if (long_size_ == cap) {  // a stream denser than 1 kHz: grow, oldest first
+    std::vector<TimedRow> grown(std::max<std::size_t>(16, 2 * cap));
+    for (std::size_t i = 0; i < long_size_; ++i) grown[i] = long_[(long_head_ + i) % cap];
+    long_ = std::move(grown);
+    long_head_ = 0;
+  }
+  long_[(long_head_ + long_size_) % long_.size()] = {t_s, e};
+  ++long_size_;
 }
 
 const HistoryFeatures& HistoryBuilder::push(const TimedEncoderReading& reading) {
@@ -96,6 +162,8 @@ const HistoryFeatures& HistoryBuilder::push(const TimedEncoderReading& reading) 
     const bool closing = out_.held[j] ? direction_[j].closing() : direction_[j].update(e[j]);
     dir[j] = closing ? 1.0 : 0.0;
   }
+  if (config_.memory == HistoryMemory::ContactOnset)
+    push_memory(reading.t_s, e, dir, dir + kJointCount);
 
   if (k > 0) {
     past_head_ = past_size_ == 0 ? 0 : (past_head_ + 1) % k;

@@ -4,7 +4,15 @@
 // per-joint opening/closing direction bit. The feature vector of one sample is
 // e_t ⊕ h_t, laid out as
 //   [ e_t (20) | e_{t-1} .. e_{t-K} (20 K) | de/dt (20) | direction (20) ]
-// so HistoryFeatures::feature_count(K) = 20 (K + 3).
+// so HistoryFeatures::feature_count(K) = 20 (K + 3). With HistoryMemory::ContactOnset three
+// longer-memory segments follow (docs/LEARNING.md "Longer memory"), 20 (K + 6) in all:
+//   [ ... | onset travel (20) | onset time (20) | long difference (20) ]
+//  - onset travel e_t - e_onset: e_onset is the lowest reading before the direction bit last
+//    turned to closing, i.e. where the current closing began (the first reading until then);
+//  - onset time t - t_onset in s, capped at `onset_time_cap_s`;
+//  - long difference e_t - e_{t-L}, L = `long_difference_s`: e_{t-L} is the newest reading at
+//    or before t - L (the oldest one while the stream is younger than L), so a velocity stall
+//    under contact shows over L rather than the 1-ms velocity's noise.
 //
 // Defined behaviour on imperfect streams:
 //  - rate jitter: velocities divide by the real time between samples;
@@ -18,18 +26,37 @@
 //  - a sample whose time does not strictly increase throws FormatError.
 #include <array>
 #include <cstddef>
+#include <cstdint>
+#include <optional>
 #include <span>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/hand/hand_layout.hpp"
 
 namespace seedumi {
 
+// Which features beyond M.1's short history a mapping sees. Off is exactly the M.1 layout (every
+// mapping stored before the memory existed); ContactOnset adds the three segments above.
+enum class HistoryMemory : std::uint8_t { Off = 0, ContactOnset };
+// "off", "contact-onset".
+std::string history_memory_name(HistoryMemory memory);
+std::optional<HistoryMemory> history_memory_from_name(std::string_view name);
+
+// The input segments a memory adds after the direction bits, in order, 20 wide each (the names
+// the model's metadata input_layout carries).
+inline constexpr std::array<const char*, 3> kContactOnsetSegments{"onset_travel", "onset_time_s",
+                                                                  "long_difference"};
+
 struct HistoryConfig {
   std::size_t history_length = 4;         // K
   double direction_deadband_rad = 0.002;  // reversal needed to flip the bit (above noise + LSB)
   double gap_threshold_s = 0.0035;        // > 3.5 ms between samples at 1 kHz: a gap
-  void validate() const;                  // ConfigError naming the field
+  HistoryMemory memory = HistoryMemory::Off;
+  double onset_time_cap_s = 1.0;   // ContactOnset: longer than an approach and its squeeze
+  double long_difference_s = 0.1;  // ContactOnset: L, about the approach-to-stall time scale
+  void validate() const;           // ConfigError naming the field
 };
 
 struct TimedEncoderReading {
@@ -40,6 +67,10 @@ struct TimedEncoderReading {
 struct HistoryFeatures {
   static constexpr std::size_t feature_count(std::size_t history_length) {
     return kJointCount * (history_length + 3);
+  }
+  static constexpr std::size_t feature_count(std::size_t history_length, HistoryMemory memory) {
+    return feature_count(history_length) +
+           (memory == HistoryMemory::ContactOnset ? kJointCount * kContactOnsetSegments.size() : 0);
   }
   std::vector<double> values;            // e_t ⊕ h_t, layout above
   std::array<bool, kJointCount> held{};  // joint value missing: last valid value held
@@ -76,11 +107,28 @@ class HistoryBuilder {
   void reset();
   const HistoryConfig& config() const { return config_; }
   std::size_t feature_count() const {
-    return HistoryFeatures::feature_count(config_.history_length);
+    return HistoryFeatures::feature_count(config_.history_length, config_.memory);
   }
 
  private:
+  void push_memory(double t_s, const JointVector& e, const double* dir, double* out);
+  // One joint's closing onset: where the current closing began, and the lowest reading since the
+  // bit last turned to opening (the next onset, should the bit turn to closing).
+  struct Onset {
+    double onset_rad = 0.0, onset_t_s = 0.0;
+    double low_rad = 0.0, low_t_s = 0.0;
+    bool was_closing = false;
+  };
+  struct TimedRow {
+    double t_s = 0.0;
+    JointVector e{};
+  };
   HistoryConfig config_;
+  std::array<Onset, kJointCount> onset_{};
+  // Readings of the last L s (ring, oldest at long_head_); grows only while it is shorter than L.
+  std::vector<TimedRow> long_;
+  std::size_t long_head_ = 0;
+  std::size_t long_size_ = 0;
   std::vector<JointVector> past_;  // ring of the last K readings, newest at past_head_
   std::size_t past_size_ = 0;
   std::size_t past_head_ = 0;

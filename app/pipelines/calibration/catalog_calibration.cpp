@@ -118,7 +118,9 @@ struct CatalogCalibration::State {
     m.uid = run_id + "." + m.name;
     m.folder = work() / m.name;
     root.ensure_writable();
-    learn::save_artifact(model, mapping_metadata(options.history_length, {babbling_uid}), m.folder);
+    learn::save_artifact(
+        model, mapping_metadata(options.history_length, {babbling_uid}, options.history_memory),
+        m.folder);
     polynomial->save(m.folder / kPolynomialFileName);
     return m;
   }
@@ -173,13 +175,15 @@ struct CatalogCalibration::State {
   // Round phase 2: g_φ's rows (babbling, every earlier round's replays, this round's) and D_map.
   PairedReplayRows round_rows(const std::vector<std::string>& latest) const {
     const std::size_t k = options.history_length;
+    const HistoryMemory memory = options.history_memory;
     PairedReplayRows rows =
-        read_paired_replays(root, catalog, latest, k, options.forward_model_stride);
+        read_paired_replays(root, catalog, latest, k, options.forward_model_stride, memory);
     Matrix gx, gy;
-    append_babbling_forward_rows(root, catalog, {babbling_uid}, k, options.babbling_stride, gx, gy);
+    append_babbling_forward_rows(root, catalog, {babbling_uid}, k, options.babbling_stride, gx, gy,
+                                 memory);
     if (!replays.empty()) {
       const PairedReplayRows earlier =
-          read_paired_replays(root, catalog, replays, k, options.forward_model_stride);
+          read_paired_replays(root, catalog, replays, k, options.forward_model_stride, memory);
       append_rows(gx, earlier.gx);
       append_rows(gy, earlier.gy);
     }
@@ -283,6 +287,7 @@ StageResult CatalogCalibration::fit_initial(const CalibrationProgressFn& progres
   f.rig = s.rig;
   f.babbling_uids = {s.babbling_uid};
   f.history_length_k = o.history_length;
+  f.history_memory = o.history_memory;
   f.epochs = o.f_epochs;
   f.hidden = o.f_hidden;
   f.layout = o.f_layout;
@@ -399,9 +404,9 @@ StageResult CatalogCalibration::evaluate(const CalibrationProgressFn& progress,
   State& s = *s_;
   s.require(s.rounds > 0, "the evaluation", "at least one replay-and-refine round");
   // The paired baselines see the training replays only (every round's: all are train split).
-  const PairedBaselines b =
-      fit_paired_baselines(s.root, s.catalog, s.replays, *s.report.f0_model,
-                           s.options.history_length, s.options.polynomial_degree);
+  const PairedBaselines b = fit_paired_baselines(
+      s.root, s.catalog, s.replays, *s.report.f0_model, s.options.history_length,
+      s.options.polynomial_degree, s.options.history_memory);
   const std::filesystem::path paired_polynomial = s.work() / "polynomial_paired.json";
   b.polynomial->save(paired_polynomial);
   ReplayMappingSource offset{ReplayMappingKind::Learned, s.f0->folder};

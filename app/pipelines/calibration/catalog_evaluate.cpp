@@ -376,11 +376,12 @@ PairedReplayFiles files_of_replay(const DataRoot& root, const Catalog& catalog,
 PairedBaselines fit_paired_baselines(const DataRoot& root, const Catalog& catalog,
                                      const std::vector<std::string>& train_replay_uids,
                                      const learn::MlpRegressor& f0, std::size_t k,
-                                     int polynomial_degree) {
+                                     int polynomial_degree, HistoryMemory memory) {
   if (train_replay_uids.empty())
     throw ConfigError("paired baselines: no training replays to fit them on");
   PairingOptions po;
   po.history_length_k = k;
+  po.history_memory = memory;  // f0 reads the features it was trained on
   PairedBaselines out;
   JointVector residual_sum{};
   std::array<std::size_t, kJointCount> residual_n{};

@@ -81,7 +81,7 @@ struct BabblingRows {
 };
 BabblingRows read_babbling_rows(const DataRoot& root, const Catalog& catalog,
                                 const std::vector<std::string>& uids, std::size_t k,
-                                const std::string& stage) {
+                                HistoryMemory memory, const std::string& stage) {
   if (uids.empty()) throw ConfigError(stage + ": no babbling episodes given");
   BabblingRows rows;
   for (std::size_t i = 0; i < uids.size(); ++i) {
@@ -96,6 +96,7 @@ BabblingRows read_babbling_rows(const DataRoot& root, const Catalog& catalog,
     const TimedJointStream cmd = read_command_stream(file, enc.origin_host_ns);
     PairingOptions po;
     po.history_length_k = k;
+    po.history_memory = memory;
     const PairedDataset d = pair_streams(enc, cmd, enc, po);
     append_rows(rows.e, d.e_h);
     append_rows(rows.h, d.h_h);
@@ -118,8 +119,8 @@ FitStageResult fit_initial_models(const DataRoot& root, const Catalog& catalog,
   if (o.polynomial_degree < 1 || o.polynomial_degree > kMaxPolynomialDegree)
     throw ConfigError("fit: --polynomial-degree " + std::to_string(o.polynomial_degree) +
                       " is out of range (1.." + std::to_string(kMaxPolynomialDegree) + ")");
-  const BabblingRows all =
-      read_babbling_rows(root, catalog, o.babbling_uids, o.history_length_k, "fit");
+  const BabblingRows all = read_babbling_rows(root, catalog, o.babbling_uids, o.history_length_k,
+                                              o.history_memory, "fit");
   const Matrix x = every_nth(hcat(all.e, all.h), o.stride);
   const Matrix y = every_nth(all.q, o.stride);
   if (x.rows < o.min_rows)
@@ -166,6 +167,7 @@ MappingToStore fit_mapping_to_store(const FitStageOptions& o, const FitStageResu
   m.origin = MappingOrigin::StageFit;
   m.options = {{"babbling_uids", o.babbling_uids},
                {"history_length_k", o.history_length_k},
+               {"history_memory", history_memory_name(o.history_memory)},
                {"epochs", o.epochs},
                {"hidden", o.hidden},
                {"stride", o.stride},
@@ -174,7 +176,7 @@ MappingToStore fit_mapping_to_store(const FitStageOptions& o, const FitStageResu
                {"min_rows", o.min_rows}};
   m.model = &*r.model;
   m.polynomial = &*r.polynomial;
-  m.metadata = mapping_metadata(o.history_length_k, o.babbling_uids);
+  m.metadata = mapping_metadata(o.history_length_k, o.babbling_uids, o.history_memory);
   m.metadata.metrics = {{"f0_val_loss", r.val_loss},
                         {"training_rows", static_cast<double>(r.rows)}};
   // Judged only on the babbling validation split so far: `calibrate evaluate` scores it on
@@ -207,10 +209,11 @@ FitStageResult fit_from_babbling(const DataRoot& root, Catalog& catalog, const F
 
 PairedReplayRows read_paired_replays(const DataRoot& root, const Catalog& catalog,
                                      const std::vector<std::string>& replay_uids, std::size_t k,
-                                     std::size_t g_stride) {
+                                     std::size_t g_stride, HistoryMemory memory) {
   PairedReplayRows out;
   PairingOptions po;
   po.history_length_k = k;
+  po.history_memory = memory;
   std::uint32_t episode_id = 0;
   for (const std::string& uid : replay_uids) {
     const EpisodeRecord replay = require_episode(catalog, uid, EpisodeKind::RobotReplay, "finetune",
@@ -240,8 +243,9 @@ PairedReplayRows read_paired_replays(const DataRoot& root, const Catalog& catalo
 
 void append_babbling_forward_rows(const DataRoot& root, const Catalog& catalog,
                                   const std::vector<std::string>& babbling_uids, std::size_t k,
-                                  std::size_t stride, Matrix& gx, Matrix& gy) {
-  const BabblingRows b = read_babbling_rows(root, catalog, babbling_uids, k, "finetune");
+                                  std::size_t stride, Matrix& gx, Matrix& gy,
+                                  HistoryMemory memory) {
+  const BabblingRows b = read_babbling_rows(root, catalog, babbling_uids, k, memory, "finetune");
   append_rows(gx, every_nth(hcat(b.q, b.h), stride));
   append_rows(gy, every_nth(b.e, stride));
 }
@@ -303,7 +307,8 @@ std::vector<std::string> replays_driven_by(const Catalog& catalog, const std::st
 }
 
 MappingToStore finetune_mapping_to_store(const FinetuneStageOptions& o, const StoredMapping& parent,
-                                         std::size_t k, const FinetuneStageResult& out,
+                                         std::size_t k, HistoryMemory memory,
+                                         const FinetuneStageResult& out,
                                          const MlpRegressor& f_plus) {
   std::vector<std::string> provenance = out.human_uids;
   provenance.insert(provenance.end(), out.replay_uids.begin(), out.replay_uids.end());
@@ -324,7 +329,7 @@ MappingToStore finetune_mapping_to_store(const FinetuneStageOptions& o, const St
                {"seed", o.seed}};
   m.parent_uid = parent.record.uid;
   m.model = &f_plus;
-  m.metadata = mapping_metadata(k, provenance);
+  m.metadata = mapping_metadata(k, provenance, memory);
   const double last = out.finetune_loss.empty() ? 0.0 : out.finetune_loss.back();
   m.metadata.metrics = {{"g_val_loss", out.g_val_loss},
                         {"finetune_loss", last},
@@ -352,12 +357,13 @@ FinetuneStageResult finetune_from_replays(const DataRoot& root, Catalog& catalog
                                           const StageControl& control) {
   const StoredMapping parent = find_stored_mapping(root, catalog, o.mapping_uid);
   const std::size_t k = stored_history_length(parent.folder);
+  const HistoryMemory memory = stored_history_memory(parent.folder);  // f+ keeps f's features
   const MlpRegressor f = learn::load_mlp_regressor(parent.folder, {wuji_joint_names(), k});
 
   // D_map: every complete replay the mapping drove, with its human source.
   FinetuneStageResult out;
   PairedReplayRows rows =
-      read_paired_replays(root, catalog, replays_driven_by(catalog, o.mapping_uid), k);
+      read_paired_replays(root, catalog, replays_driven_by(catalog, o.mapping_uid), k, 1, memory);
   out.replay_uids = rows.replay_uids;
   out.human_uids = rows.human_uids;
   if (out.replay_uids.empty())
@@ -368,7 +374,7 @@ FinetuneStageResult finetune_from_replays(const DataRoot& root, Catalog& catalog
   out.paired_rows = rows.ft.episode.size();
   if (!o.babbling_uids.empty())
     append_babbling_forward_rows(root, catalog, o.babbling_uids, k, o.babbling_stride, rows.gx,
-                                 rows.gy);
+                                 rows.gy, memory);
   // The baseline travels with the mapping family, so `evaluate --polynomial-of` finds it here.
   if (!std::filesystem::is_regular_file(parent.folder / kPolynomialFileName))
     throw ConfigError("finetune: mapping '" + parent.record.uid + "' has no " +
@@ -392,7 +398,7 @@ FinetuneStageResult finetune_from_replays(const DataRoot& root, Catalog& catalog
   out.g_val_loss = models->g_val_loss;
   out.finetune_loss = models->finetune_loss;
 
-  MappingToStore m = finetune_mapping_to_store(o, parent, k, out, models->f_plus);
+  MappingToStore m = finetune_mapping_to_store(o, parent, k, memory, out, models->f_plus);
   const PolynomialBaseline polynomial =
       PolynomialBaseline::load(parent.folder / kPolynomialFileName);
   m.polynomial = &polynomial;

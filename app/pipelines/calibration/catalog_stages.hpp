@@ -97,6 +97,7 @@ struct FitStageOptions {
   std::string rig = "sim";
   std::vector<std::string> babbling_uids;
   std::size_t history_length_k = 4;
+  HistoryMemory history_memory = HistoryMemory::Off;
   std::size_t epochs = 30;
   std::vector<std::size_t> hidden{64, 64};
   learn::MlpLayout layout = learn::MlpLayout::JointLocal;
@@ -174,11 +175,13 @@ struct PairedReplayRows {
 // otherwise); replays without rows are left out. g rows: one in `g_stride`.
 PairedReplayRows read_paired_replays(const DataRoot& root, const Catalog& catalog,
                                      const std::vector<std::string>& replay_uids, std::size_t k,
-                                     std::size_t g_stride = 1);
+                                     std::size_t g_stride = 1,
+                                     HistoryMemory memory = HistoryMemory::Off);
 // g_φ rows of babbling episodes ([q | h] -> e, one in `stride`) appended to gx, gy.
 void append_babbling_forward_rows(const DataRoot& root, const Catalog& catalog,
                                   const std::vector<std::string>& babbling_uids, std::size_t k,
-                                  std::size_t stride, learn::Matrix& gx, learn::Matrix& gy);
+                                  std::size_t stride, learn::Matrix& gx, learn::Matrix& gy,
+                                  HistoryMemory memory = HistoryMemory::Off);
 
 struct FinetunedModels {
   learn::MlpRegressor f_plus;
@@ -311,7 +314,8 @@ struct PairedBaselines {
 PairedBaselines fit_paired_baselines(const DataRoot& root, const Catalog& catalog,
                                      const std::vector<std::string>& train_replay_uids,
                                      const learn::MlpRegressor& f0, std::size_t k,
-                                     int polynomial_degree);
+                                     int polynomial_degree,
+                                     HistoryMemory memory = HistoryMemory::Off);
 
 // ---- demonstrations ------------------------------------------------------------------------
 

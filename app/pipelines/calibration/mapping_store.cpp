@@ -55,11 +55,12 @@ void write_json(const std::filesystem::path& file, const nlohmann::json& j) {
 
 }  // namespace
 
-learn::ArtifactMetadata mapping_metadata(std::size_t k, std::vector<std::string> episodes) {
+learn::ArtifactMetadata mapping_metadata(std::size_t k, std::vector<std::string> episodes,
+                                         HistoryMemory memory) {
   learn::ArtifactMetadata meta;
   for (const auto& joint : HandLayout::wuji().joints()) meta.joint_order.emplace_back(joint.name);
   meta.history_length_k = k;
-  meta.input_layout = learn::standard_input_layout(kJointCount, k);
+  meta.input_layout = learn::standard_input_layout(kJointCount, k, memory);
   meta.training_episodes = std::move(episodes);
   return meta;
 }
@@ -120,7 +121,8 @@ StoredCalibration store_calibration(const DataRoot& root, Catalog& catalog, cons
   m.metrics = metrics;
   m.options = to_json(report.options);
   m.model = &*report.f_plus_model;
-  m.metadata = mapping_metadata(report.options.history_length, std::move(episodes));
+  m.metadata = mapping_metadata(report.options.history_length, std::move(episodes),
+                                report.options.history_memory);
   for (const auto& [name, e] : metrics["mappings"].items()) {
     m.metadata.metrics.emplace_back(name + "_free_rmse_rad", e["free_rmse_rad"].get<double>());
     m.metadata.metrics.emplace_back(name + "_contact_rmse_rad",
@@ -157,6 +159,23 @@ std::size_t stored_history_length(const std::filesystem::path& folder) {
   } catch (const nlohmann::json::exception& e) {
     throw FormatError(file.string() + ": no readable history_length_k (" + e.what() + ")");
   }
+}
+
+HistoryMemory stored_history_memory(const std::filesystem::path& folder) {
+  const std::filesystem::path file = folder / learn::kMetadataFileName;
+  std::ifstream in(file);
+  if (!in) throw IoError("cannot read " + file.string());
+  std::vector<learn::InputSegment> layout;
+  std::size_t k = 0;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    k = j.at("history_length_k").get<std::size_t>();
+    for (const auto& seg : j.at("input_layout"))
+      layout.push_back({seg.at("name").get<std::string>(), seg.at("width").get<std::size_t>()});
+  } catch (const nlohmann::json::exception& e) {
+    throw FormatError(file.string() + ": no readable input_layout (" + e.what() + ")");
+  }
+  return learn::history_memory_of_layout(layout, kJointCount, k, file.string());
 }
 
 }  // namespace seedumi

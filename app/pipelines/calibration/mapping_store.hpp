@@ -51,7 +51,8 @@ inline constexpr std::array<std::string_view, 15> kMappingProvenanceKeys{"uid",
 // The artifact metadata every mapping of this hand carries: the Wuji joint order, K and the
 // standard history input layout; training episodes and metrics are the caller's.
 learn::ArtifactMetadata mapping_metadata(std::size_t history_length_k,
-                                         std::vector<std::string> training_episodes = {});
+                                         std::vector<std::string> training_episodes = {},
+                                         HistoryMemory memory = HistoryMemory::Off);
 
 struct MappingToStore {
   std::string rig = "sim";
@@ -96,5 +97,8 @@ StoredMapping find_stored_mapping(const DataRoot& root, const Catalog& catalog,
 
 // K of a stored artifact, from its metadata.json (FormatError when unreadable).
 std::size_t stored_history_length(const std::filesystem::path& folder);
+// The history memory of a stored artifact, from its metadata.json's input_layout (FormatError
+// when unreadable, ConfigError for a layout this build does not know).
+HistoryMemory stored_history_memory(const std::filesystem::path& folder);
 
 }  // namespace seedumi

@@ -77,12 +77,13 @@ std::optional<std::size_t> aligned_row(const std::vector<TimeNs>& t, TimeNs at,
   return pick;
 }
 
-HistoryMatrix history_of(const TimedJointStream& s, std::size_t k) {
+HistoryMatrix history_of(const TimedJointStream& s, std::size_t k, HistoryMemory memory) {
   std::vector<TimedEncoderReading> trace(s.t_rel_ns.size());
   for (std::size_t i = 0; i < trace.size(); ++i)
     trace[i] = {static_cast<double>(s.t_rel_ns[i]) * 1e-9, s.value_rad[i]};
   HistoryConfig config;
   config.history_length = k;
+  config.memory = memory;
   return build_history(trace, config);
 }
 
@@ -114,8 +115,8 @@ PairedDataset pair_streams(const TimedJointStream& human, const TimedJointStream
                       std::to_string(human.t_rel_ns.size()) + ", commands " +
                       std::to_string(commands.t_rel_ns.size()) + ", robot encoders " +
                       std::to_string(robot.t_rel_ns.size()) + " rows)");
-  const HistoryMatrix hh = history_of(human, o.history_length_k);
-  const HistoryMatrix hr = history_of(robot, o.history_length_k);
+  const HistoryMatrix hh = history_of(human, o.history_length_k, o.history_memory);
+  const HistoryMatrix hr = history_of(robot, o.history_length_k, o.history_memory);
   PairedDataset d;
   d.history_length_k = o.history_length_k;
   const std::size_t h_cols = hh.cols - kJointCount;

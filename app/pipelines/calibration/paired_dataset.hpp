@@ -1,6 +1,7 @@
 #pragma once
 // D_map of paper §4 (M.2) from a human episode and its robot replay: per human sample,
-//   e_h  human encoders (20)              h_h  human history features (20 (K + 2))
+//   e_h  human encoders (20)              h_h  human history features (20 (K + 2), with the
+//                                              ContactOnset memory 20 (K + 5))
 //   q_r  robot command in effect (20)     e_r  robot encoders (20)
 //   h_r  robot history features (20 (K + 2)), built on the robot's own encoder stream,
 // the robot rows picked on one clock. Both clocks start at the source's first human_encoders
@@ -14,6 +15,7 @@
 
 #include "core/hand/hand_layout.hpp"
 #include "core/learn/mlp_regressor.hpp"
+#include "core/mapping/history.hpp"
 #include "core/time/clock.hpp"
 
 namespace seedumi {
@@ -46,6 +48,7 @@ enum class AlignmentRule : std::uint8_t {
 
 struct PairingOptions {
   std::size_t history_length_k = 4;
+  HistoryMemory history_memory = HistoryMemory::Off;  // h_h and h_r carry its segments too
   AlignmentRule rule = AlignmentRule::Previous;
   // A human sample whose robot row is further than this away is left out (no robot data there:
   // before the first robot sample, after a cancelled replay's last one, in a gap).

@@ -78,7 +78,6 @@ ReplayMapping ReplayMapping::load(const ReplayMappingSource& source, std::size_t
   auto impl = std::make_unique<Impl>();
   impl->source = source;
   impl->k = k;
-  impl->history = HistoryBuilder(hc);
   if (source.kind == ReplayMappingKind::Learned) {
     // A trailing '/' would make the folder name empty.
     const std::filesystem::path folder = source.path.lexically_normal();
@@ -87,20 +86,19 @@ ReplayMapping ReplayMapping::load(const ReplayMappingSource& source, std::size_t
                     : (folder.has_filename() ? folder : folder.parent_path()).filename().string();
     check_mapping_uid(impl->uid, source.path);
     learn::MappingModel model = learn::MappingModel::load(source.path, {wuji_joint_names(), k});
-    const std::size_t want = HistoryFeatures::feature_count(k);
-    const auto layout = learn::standard_input_layout(kJointCount, k);
-    const auto& got = model.metadata().input_layout;
-    bool same_layout = got.size() == layout.size();
-    for (std::size_t i = 0; same_layout && i < got.size(); ++i)
-      same_layout = got[i].name == layout[i].name && got[i].width == layout[i].width;
-    if (model.input_size() != want || model.output_size() != kJointCount || !same_layout)
+    // The features the model was trained on, as its stored layout names them (one builder for
+    // training, replay, teleop and export).
+    hc.memory = learn::history_memory_of_layout(model.metadata().input_layout, kJointCount, k,
+                                                (source.path / learn::kMetadataFileName).string());
+    const std::size_t want = HistoryFeatures::feature_count(k, hc.memory);
+    if (model.input_size() != want || model.output_size() != kJointCount)
       throw ConfigError("mapping model: " + (source.path / learn::kMetadataFileName).string() +
                         " takes " + std::to_string(model.input_size()) + " inputs and gives " +
                         std::to_string(model.output_size()) +
                         " commands, but paired replay feeds the history features e_t ⊕ h_t (" +
-                        std::to_string(want) + " inputs for K=" + std::to_string(k) +
-                        ", layout encoders|encoder_history|encoder_velocity|direction_closing) "
-                        "and drives 20 joints; retrain it on build_history features");
+                        std::to_string(want) + " inputs for K=" + std::to_string(k) + ", memory " +
+                        history_memory_name(hc.memory) +
+                        ") and drives 20 joints; retrain it on build_history features");
     impl->x.assign(model.input_size(), 0.0f);
     impl->y.assign(model.output_size(), 0.0f);
     impl->model.emplace(std::move(model));
@@ -113,6 +111,7 @@ ReplayMapping ReplayMapping::load(const ReplayMappingSource& source, std::size_t
     check_mapping_uid(impl->uid, source.path);
     impl->robot_unit.emplace(SimRobotConfig{}.exo_seed);
   }
+  impl->history = HistoryBuilder(hc);
   for (const double v : source.command_offset_rad)
     if (!std::isfinite(v))
       throw ConfigError("mapping '" + impl->uid + "': a command offset is not finite");
@@ -127,6 +126,9 @@ const ReplayMappingSource& ReplayMapping::source() const {
 }
 std::size_t ReplayMapping::history_length_k() const {
   return impl_->k;
+}
+HistoryMemory ReplayMapping::history_memory() const {
+  return impl_->history.config().memory;
 }
 
 void ReplayMapping::reset() {

@@ -65,6 +65,8 @@ class ReplayMapping {
   const std::string& uid() const;
   const ReplayMappingSource& source() const;
   std::size_t history_length_k() const;
+  // The feature set its model was trained on (from its stored input layout); Off for the others.
+  HistoryMemory history_memory() const;
 
   // Starts a new stream (a new episode).
   void reset();

@@ -116,7 +116,8 @@ inline void write_identity_polynomial(const std::filesystem::path& file) {
 }
 
 // A small dense MLP trained to give q = e_t from history features of the synthetic motion.
-inline void write_tiny_artifact(const std::filesystem::path& folder, std::size_t k) {
+inline void write_tiny_artifact(const std::filesystem::path& folder, std::size_t k,
+                                HistoryMemory memory = HistoryMemory::Off) {
   std::vector<TimedEncoderReading> trace;
   for (int i = 0; i < 600; ++i) {
     const double t = i * 0.005;
@@ -124,6 +125,7 @@ inline void write_tiny_artifact(const std::filesystem::path& folder, std::size_t
   }
   HistoryConfig hc;
   hc.history_length = k;
+  hc.memory = memory;
   const HistoryMatrix h = build_history(trace, hc);
   learn::Matrix x(h.rows, h.cols);
   learn::Matrix y(h.rows, kJointCount);
@@ -140,7 +142,7 @@ inline void write_tiny_artifact(const std::filesystem::path& folder, std::size_t
   learn::ArtifactMetadata m;
   m.joint_order = wuji_joint_names();
   m.history_length_k = k;
-  m.input_layout = learn::standard_input_layout(kJointCount, k);
+  m.input_layout = learn::standard_input_layout(kJointCount, k, memory);
   m.training_episodes = {"synthetic"};
   learn::save_artifact(model, m, folder);
 }
