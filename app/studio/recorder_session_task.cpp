@@ -203,7 +203,7 @@ QString RecorderSession::teleop_state_text() const {
 }
 
 void RecorderSession::estop() {
-  if (rig_ != nullptr) rig_->rollout_estop().store(true);  // an evaluation rollout's hand
+  if (rig_ != nullptr) rig_->estop_rollout();  // an evaluation campaign's hand
   if (TeleopLoop* loop = rig_ != nullptr ? rig_->teleop() : nullptr) loop->estop();
 }
 

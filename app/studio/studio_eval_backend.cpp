@@ -163,7 +163,8 @@ bool StudioEvalBackend::start_operator(const std::string& name, ChangedFn change
   rig_->rollout_estop().store(false);
   cancel_.reset();
   gate_ = std::make_unique<StudioOperatorGate>(this, std::make_shared<PromptFn>(std::move(prompt)),
-                                               cancel_.token());
+                                               cancel_.token(), &rig_->rollout_estop());
+  rig_->set_rollout_holds_hand(true);
   launch(
       [this, campaign](EpisodeStore& store, Catalog& catalog, const EvalRunProgress& progress) {
         RecorderOptions ropts;
@@ -176,6 +177,11 @@ bool StudioEvalBackend::start_operator(const std::string& name, ChangedFn change
         const LiveRolloutControl control{cancel_.token(), &gate_->flags().pause(),
                                          &gate_->flags().stop(), &rig_->rollout_estop()};
         const EvalPolicyFactory factory = catalog_policy_factory(root_, catalog, campaign);
+        // Released however the run ends (an exception included).
+        struct HandHeld {
+          StudioRig* rig;
+          ~HandHeld() { rig->set_rollout_holds_hand(false); }
+        } held{rig_};
         return run_operator_campaign(catalog, campaign, factory, live, *gate_, control, progress);
       },
       std::move(changed), std::move(finished));

@@ -7,8 +7,8 @@ namespace seedumi::studio {
 
 StudioOperatorGate::StudioOperatorGate(QObject* context,
                                        std::shared_ptr<EvalBackend::PromptFn> prompt,
-                                       CancelToken cancel)
-    : context_(context), prompt_(std::move(prompt)), cancel_(std::move(cancel)) {}
+                                       CancelToken cancel, const std::atomic<bool>* estop)
+    : context_(context), prompt_(std::move(prompt)), cancel_(std::move(cancel)), estop_(estop) {}
 
 void StudioOperatorGate::answer(OperatorAnswer a) {
   if (flags_.running()) {
@@ -39,7 +39,7 @@ void StudioOperatorGate::post(const OperatorPrompt& p) {
 OperatorAnswer StudioOperatorGate::wait_answer() {
   std::unique_lock lock(mutex_);
   while (!answer_) {
-    if (cancel_.cancelled()) return OperatorAnswer::Pause;
+    if (cancel_.cancelled() || (estop_ != nullptr && estop_->load())) return OperatorAnswer::Pause;
     cv_.wait_for(lock, std::chrono::milliseconds(50));
   }
   const OperatorAnswer a = *answer_;

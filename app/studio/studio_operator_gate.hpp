@@ -19,8 +19,10 @@ namespace seedumi::studio {
 class StudioOperatorGate final : public OperatorGate {
  public:
   // `context`: a QObject on the GUI thread that outlives the gate; prompts are queued to it.
+  // `estop` (may be null) wakes a prompt: an e-stop at a prompt answers Pause, and the run then
+  // ends EStopped (run_operator_campaign checks the flag after every prompt).
   StudioOperatorGate(QObject* context, std::shared_ptr<EvalBackend::PromptFn> prompt,
-                     CancelToken cancel);
+                     CancelToken cancel, const std::atomic<bool>* estop = nullptr);
 
   // GUI thread: the operator's answer to the prompt shown.
   void answer(OperatorAnswer answer);
@@ -39,6 +41,7 @@ class StudioOperatorGate final : public OperatorGate {
   QObject* context_;
   std::shared_ptr<EvalBackend::PromptFn> prompt_;
   CancelToken cancel_;
+  const std::atomic<bool>* estop_ = nullptr;
   RolloutFlags flags_;
   std::mutex mutex_;
   std::condition_variable cv_;

@@ -119,4 +119,11 @@ std::optional<FisheyeLens> StudioRig::fisheye_lens() {
   return FisheyeLens{in.width, in.height, in.fx, in.fy, in.cx, in.cy, in.k, in.fov_deg};
 }
 
+void StudioRig::estop_rollout() {
+  rollout_estop_.store(true);
+  if (!rollout_holds_hand_.load() || rig_ == nullptr) return;
+  Rig* devices = rig_->rig();
+  if (devices != nullptr && devices->hand()) devices->hand()->disable();
+}
+
 }  // namespace seedumi::studio

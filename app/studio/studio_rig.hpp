@@ -63,6 +63,12 @@ class StudioRig {
   bool has_camera() const { return rig_->has_camera(); }
   RolloutTap& rollout_tap() { return rollout_tap_; }
   std::atomic<bool>& rollout_estop() { return rollout_estop_; }
+  // While an operator-paced campaign holds the hand (start to finish, prompts included) the
+  // studio's e-stop disables the hand at once, not only when the run next looks at the flag.
+  void set_rollout_holds_hand(bool holds) { rollout_holds_hand_.store(holds); }
+  // The studio's e-stop for rollouts: sets the flag, and disables the hand when a campaign
+  // holds it. Any thread (the drivers' disable() is thread-safe).
+  void estop_rollout();
   const TeleopMapper* teleop_mapper() const { return mapper_.get(); }
 
  private:
@@ -71,6 +77,7 @@ class StudioRig {
   RolloutTap rollout_tap_{&hub_};
   TeleopTap tap_{&rollout_tap_};
   std::atomic<bool> rollout_estop_{false};
+  std::atomic<bool> rollout_holds_hand_{false};
   std::string base_argument_;
   bool sim_base_ = false;
   std::string base_task_;  // the task the rig file the studio was started on runs, if any

@@ -64,7 +64,9 @@ class OperatorRun {
     for (;;) {
       const CampaignState state = load_campaign_state(catalog_, campaign_.name);
       const CellState& cs = state_of(state, cell);
-      if (!label_missing(cs)) return stop_as(EvalRunEnd::Paused, "at the label prompt");
+      const bool labelled = label_missing(cs);
+      if (estopped()) return stop_as(EvalRunEnd::EStopped, "e-stop at the prompt");
+      if (!labelled) return stop_as(EvalRunEnd::Paused, "at the label prompt");
       if (cs.missing() == 0) return true;
       if (control_.cancel.cancelled()) return stop_as(EvalRunEnd::Cancelled);
       EvalRunEvent event{&cell,      nullptr,         cs.counted(),
