@@ -14,7 +14,8 @@ seedumi_add_tests(drivers/uvc KIND gtest LIBS seedumi_drivers LABEL drivers)
 seedumi_add_tests(drivers/serial KIND gtest LIBS seedumi_drivers_serial util LABEL drivers)
 seedumi_add_tests(drivers/policy KIND gtest LIBS seedumi_drivers_policy LABEL drivers TIMEOUT 120)
 seedumi_add_tests(drivers/sim KIND gtest LIBS seedumi_drivers_sim mujoco::mujoco)
-seedumi_add_tests(drivers/sim_camera KIND gtest LIBS seedumi_drivers_sim_camera OpenCV::imgcodecs)
+seedumi_add_tests(drivers/sim_camera KIND gtest LIBS seedumi_drivers_sim_camera seedumi_drivers_sim
+                  OpenCV::imgcodecs)
 
 # app: the pipelines headless, the CLI's commands in-process, then end-to-end runs of the
 # real executables (tests/app/CMakeLists.txt).

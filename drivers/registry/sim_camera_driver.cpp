@@ -12,12 +12,20 @@
 namespace seedumi {
 namespace {
 
+// The camera renders the scene the rig simulates: the calibration scene is generated at load
+// time from the object files (load_mujoco_model), so reading its XML directly would show a
+// table without objects.
+MujocoModelPtr camera_model(const std::filesystem::path& scene) {
+  const ModelPtr model = load_mujoco_model(scene);
+  return clone_mujoco_model(*model);
+}
+
 // Owns what the camera borrows (the model and the pose bridge), in order.
 class SimCameraBundle final : public Camera {
  public:
   SimCameraBundle(std::shared_ptr<SimRig> rig, SampleSink& sink)
       : rig_(std::move(rig)),
-        model_(read_mujoco_model(rig_->scene_path().string())),
+        model_(camera_model(rig_->scene_path())),
         poses_(*rig_, *model_),
         camera_(*model_, poses_, sink) {}
   std::string name() const override { return camera_.name(); }

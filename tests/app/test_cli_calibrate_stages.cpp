@@ -171,14 +171,14 @@ void EvaluateScoresEveryMappingFreeAndContact(const Pipeline& p) {
 }
 
 // `calibrate all` runs the same stages over the catalog: it records its babbling run, the sim
-// operator's demos (5 objects x 1 training + 1 held-out grasp at tiny scale) and its replays
-// (the 5 training demos through P-, then the 5 held-out ones through P-, P+, the polynomial and
-// the three baselines), and P+'s provenance names them.
+// operator's demos (5 objects x 1 training + 1 validation + 1 test grasp at tiny scale) and its
+// replays (the 5 training demos through P-, then the 5 validation and the 5 test ones each
+// through P-, P+, the polynomial and the three baselines), and P+'s provenance names them.
 void CalibrateAllRecordsItsEpisodesInTheCatalog(const Pipeline& p) {
   EXPECT_EQ(p.after_all.at(EpisodeKind::Babbling) - p.before_all.at(EpisodeKind::Babbling), 1U);
-  EXPECT_EQ(p.after_all.at(EpisodeKind::HumanDemo) - p.before_all.at(EpisodeKind::HumanDemo), 10U);
+  EXPECT_EQ(p.after_all.at(EpisodeKind::HumanDemo) - p.before_all.at(EpisodeKind::HumanDemo), 15U);
   EXPECT_EQ(p.after_all.at(EpisodeKind::RobotReplay) - p.before_all.at(EpisodeKind::RobotReplay),
-            35U);
+            65U);
   Catalog c = catalog();
   const auto m = c.get_mapping(p.p_plus_all);
   ASSERT_TRUE(m);

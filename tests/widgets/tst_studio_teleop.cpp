@@ -257,10 +257,14 @@ class TstStudioTeleop : public QObject {
     window.show();
     QVERIFY(QTest::qWaitForWindowExposed(&window));
 
-    // The panel says what drives the robot: teleoperation, through this (unvalidated) mapping.
+    // The panel says what drives the robot: teleoperation, through this mapping, and whether it
+    // failed validation (a tiny-scale run may pass or fail; the catalog's verdict decides).
     auto* mapping = window.sessionPanel()->findChild<QComboBox*>(QStringLiteral("mappingCombo"));
     QVERIFY(mapping->currentText().contains(QString::fromStdString(uid_)));
-    QVERIFY(mapping->currentText().contains(QStringLiteral("FAILED validation")));
+    const auto stored = session.catalog().get_mapping(uid_);
+    QVERIFY(stored.has_value());
+    QCOMPARE(mapping->currentText().contains(QStringLiteral("FAILED validation")),
+             stored->validation == MappingValidation::Failed);
     QCOMPARE(window.sessionPanel()->setup().method, CollectionMethod::Teleoperation);
     QVERIFY(rig.teleop() != nullptr);
     QCOMPARE(rig.teleop()->stats().mapping_uid, uid_);

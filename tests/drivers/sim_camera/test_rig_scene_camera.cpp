@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "drivers/sim/mujoco_model.hpp"
 #include "drivers/sim_camera/fisheye_renderer.hpp"
 #include "sim_camera_test_support.hpp"
 
@@ -30,7 +31,8 @@ class RigSceneCameraTest : public ::testing::Test {
   void SetUp() override {
     if (!std::filesystem::exists(test::rig_scene_path()))
       GTEST_SKIP() << "no rig scene at " << test::rig_scene_path();
-    model_ = read_mujoco_model(test::rig_scene_path());
+    // The scene as the rig loads it: its objects come from the object files at load time.
+    model_ = clone_mujoco_model(*load_mujoco_model(test::rig_scene_path()));
     data_ = MujocoDataPtr(mj_makeData(model_.get()));
     mj_forward(model_.get(), data_.get());
   }

@@ -73,7 +73,8 @@ void TstWizardAccept::endToEndAccept() {
   QTableWidget* objects = replay->objectTable();
   QCOMPARE(objects->rowCount(), int(backend.calibration_objects().size()));
   for (int row = 0; row < objects->rowCount(); ++row) {
-    QCOMPARE(objects->item(row, 2)->text(), QStringLiteral("2 / 2"));  // 1 training + 1 held-out
+    // 1 training + 1 validation + 1 test grasp (disjoint seed ranges)
+    QCOMPARE(objects->item(row, 2)->text(), QStringLiteral("3 / 3"));
     QCOMPARE(objects->item(row, 3)->text(), QStringLiteral("1 / 1"));
   }
 
@@ -139,11 +140,11 @@ void TstWizardAccept::endToEndAccept() {
     return reread.count_episodes(f);
   };
   QCOMPARE(complete(EpisodeKind::Babbling), std::size_t(1));
-  QCOMPARE(complete(EpisodeKind::HumanDemo), std::size_t(10));  // 5 objects x (1 + 1)
-  // Round 1: 5 training replays; round 2: 5 held-out ones of round 1's P+ and 5 training
-  // ones; the report: 5 held-out ones each of P-, P+, the polynomial and the three baselines
-  // (robot unit's inverse, P- + free-space offset, paired polynomial).
-  QCOMPARE(complete(EpisodeKind::RobotReplay), std::size_t(45));
+  QCOMPARE(complete(EpisodeKind::HumanDemo), std::size_t(15));  // 5 objects x (1 + 1 + 1)
+  // Round 1: 5 training replays; round 2: 5 validation ones of round 1's P+ and 5 training
+  // ones; the report: 5 validation and 5 test ones each of P-, P+, the polynomial and the three
+  // baselines (robot unit's inverse, P- + free-space offset, paired polynomial).
+  QCOMPARE(complete(EpisodeKind::RobotReplay), std::size_t(75));
   for (const std::string& replay : wizard.backend().report().replay_uids)
     QVERIFY(reread.source_of(replay).has_value());
   QCOMPARE(reread.mappings("sim").size(), std::size_t(1));

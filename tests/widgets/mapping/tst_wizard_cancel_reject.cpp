@@ -57,12 +57,12 @@ void TstWizardCancelReject::cancelBabblingThenRerunThenReject() {
   test::press_next(wizard);
   auto* replay = qobject_cast<ReplayPage*>(wizard.currentPage());
   test::wait_done(replay);
-  // The unseen object: held-out grasps only, no replay.
+  // The unseen object: validation and test grasps only (1 + 1), no replay.
   bool found = false;
   for (int row = 0; row < replay->objectTable()->rowCount(); ++row) {
     if (replay->objectTable()->item(row, 0)->text() != QLatin1String("sponge_block")) continue;
     found = true;
-    QCOMPARE(replay->objectTable()->item(row, 2)->text(), QStringLiteral("1 / 1"));
+    QCOMPARE(replay->objectTable()->item(row, 2)->text(), QStringLiteral("2 / 2"));
     QCOMPARE(replay->objectTable()->item(row, 3)->text(), QStringLiteral("\u2013"));
   }
   QVERIFY(found);
