@@ -58,12 +58,15 @@ TEST(CalibrateStudy, LeaveOneOutScoresTheLeftOutObjectOnTheTestSplit) {
   EXPECT_EQ(j["runs"][0]["unseen_objects"], nlohmann::json::array({"rubber_ball"}));
 }
 
+// A calibration object kept out and a data-file object in no calibration set: both evaluated
+// only (the handle's demos are recorded and it is registered in the catalog from its file).
 TEST(CalibrateStudy, UnseenObjectsAreEvaluatedOnly) {
-  const nlohmann::json j = run_study("unseen", "unseen --objects marker_pen,sponge_block");
+  const nlohmann::json j = run_study("unseen", "unseen --objects marker_pen,screwdriver_handle");
   ASSERT_EQ(j["rows"].size(), 2U) << j.dump(2);
   EXPECT_EQ(j["rows"][0]["object"], "marker_pen");
-  EXPECT_EQ(j["rows"][1]["object"], "sponge_block");
-  EXPECT_EQ(j["rows"][0]["paired_demos"], 3U);
+  EXPECT_EQ(j["rows"][1]["object"], "screwdriver_handle");
+  EXPECT_EQ(j["rows"][0]["paired_demos"], 4U);  // the four other calibration objects
+  EXPECT_GT(ratio(j["rows"][1], "p_minus_contact_rmse_rad"), 0.0);
 }
 
 // Two runs of one study: other seeds, grasps and exoskeleton units, none shared.

@@ -21,8 +21,9 @@ std::string known_objects() {
   return known;
 }
 
-// A name the sim knows as an object (free space is none). The sim's objects are today exactly
-// the calibration objects; one that is in no calibration set is left out of training here.
+// A name the sim knows as an object (free space is none): a calibration object, left out of
+// training here, or a data-file object in no calibration set (resources/sim/objects/), which
+// the run evaluates only.
 void require_sim_object(const std::string& name) {
   const std::optional<SimObject> o = object_from_name(name);
   if (!o || *o == SimObject::FreeSpace)

@@ -25,6 +25,18 @@ bool is_unseen(const CalibrationOptions& o, SimObject object) {
          o.unseen_objects.end();
 }
 
+// Every object the run records validation and test grasps of: the calibration objects, then
+// any unseen object that is in no calibration set (a data-file object such as the handle),
+// evaluated only. Its size sizes the splits.
+std::vector<SimObject> evaluated_objects(const CalibrationOptions& o) {
+  std::vector<SimObject> all(kCalibrationObjects.begin(), kCalibrationObjects.end());
+  for (const std::string& name : o.unseen_objects) {
+    const std::optional<SimObject> object = object_from_name(name);
+    if (object && std::find(all.begin(), all.end(), *object) == all.end()) all.push_back(*object);
+  }
+  return all;
+}
+
 void validate(const CalibrationOptions& o) {
   if (!(o.babbling_s > 0.5) || !std::isfinite(o.babbling_s))
     throw ConfigError("calibration: babbling_s must be > 0.5 s");
@@ -45,12 +57,14 @@ void validate(const CalibrationOptions& o) {
       std::string known;
       for (const SimObject c : kCalibrationObjects) known += " " + std::string(object_name(c));
       throw ConfigError("calibration: unseen object '" + name +
-                        "' is not a calibration object; choose from" + known);
+                        "' is no object the sim knows; calibration objects:" + known);
     }
   }
-  if (o.unseen_objects.size() >= kCalibrationObjects.size())
+  std::size_t trained = 0;
+  for (const SimObject c : kCalibrationObjects) trained += is_unseen(o, c) ? 0 : 1;
+  if (trained == 0)
     throw ConfigError("calibration: at least one object must be left for paired training");
-  seed_splits(o, kCalibrationObjects.size());  // throws when a split outgrows its seeds
+  seed_splits(o, evaluated_objects(o).size());  // throws when a split outgrows its seeds
 }
 
 StageControl control_of(const CalibrationProgressFn& progress, const CancelToken& cancel) {
@@ -253,7 +267,7 @@ CatalogCalibration::CatalogCalibration(DataRoot root, Catalog& catalog, std::str
   s_->options.robot_exo_seed = s_->exo.robot;
   s_->report.options = s_->options;
   s_->report.exo_units = s_->exo;
-  s_->report.splits = seed_splits(s_->options, kCalibrationObjects.size());
+  s_->report.splits = seed_splits(s_->options, evaluated_objects(s_->options).size());
   const TimeNs now = realtime_now_ns();
   // The run's id, shaped like a mapping uid ("cal-<utc>-<random>").
   s_->run_id =
@@ -340,9 +354,10 @@ StageResult CatalogCalibration::demonstrate(const CalibrationProgressFn& progres
   State& s = *s_;
   const CalibrationOptions& o = s.options;
   // Unseen objects are left out of M.2 and only evaluated (their training seeds stay unused,
-  // so the others' seeds do not move); validation and test grasps come from their own ranges.
-  const SeedSplits splits = seed_splits(o, kCalibrationObjects.size());
-  const std::vector<SimObject> all(kCalibrationObjects.begin(), kCalibrationObjects.end());
+  // so the others' seeds do not move; an object in no calibration set comes last, so neither
+  // do theirs); validation and test grasps come from their own ranges.
+  const std::vector<SimObject> all = evaluated_objects(o);
+  const SeedSplits splits = seed_splits(o, all.size());
   std::vector<std::string> objects;
   for (const SimObject object : all) objects.emplace_back(object_name(object));
   std::vector<SimDemoRequest> requests;

@@ -10,6 +10,7 @@
 #include "core/errors.hpp"
 #include "core/storage/episode_store.hpp"
 #include "drivers/sim/grasp_intent.hpp"
+#include "drivers/sim/object_catalog.hpp"
 #include "drivers/sim/sim_human.hpp"
 #include "drivers/sim/sim_objects.hpp"
 
@@ -94,6 +95,28 @@ std::string record_one(EpisodeStore& store, Catalog& catalog, const SimDemoReque
   return record.uid;
 }
 
+// The catalog seeds the five calibration objects; an object a lab added as a data file
+// (resources/sim/objects/) is registered from its file before its first demo is filed.
+void ensure_catalog_object(Catalog& catalog, const SimObject& object) {
+  const std::string name(object_name(object));
+  for (const ObjectRecord& known : catalog.objects())
+    if (known.name == name) return;
+  const ObjectCatalog objects = default_object_catalog();
+  const ObjectSpec& spec = objects.at(object);
+  ObjectRecord record;
+  record.name = name;
+  record.title = name;
+  record.shape = std::string(object_shape_name(spec.shape));
+  std::string size;
+  for (const double half_m : spec.size_m)
+    size += (size.empty() ? "" : " x ") + std::to_string(int(std::lround(2000.0 * half_m))) + " mm";
+  record.size = size;
+  record.grasp_type = spec.grasps.empty() ? "" : std::string(grasp_type_name(spec.grasps[0].type));
+  record.description = "sim object from " + spec.file.filename().string() +
+                       (spec.calibration ? "" : " (in no calibration set)");
+  catalog.add_object(record);
+}
+
 }  // namespace
 
 SimDemoBatch record_sim_demos(const DataRoot& root, Catalog& catalog,
@@ -105,6 +128,7 @@ SimDemoBatch record_sim_demos(const DataRoot& root, Catalog& catalog,
   std::vector<SimObject> objects;
   for (const SimDemoRequest& r : requests) objects.push_back(require_object(r.object));
   root.ensure_writable();
+  for (const SimObject& object : objects) ensure_catalog_object(catalog, object);
   EpisodeStore store(root);
   std::mt19937 rng(std::random_device{}());
   SimDemoBatch batch;
