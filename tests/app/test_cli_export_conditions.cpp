@@ -45,7 +45,9 @@ Made record_and_calibrate() {
   fs::create_directories(data_dir() / "datasets");
   Made m;
   for (const auto& [object, seconds] :
-       std::vector<std::pair<std::string, int>>{{"rubber_ball", 2}, {"rigid_block", 5}}) {
+       // 3 s, not 2: on a loaded machine the sim camera's first frame can come more than a
+       // second after the start, and an episode without a fisheye row cannot be sampled.
+       std::vector<std::pair<std::string, int>>{{"rubber_ball", 3}, {"rigid_block", 5}}) {
     const auto rec = json_of(cli("--json record --rig '" + sim_grasp_rig(object) +
                                  "' --kind human_demo --object " + object + " --seconds " +
                                  std::to_string(seconds)));
@@ -96,7 +98,7 @@ TEST(CliExportConditions, PPlusChangesOnlyTheHandActionsAndEqualLengthPadsOrCrop
   ASSERT_EQ(lengths.size(), 2U);
   const std::size_t short_len = lengths[0], long_len = lengths[1];
   // A live recording's span starts at its first fisheye frame, and a loaded machine delays it and
-  // drops frames: the lengths are not exactly 60 and 150, but the 5 s demo is the longer one.
+  // drops frames: the lengths are not exactly 90 and 150, but the 5 s demo is the longer one.
   EXPECT_GT(short_len, 10U);
   EXPECT_GT(long_len, short_len);
 
